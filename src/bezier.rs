@@ -1,0 +1,113 @@
+//! Bicubic Bézier patches: position, tangents and the exact normal at any (u, v).
+
+use glam::DVec3;
+
+/// A bicubic Bézier patch: 4×4 control points, `points[i][j]` weighted by `B_i(u) B_j(v)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BicubicPatch {
+    /// Control points, row `i` along u.
+    pub points: [[DVec3; 4]; 4],
+}
+
+/// The four cubic Bernstein polynomials and their derivatives at `t`.
+fn bernstein(t: f64) -> ([f64; 4], [f64; 4]) {
+    let s = 1.0 - t;
+    (
+        [s * s * s, 3.0 * s * s * t, 3.0 * s * t * t, t * t * t],
+        [
+            -3.0 * s * s,
+            3.0 * s * (s - 2.0 * t),
+            3.0 * t * (2.0 * s - t),
+            3.0 * t * t,
+        ],
+    )
+}
+
+impl BicubicPatch {
+    /// Position and the two partial derivatives (∂S/∂u, ∂S/∂v) at `(u, v)`.
+    pub fn evaluate(&self, u: f64, v: f64) -> (DVec3, DVec3, DVec3) {
+        let (bu, du) = bernstein(u);
+        let (bv, dv) = bernstein(v);
+        let (mut p, mut su, mut sv) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
+        for i in 0..4 {
+            for j in 0..4 {
+                let c = self.points[i][j];
+                p += bu[i] * bv[j] * c;
+                su += du[i] * bv[j] * c;
+                sv += bu[i] * dv[j] * c;
+            }
+        }
+        (p, su, sv)
+    }
+
+    /// The unnormalised normal ∂S/∂v × ∂S/∂u (the orientation the teapot data needs for
+    /// outward normals).
+    fn raw_normal(&self, u: f64, v: f64) -> DVec3 {
+        let (_, su, sv) = self.evaluate(u, v);
+        sv.cross(su)
+    }
+
+    /// The exact unit normal at `(u, v)`. Where a patch edge collapses to a point (the teapot's
+    /// lid top and bottom centre) one derivative vanishes and the cross product is zero; the
+    /// normal there is the limit from inside the patch, taken a tiny step towards its centre.
+    pub fn normal(&self, u: f64, v: f64) -> DVec3 {
+        /// Relative size below which the cross product counts as vanished.
+        const DEGENERATE: f64 = 1e-10;
+        /// Parameter step towards the centre for the limit normal: error about 1e-6 rad.
+        const STEP: f64 = 1e-6;
+        let n = self.raw_normal(u, v);
+        let scale = self.scale();
+        if n.length() > DEGENERATE * scale * scale {
+            return n.normalize();
+        }
+        let (u2, v2) = (u + (0.5 - u).signum() * STEP, v + (0.5 - v).signum() * STEP);
+        let n = self.raw_normal(u2, v2);
+        n.try_normalize().unwrap_or(DVec3::Z)
+    }
+
+    /// The size of the control hull (largest extent), for relative tolerances.
+    fn scale(&self) -> f64 {
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        for row in &self.points {
+            for &p in row {
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
+        }
+        (hi - lo).max_element().max(f64::MIN_POSITIVE)
+    }
+
+    /// Exact area, ∫∫ |∂S/∂u × ∂S/∂v| du dv, by 8-point Gauss–Legendre on a `cells`² grid.
+    pub fn area(&self, cells: usize) -> f64 {
+        const X: [f64; 4] = [
+            0.183_434_642_495_649_8,
+            0.525_532_409_916_329,
+            0.796_666_477_413_626_7,
+            0.960_289_856_497_536_3,
+        ];
+        const W: [f64; 4] = [
+            0.362_683_783_378_362,
+            0.313_706_645_877_887_3,
+            0.222_381_034_453_374_5,
+            0.101_228_536_290_376_3,
+        ];
+        let nodes: Vec<(f64, f64)> = X
+            .iter()
+            .zip(W)
+            .flat_map(|(&x, w)| [(0.5 - 0.5 * x, 0.5 * w), (0.5 + 0.5 * x, 0.5 * w)])
+            .collect();
+        let h = 1.0 / cells as f64;
+        let mut sum = 0.0;
+        for ci in 0..cells {
+            for cj in 0..cells {
+                for &(x, wx) in &nodes {
+                    for &(y, wy) in &nodes {
+                        let (u, v) = ((ci as f64 + x) * h, (cj as f64 + y) * h);
+                        sum += wx * wy * self.raw_normal(u, v).length();
+                    }
+                }
+            }
+        }
+        sum * h * h
+    }
+}

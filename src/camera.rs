@@ -1,0 +1,43 @@
+//! A pinhole camera: one ray through each point of the image plane.
+
+use crate::ray::Ray;
+use glam::Vec3;
+
+/// A perspective camera looking from `eye` towards a target.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    /// The centre of projection.
+    pub eye: Vec3,
+    forward: Vec3,
+    right: Vec3,
+    up: Vec3,
+    /// tan(vertical field of view / 2).
+    tan_half_fov: f32,
+}
+
+impl Camera {
+    /// A camera at `eye` looking at `target`, with `up` roughly up and a vertical field of view
+    /// in degrees.
+    pub fn look_at(eye: Vec3, target: Vec3, up: Vec3, vertical_fov_deg: f32) -> Self {
+        let forward = (target - eye).normalize();
+        let right = forward.cross(up).normalize();
+        let up = right.cross(forward);
+        Camera {
+            eye,
+            forward,
+            right,
+            up,
+            tan_half_fov: (vertical_fov_deg.to_radians() * 0.5).tan(),
+        }
+    }
+
+    /// The ray through image position (`x`, `y`) in pixels, `y = 0` at the top; pixel centres
+    /// sit at half-integers. The direction is unit length.
+    pub fn ray(&self, x: f32, y: f32, width: u32, height: u32) -> Ray {
+        let aspect = width as f32 / height as f32;
+        let px = (x / width as f32 * 2.0 - 1.0) * aspect * self.tan_half_fov;
+        let py = (1.0 - y / height as f32 * 2.0) * self.tan_half_fov;
+        let direction = (self.forward + px * self.right + py * self.up).normalize();
+        Ray::new(self.eye, direction)
+    }
+}

@@ -1,0 +1,116 @@
+//! The flags every chapter shares, mesh selection, and how a binary reports errors.
+
+use crate::error::{Error, Result};
+use crate::mesh::Mesh;
+use crate::{obj, shapes, teapot};
+use clap::Parser;
+use glam::Vec3;
+use std::path::PathBuf;
+
+/// `--width --height --out --mesh --tessellation --json --samples`, shared by every chapter.
+#[derive(clap::Args, Debug, Clone)]
+pub struct CommonArgs {
+    /// Image width in pixels (1 to 16384).
+    #[arg(long, default_value_t = 640, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    pub width: u32,
+    /// Image height in pixels (1 to 16384).
+    #[arg(long, default_value_t = 480, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    pub height: u32,
+    /// Where to write the image [default: out/<chapter>.png].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// teapot, sphere, icosphere, torus, cube, or the path of an OBJ file.
+    #[arg(long, default_value = "teapot")]
+    pub mesh: String,
+    /// Mesh resolution: teapot n×n quads per patch; sphere 4n×2n; torus 4n×2n; cube n×n per
+    /// face; icosphere about as fine as the sphere (1 to 256).
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..=256))]
+    pub tessellation: u32,
+    /// Print exactly one JSON object on stdout instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Rays per pixel along each axis (1 = pixel centres; 2 = 4 rays).
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=16))]
+    pub samples: u32,
+}
+
+impl CommonArgs {
+    /// The image path: `--out`, or `out/<chapter>.png`.
+    pub fn out_path(&self, chapter: &str) -> PathBuf {
+        self.out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("out").join(format!("{chapter}.png")))
+    }
+}
+
+/// A mesh chosen by name or path, with what the loader had to say.
+pub struct LoadedMesh {
+    /// The mesh.
+    pub mesh: Mesh,
+    /// A diffuse colour from the OBJ's material, if any.
+    pub diffuse: Option<Vec3>,
+    /// Warnings (printed to stderr by the caller).
+    pub warnings: Vec<String>,
+}
+
+/// The mesh names `--mesh` accepts besides a path.
+pub const MESH_NAMES: &str = "teapot, sphere, icosphere, torus, cube";
+
+/// Builds or loads the mesh `name` at `tessellation`.
+pub fn load_mesh(name: &str, tessellation: u32) -> Result<LoadedMesh> {
+    let built = |mesh: Result<Mesh>| {
+        mesh.map(|mesh| LoadedMesh {
+            mesh,
+            diffuse: None,
+            warnings: Vec::new(),
+        })
+    };
+    match name {
+        "teapot" => built(teapot::teapot(tessellation)),
+        "sphere" => built(shapes::uv_sphere(tessellation)),
+        "icosphere" => built(shapes::icosphere(icosphere_level(tessellation))),
+        "torus" => built(shapes::torus(tessellation)),
+        "cube" => built(shapes::cube(tessellation)),
+        path if path.to_ascii_lowercase().ends_with(".obj")
+            || std::path::Path::new(path).exists() =>
+        {
+            let file = obj::load_obj(std::path::Path::new(path))?;
+            Ok(LoadedMesh {
+                mesh: file.mesh,
+                diffuse: file.diffuse,
+                warnings: file.warnings,
+            })
+        }
+        other => Err(Error::new(format!(
+            "unknown mesh '{other}': expected {MESH_NAMES}, or the path of an .obj file"
+        ))),
+    }
+}
+
+/// The icosphere subdivision level whose equator has about as many edges as the UV sphere's
+/// `4n` slices (the icosahedron's equator has 5 · 2^level).
+pub fn icosphere_level(n: u32) -> u32 {
+    ((4.0 * n as f64 / 5.0).log2().round().max(0.0) as u32).min(8)
+}
+
+/// Parses a binary's flags; a bad flag prints clap's one-line message and exits 1.
+pub fn parse<T: Parser>() -> T {
+    match T::try_parse() {
+        Ok(args) => args,
+        Err(e) if !e.use_stderr() => e.exit(), // --help, --version
+        Err(e) => {
+            let text = e.render().to_string();
+            let line = text.lines().next().unwrap_or("error: bad arguments");
+            eprintln!("{line} (see --help)");
+            std::process::exit(1);
+        }
+    }
+}
+
+/// Runs a chapter's body: an error prints one line to stderr and exits 1.
+pub fn run(body: impl FnOnce() -> Result<()>) {
+    if let Err(e) = body() {
+        eprintln!("error: {e}");
+        std::process::exit(1);
+    }
+}

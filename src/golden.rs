@@ -1,0 +1,266 @@
+//! Golden images: compare decoded pixels with a reference, quantify the difference, and on
+//! failure write the actual image and a difference heatmap where a reviewer can look.
+
+use crate::error::{Error, Result};
+use crate::output::{read_png, write_png};
+use image::{Rgb, RgbImage};
+use std::path::PathBuf;
+
+/// How two images differ.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Metrics {
+    /// Mean SSIM over 8×8 windows, worst RGB channel (1 = identical).
+    pub ssim: f64,
+    /// Root-mean-square difference, worst RGB channel, in [0, 1].
+    pub rms: f64,
+    /// Largest difference of any channel of any pixel, in 8-bit levels.
+    pub max_channel_diff: u8,
+    /// Share of pixels with any channel more than `CHANGED_LEVELS` apart.
+    pub changed_fraction: f64,
+}
+
+/// A pixel counts as changed when a channel differs by more than this many 8-bit levels.
+pub const CHANGED_LEVELS: u8 = 2;
+
+/// What a golden comparison accepts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerance {
+    /// Smallest SSIM accepted.
+    pub min_ssim: f64,
+    /// Largest RMS accepted.
+    pub max_rms: f64,
+    /// Largest share of changed pixels accepted.
+    pub max_changed_fraction: f64,
+}
+
+/// Rendering is deterministic, so on this platform every golden matches exactly. The tolerance
+/// is for other platforms (other libm, FMA contraction): it was bounded by re-rendering every
+/// golden scene with the camera and lights moved by 1e-5 of the scene size, which flips a few
+/// silhouette and shadow-edge pixels (worst measured: SSIM 0.9975, RMS 0.0051, 0.16% of pixels
+/// changed; see `tests/golden.rs`), and set at about twice that. The perturbation tests in the
+/// same file (a moved light, flat against smooth) fail it by a wide margin.
+pub const TOLERANCE: Tolerance = Tolerance {
+    min_ssim: 0.995,
+    max_rms: 0.01,
+    max_changed_fraction: 0.004,
+};
+
+impl Metrics {
+    /// Whether these metrics pass `tol`.
+    pub fn within(&self, tol: &Tolerance) -> bool {
+        self.ssim >= tol.min_ssim
+            && self.rms <= tol.max_rms
+            && self.changed_fraction <= tol.max_changed_fraction
+    }
+
+    /// The metrics rounded for snapshots, so that platform noise does not churn them.
+    pub fn rounded(&self) -> serde_json::Value {
+        let r = |x: f64, digits: i32| (x * 10f64.powi(digits)).round() / 10f64.powi(digits);
+        serde_json::json!({
+            "ssim": r(self.ssim, 3),
+            "rms": r(self.rms, 3),
+            "changed_percent": r(self.changed_fraction * 100.0, 1),
+        })
+    }
+}
+
+/// Compares two images of the same size.
+pub fn compare(expected: &RgbImage, actual: &RgbImage) -> Result<Metrics> {
+    if expected.dimensions() != actual.dimensions() {
+        return Err(Error::new(format!(
+            "images differ in size: {:?} against {:?}",
+            expected.dimensions(),
+            actual.dimensions()
+        )));
+    }
+    let score = |algorithm| {
+        image_compare::rgb_similarity_structure(&algorithm, expected, actual)
+            .map(|s| s.score)
+            .map_err(|e| Error::new(format!("image comparison failed: {e}")))
+    };
+    let ssim = score(image_compare::Algorithm::MSSIMSimple)?;
+    let rms = 1.0 - score(image_compare::Algorithm::RootMeanSquared)?;
+    let (mut max_diff, mut changed) = (0u8, 0usize);
+    for (a, b) in expected.pixels().zip(actual.pixels()) {
+        let d = channel_diff(a, b);
+        max_diff = max_diff.max(d);
+        changed += (d > CHANGED_LEVELS) as usize;
+    }
+    Ok(Metrics {
+        ssim,
+        rms,
+        max_channel_diff: max_diff,
+        changed_fraction: changed as f64 / (expected.width() * expected.height()).max(1) as f64,
+    })
+}
+
+fn channel_diff(a: &Rgb<u8>, b: &Rgb<u8>) -> u8 {
+    (0..3).map(|c| a.0[c].abs_diff(b.0[c])).max().unwrap_or(0)
+}
+
+/// A heatmap of the per-pixel largest channel difference (black = equal, then blue, yellow,
+/// red = 255 levels), with a legend strip along the bottom marked 0, 64, 128, 192, 255.
+pub fn difference_heatmap(a: &RgbImage, b: &RgbImage) -> RgbImage {
+    const LEGEND: u32 = 14;
+    let (w, h) = a.dimensions();
+    let mut out = RgbImage::new(w, h + LEGEND);
+    for (x, y, pa) in a.enumerate_pixels() {
+        let d = b
+            .get_pixel_checked(x, y)
+            .map_or(255, |pb| channel_diff(pa, pb));
+        out.put_pixel(x, y, heat(d));
+    }
+    for x in 0..w {
+        let level = (x * 255 / w.saturating_sub(1).max(1)) as u8;
+        for y in h..h + 6 {
+            out.put_pixel(x, y, heat(level));
+        }
+    }
+    for level in [0u32, 64, 128, 192, 255] {
+        let x = level * w.saturating_sub(1) / 255;
+        let label = level.to_string();
+        let width = label.len() as u32 * 4;
+        draw_digits(
+            &mut out,
+            x.saturating_sub(width / 2).min(w.saturating_sub(width)),
+            h + 8,
+            &label,
+        );
+    }
+    out
+}
+
+/// The heatmap's colour ramp: 0 black; small differences already visible.
+pub fn heat(d: u8) -> Rgb<u8> {
+    if d == 0 {
+        return Rgb([0, 0, 0]);
+    }
+    let t = (d as f32 / 255.0).sqrt();
+    let stops = [
+        (0.0, [20.0, 30.0, 160.0]),
+        (0.5, [250.0, 220.0, 40.0]),
+        (1.0, [230.0, 30.0, 20.0]),
+    ];
+    let k = if t < 0.5 { 0 } else { 1 };
+    let (t0, c0) = stops[k];
+    let (t1, c1) = stops[k + 1];
+    let f = (t - t0) / (t1 - t0);
+    Rgb(std::array::from_fn(|i| (c0[i] + (c1[i] - c0[i]) * f) as u8))
+}
+
+/// Draws digits in a 3×5 pixel font, white, at (x, y).
+fn draw_digits(img: &mut RgbImage, x: u32, y: u32, text: &str) {
+    const FONT: [u16; 10] = [
+        0b111_101_101_101_111,
+        0b010_110_010_010_111,
+        0b111_001_111_100_111,
+        0b111_001_111_001_111,
+        0b101_101_111_001_001,
+        0b111_100_111_001_111,
+        0b111_100_111_101_111,
+        0b111_001_001_001_001,
+        0b111_101_111_101_111,
+        0b111_101_111_001_111,
+    ];
+    for (k, ch) in text.chars().filter_map(|c| c.to_digit(10)).enumerate() {
+        let glyph = FONT[ch as usize];
+        for row in 0..5 {
+            for col in 0..3 {
+                if glyph >> (14 - (row * 3 + col)) & 1 == 1 {
+                    let (px, py) = (x + k as u32 * 4 + col, y + row);
+                    if px < img.width() && py < img.height() {
+                        img.put_pixel(px, py, Rgb([255, 255, 255]));
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Where golden `name` lives: `golden/<name>.png` in the crate.
+pub fn golden_path(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("golden")
+        .join(format!("{name}.png"))
+}
+
+/// Where failing comparisons write their evidence: `target/golden-diff/`.
+pub fn diff_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("target")
+        .join("golden-diff")
+}
+
+/// The command that re-blesses goldens.
+pub const UPDATE_COMMAND: &str =
+    "UPDATE_GOLDEN=1 cargo test --test golden (then cargo insta review)";
+
+/// Whether goldens are being updated (`UPDATE_GOLDEN=1`).
+pub fn updating() -> bool {
+    std::env::var("UPDATE_GOLDEN").is_ok_and(|v| v == "1")
+}
+
+/// Checks `actual` against golden `name`. With `UPDATE_GOLDEN=1`, writes it instead (after
+/// printing how it differs from the old one). A missing golden is a failure, never written
+/// silently. On failure the message holds the metrics, the evidence paths and the update command.
+pub fn check(name: &str, actual: &RgbImage) -> std::result::Result<Metrics, String> {
+    let path = golden_path(name);
+    let old = path
+        .exists()
+        .then(|| read_png(&path))
+        .transpose()
+        .map_err(|e| e.to_string())?;
+    let metrics = old
+        .as_ref()
+        .map(|old| compare(old, actual))
+        .transpose()
+        .map_err(|e| e.to_string())?;
+    if updating() {
+        match &metrics {
+            Some(m) if m.max_channel_diff == 0 => {}
+            Some(m) => eprintln!("golden {name}: changed: {m:?}; writing"),
+            None => eprintln!("golden {name}: new; writing"),
+        }
+        if metrics.is_none_or(|m| m.max_channel_diff > 0) {
+            write_png(&path, actual).map_err(|e| e.to_string())?;
+        }
+        return Ok(metrics.unwrap_or(Metrics {
+            ssim: 1.0,
+            rms: 0.0,
+            max_channel_diff: 0,
+            changed_fraction: 0.0,
+        }));
+    }
+    let Some(m) = metrics else {
+        return Err(format!(
+            "golden {} is missing; create it with: {UPDATE_COMMAND}",
+            path.display()
+        ));
+    };
+    if m.within(&TOLERANCE) {
+        return Ok(m);
+    }
+    let dir = diff_dir();
+    let actual_path = dir.join(format!("{name}.actual.png"));
+    let diff_path = dir.join(format!("{name}.diff.png"));
+    let written = write_png(&actual_path, actual).and_then(|_| {
+        write_png(
+            &diff_path,
+            &difference_heatmap(old.as_ref().unwrap(), actual),
+        )
+    });
+    Err(format!(
+        "golden {name} differs: ssim {:.4} (min {}), rms {:.4} (max {}), changed {:.3}% (max {}%), \
+         max channel diff {}\n  actual: {}\n  difference: {}{}\n  if the change is intended: {UPDATE_COMMAND}",
+        m.ssim,
+        TOLERANCE.min_ssim,
+        m.rms,
+        TOLERANCE.max_rms,
+        m.changed_fraction * 100.0,
+        TOLERANCE.max_changed_fraction * 100.0,
+        m.max_channel_diff,
+        actual_path.display(),
+        diff_path.display(),
+        written.err().map(|e| format!(" (could not write: {e})")).unwrap_or_default(),
+    ))
+}

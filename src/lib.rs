@@ -1,0 +1,27 @@
+//! smoothray: a step-by-step CPU ray tracer that shows how triangle meshes go from faceted to
+//! smooth, and measures every step. Modules follow the chapters; see README.md for the tour.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod bezier;
+pub mod bvh;
+pub mod camera;
+pub mod chapters;
+pub mod cli;
+pub mod error;
+pub mod figures;
+pub mod golden;
+pub mod material;
+pub mod mesh;
+pub mod normals;
+pub mod obj;
+pub mod output;
+pub mod progress;
+pub mod ray;
+pub mod render;
+pub mod scene;
+pub mod shading;
+pub mod shapes;
+pub mod surface;
+pub mod teapot;
+pub mod triangle;

@@ -1,0 +1,66 @@
+//! From a hit to a surface point with two normals: the geometric normal (the face's cross
+//! product) and the shading normal (flat: the same; smooth: interpolated from the corners).
+
+use crate::bvh::MeshHit;
+use crate::mesh::Mesh;
+use crate::normals::face_normal;
+use crate::ray::Ray;
+use glam::Vec3;
+
+/// Where the shading normal comes from.
+#[derive(Debug, Clone, Copy, Default)]
+pub enum Normals<'a> {
+    /// One normal per triangle (chapter 2).
+    #[default]
+    Flat,
+    /// Blended from per-corner normals `corner[triangle][k]` with the hit's barycentrics.
+    Interpolated(&'a [[Vec3; 3]]),
+}
+
+/// A shaded point of a mesh.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfacePoint {
+    /// Where the ray met the surface.
+    pub position: Vec3,
+    /// Unit face normal, turned to the side the ray came from.
+    pub geometric_normal: Vec3,
+    /// Unit normal used for lighting, on the same side as `geometric_normal`.
+    pub shading_normal: Vec3,
+    /// The triangle hit.
+    pub triangle: u32,
+    /// The hit's barycentrics (weights of the triangle's corners 0, 1, 2).
+    pub barycentric: [f32; 3],
+    /// Whether the ray hit the side the face normal points to.
+    pub front_face: bool,
+}
+
+/// Builds the surface point for `hit`, seen along `ray`.
+pub fn surface_point(mesh: &Mesh, hit: &MeshHit, ray: &Ray, normals: Normals) -> SurfacePoint {
+    let tri = hit.triangle as usize;
+    let [a, b, c] = mesh.corners(tri);
+    let bary = [hit.hit.b0, hit.hit.b1, hit.hit.b2];
+    // The hit point from the barycentrics: exact on the triangle's plane, unlike origin + t·d.
+    let position = a * bary[0] + b * bary[1] + c * bary[2];
+    let geometric = face_normal(a, b, c).try_normalize().unwrap_or(Vec3::Y);
+    let shading = match normals {
+        Normals::Flat => geometric,
+        Normals::Interpolated(corners) => {
+            let [na, nb, nc] = corners[tri];
+            // A zero-length blend (opposite corner normals) has no direction: use the face's.
+            (na * bary[0] + nb * bary[1] + nc * bary[2])
+                .try_normalize()
+                .unwrap_or(geometric)
+        }
+    };
+    // Two-sided: both normals face the viewer's side of the triangle.
+    let front_face = geometric.dot(ray.direction) < 0.0;
+    let side = if front_face { 1.0 } else { -1.0 };
+    SurfacePoint {
+        position,
+        geometric_normal: geometric * side,
+        shading_normal: shading * side,
+        triangle: hit.triangle,
+        barycentric: bary,
+        front_face,
+    }
+}

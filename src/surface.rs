@@ -1,0 +1,118 @@
+//! The exact surface a mesh approximates, so that any hit can be compared with the truth.
+
+use crate::bezier::BicubicPatch;
+use glam::{DVec3, Vec2, Vec3};
+use std::sync::Arc;
+
+/// What is known of the surface behind a mesh.
+#[derive(Debug, Clone, Default)]
+pub enum Surface {
+    /// A mesh from a file: no exact normals.
+    #[default]
+    Unknown,
+    /// A sphere.
+    Sphere {
+        /// Its centre.
+        center: Vec3,
+        /// Its radius.
+        radius: f32,
+    },
+    /// A torus around the y axis through `center`.
+    Torus {
+        /// Its centre.
+        center: Vec3,
+        /// Distance from the centre to the tube's centre line.
+        major: f32,
+        /// The tube's radius.
+        minor: f32,
+    },
+    /// Bézier patches: each triangle comes from one patch, with (u, v) at its corners.
+    Patches {
+        /// The patches, in world coordinates.
+        patches: Arc<Vec<BicubicPatch>>,
+        /// The patch of each triangle.
+        triangle_patch: Vec<u16>,
+        /// Patch parameters at each triangle's corners.
+        corner_uv: Vec<[Vec2; 3]>,
+    },
+}
+
+impl Surface {
+    /// The exact unit normal at a hit on `triangle` with barycentrics `b` at point `p`, or `None`
+    /// when the surface is unknown. Patches use the barycentric blend of the corners' (u, v).
+    pub fn normal_at(&self, triangle: usize, b: [f32; 3], p: Vec3) -> Option<Vec3> {
+        match self {
+            Surface::Unknown => None,
+            Surface::Sphere { center, .. } => (p - *center).try_normalize(),
+            Surface::Torus { center, major, .. } => {
+                let q = p - *center;
+                let ring = Vec3::new(q.x, 0.0, q.z).try_normalize()? * *major;
+                (q - ring).try_normalize()
+            }
+            Surface::Patches {
+                patches,
+                triangle_patch,
+                corner_uv,
+            } => {
+                let uv = corner_uv[triangle];
+                let at = uv[0] * b[0] + uv[1] * b[1] + uv[2] * b[2];
+                let patch = &patches[triangle_patch[triangle] as usize];
+                Some(patch.normal(at.x as f64, at.y as f64).as_vec3())
+            }
+        }
+    }
+
+    /// Keeps the per-triangle data of the triangles marked `true`.
+    pub fn retain_triangles(&mut self, keep: &[bool]) {
+        if let Surface::Patches {
+            triangle_patch,
+            corner_uv,
+            ..
+        } = self
+        {
+            let mut k = keep.iter();
+            triangle_patch.retain(|_| *k.next().unwrap());
+            let mut k = keep.iter();
+            corner_uv.retain(|_| *k.next().unwrap());
+        }
+    }
+
+    /// The same surface scaled about the origin, then moved.
+    pub fn transformed(&self, scale: f32, offset: Vec3) -> Surface {
+        match self {
+            Surface::Unknown => Surface::Unknown,
+            Surface::Sphere { center, radius } => Surface::Sphere {
+                center: *center * scale + offset,
+                radius: radius * scale,
+            },
+            Surface::Torus {
+                center,
+                major,
+                minor,
+            } => Surface::Torus {
+                center: *center * scale + offset,
+                major: major * scale,
+                minor: minor * scale,
+            },
+            Surface::Patches {
+                patches,
+                triangle_patch,
+                corner_uv,
+            } => {
+                // Bézier patches are affine invariant: transform the control points.
+                let (s, o) = (scale as f64, offset.as_dvec3());
+                let moved = patches
+                    .iter()
+                    .map(|p| BicubicPatch {
+                        points: p.points.map(|row| row.map(|c: DVec3| c * s + o)),
+                    })
+                    .collect();
+                Surface::Patches {
+                    patches: Arc::new(moved),
+                    triangle_patch: triangle_patch.clone(),
+                    corner_uv: corner_uv.clone(),
+                }
+            }
+        }
+    }
+}

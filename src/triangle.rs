@@ -1,0 +1,179 @@
+//! Ray–triangle intersection, and nothing else: a ray and three points in, a hit out.
+//!
+//! The default test is watertight (Woop, Benthin & Wald, "Watertight Ray/Triangle Intersection",
+//! JCGT 2013): a ray through a shared edge or vertex hits at least one of the triangles that
+//! share it. Möller–Trumbore, the classic test, is kept beside it for comparison (chapter 9).
+
+use crate::ray::Ray;
+use glam::{DVec3, Vec3};
+
+/// Where a ray meets a triangle `(p0, p1, p2)`: the distance `t` along the ray and the
+/// barycentric coordinates, so that the hit point is `b0 * p0 + b1 * p1 + b2 * p2`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hit {
+    /// Ray parameter of the hit.
+    pub t: f32,
+    /// Weight of `p0`.
+    pub b0: f32,
+    /// Weight of `p1`.
+    pub b1: f32,
+    /// Weight of `p2`.
+    pub b2: f32,
+}
+
+/// A ray prepared once for the watertight test: a permutation and shear that map its
+/// direction onto +z, so that each triangle test is a 2D edge-function test.
+#[derive(Debug, Clone, Copy)]
+pub struct WatertightRay {
+    origin: Vec3,
+    kx: usize,
+    ky: usize,
+    kz: usize,
+    sx: f32,
+    sy: f32,
+    sz: f32,
+}
+
+impl WatertightRay {
+    /// Prepares `ray` (its direction must be non-zero).
+    pub fn new(ray: &Ray) -> Self {
+        let d = ray.direction;
+        // The axis where the direction is largest becomes z; swap x and y to keep the winding.
+        let kz = d.abs().max_position();
+        let mut kx = (kz + 1) % 3;
+        let mut ky = (kx + 1) % 3;
+        if d[kz] < 0.0 {
+            std::mem::swap(&mut kx, &mut ky);
+        }
+        WatertightRay {
+            origin: ray.origin,
+            kx,
+            ky,
+            kz,
+            sx: d[kx] / d[kz],
+            sy: d[ky] / d[kz],
+            sz: 1.0 / d[kz],
+        }
+    }
+}
+
+/// The watertight test: the nearest hit with `0 < t < t_max`, either side of the triangle.
+/// Cost: three 2D cross products, and one division for a hit.
+#[inline]
+pub fn intersect_watertight(
+    ray: &WatertightRay,
+    p0: Vec3,
+    p1: Vec3,
+    p2: Vec3,
+    t_max: f32,
+) -> Option<Hit> {
+    let (kx, ky, kz) = (ray.kx, ray.ky, ray.kz);
+    // Vertices relative to the origin, sheared so that the ray runs along +z.
+    let a = p0 - ray.origin;
+    let b = p1 - ray.origin;
+    let c = p2 - ray.origin;
+    let ax = a[kx] - ray.sx * a[kz];
+    let ay = a[ky] - ray.sy * a[kz];
+    let bx = b[kx] - ray.sx * b[kz];
+    let by = b[ky] - ray.sy * b[kz];
+    let cx = c[kx] - ray.sx * c[kz];
+    let cy = c[ky] - ray.sy * c[kz];
+
+    // Scaled barycentrics: the 2D edge functions of the projected triangle.
+    let mut u = cx * by - cy * bx;
+    let mut v = ax * cy - ay * cx;
+    let mut w = bx * ay - by * ax;
+    // Exactly on an edge in f32: decide it in f64 so that neighbouring triangles agree.
+    if u == 0.0 || v == 0.0 || w == 0.0 {
+        let (ax, ay, bx, by, cx, cy) = (
+            ax as f64, ay as f64, bx as f64, by as f64, cx as f64, cy as f64,
+        );
+        u = (cx * by - cy * bx) as f32;
+        v = (ax * cy - ay * cx) as f32;
+        w = (bx * ay - by * ax) as f32;
+    }
+    if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+        return None;
+    }
+    let det = u + v + w;
+    if det == 0.0 {
+        return None; // The ray lies in the triangle's plane, or the triangle has no area.
+    }
+
+    // Distance along the ray, still scaled by det.
+    let scaled_t = u * ray.sz * a[kz] + v * ray.sz * b[kz] + w * ray.sz * c[kz];
+    let inv_det = 1.0 / det;
+    let t = scaled_t * inv_det;
+    if !(t > 0.0 && t < t_max) {
+        return None;
+    }
+    Some(Hit {
+        t,
+        b0: u * inv_det,
+        b1: v * inv_det,
+        b2: w * inv_det,
+    })
+}
+
+/// Möller & Trumbore, "Fast, Minimum Storage Ray/Triangle Intersection" (1997): the classic test,
+/// not watertight (rays through shared edges can slip between triangles).
+#[inline]
+pub fn intersect_moller_trumbore(
+    ray: &Ray,
+    p0: Vec3,
+    p1: Vec3,
+    p2: Vec3,
+    t_max: f32,
+) -> Option<Hit> {
+    /// Determinants below this are treated as a ray parallel to the triangle.
+    const PARALLEL_EPSILON: f32 = 1e-12;
+    let e1 = p1 - p0;
+    let e2 = p2 - p0;
+    let pvec = ray.direction.cross(e2);
+    let det = e1.dot(pvec);
+    if det.abs() < PARALLEL_EPSILON {
+        return None;
+    }
+    let inv_det = 1.0 / det;
+    let tvec = ray.origin - p0;
+    let b1 = tvec.dot(pvec) * inv_det;
+    if !(0.0..=1.0).contains(&b1) {
+        return None;
+    }
+    let qvec = tvec.cross(e1);
+    let b2 = ray.direction.dot(qvec) * inv_det;
+    if b2 < 0.0 || b1 + b2 > 1.0 {
+        return None;
+    }
+    let t = e2.dot(qvec) * inv_det;
+    if !(t > 0.0 && t < t_max) {
+        return None;
+    }
+    Some(Hit {
+        t,
+        b0: 1.0 - b1 - b2,
+        b1,
+        b2,
+    })
+}
+
+/// The same watertight test in f64, used as a reference by tests and measurements.
+pub fn intersect_reference(ray: &Ray, p0: Vec3, p1: Vec3, p2: Vec3) -> Option<(f64, [f64; 3])> {
+    let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3());
+    let (a, b, c) = (p0.as_dvec3() - o, p1.as_dvec3() - o, p2.as_dvec3() - o);
+    // Barycentrics as signed volumes with the ray direction: exact sign logic in f64.
+    let u = d.dot(c.cross(b));
+    let v = d.dot(a.cross(c));
+    let w = d.dot(b.cross(a));
+    if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+        return None;
+    }
+    let det = u + v + w;
+    if det == 0.0 {
+        return None;
+    }
+    let (b0, b1, b2) = (u / det, v / det, w / det);
+    let p: DVec3 = b0 * a + b1 * b + b2 * c;
+    let t = p.dot(d) / d.length_squared();
+    (t > 0.0).then_some((t, [b0, b1, b2]))
+}

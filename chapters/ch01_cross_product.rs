@@ -10,9 +10,8 @@
 //! Run: `cargo run --release --bin ch01_cross_product -- --tessellation 8`
 
 use clap::Parser;
+use smoothray::chapters::ch01_cross_product;
 use smoothray::cli::{self, CommonArgs};
-use smoothray::{chapters, output, render};
-use std::time::Instant;
 
 /// Face normals by the cross product, the mesh's figures, and the normals as colours.
 #[derive(Parser)]
@@ -25,28 +24,7 @@ struct Args {
 fn main() {
     let args: Args = cli::parse();
     cli::run(|| {
-        let a = &args.common;
-        let loaded = cli::load_mesh(&a.mesh, a.tessellation)?;
-        loaded
-            .warnings
-            .iter()
-            .for_each(|w| eprintln!("warning: {w}"));
-        let scene = chapters::ch01_scene(loaded.mesh);
-        let mut figures = chapters::ch01_figures(&scene.mesh, &scene.bvh);
-
-        let start = Instant::now();
-        let image = render::render(&scene, a.width, a.height, a.samples).to_rgb8();
-        let render_ms = start.elapsed().as_secs_f64() * 1e3;
-        let path = a.out_path("ch01_cross_product");
-        output::write_png(&path, &image)?;
-
-        figures
-            .set("tessellation", a.tessellation)
-            .set("image", path.display().to_string())
-            .set("width", a.width)
-            .set("height", a.height)
-            .set("render_ms", render_ms);
-        figures.print(a.json);
+        ch01_cross_product::run(&args.common)?.print(args.common.json);
         Ok(())
     });
 }

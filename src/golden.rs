@@ -34,15 +34,16 @@ pub struct Tolerance {
 }
 
 /// Rendering is deterministic, so on this platform every golden matches exactly. The tolerance
-/// is for other platforms (other libm, FMA contraction): it was bounded by re-rendering every
-/// golden scene with the camera and lights moved by 1e-5 of the scene size, which flips a few
-/// silhouette and shadow-edge pixels (worst measured: SSIM 0.9975, RMS 0.0051, 0.16% of pixels
-/// changed; see `tests/golden.rs`), and set at about twice that. The perturbation tests in the
-/// same file (a moved light, flat against smooth) fail it by a wide margin.
+/// is for other platforms (another libm, FMA contraction). It was bounded by re-rendering every
+/// golden scene with the camera and lights moved by 1e-5 of the scene size, a stand-in for
+/// rounding differences that flips a few silhouette and shadow-edge pixels. Worst measured
+/// (ch02): SSIM 0.99970, RMS 0.00092, 0.098% of pixels changed. The limits sit at about 3× that;
+/// `tests/golden.rs` re-measures it on every golden and checks that a moved light or flipped
+/// faces fail by a wide margin.
 pub const TOLERANCE: Tolerance = Tolerance {
-    min_ssim: 0.995,
-    max_rms: 0.01,
-    max_changed_fraction: 0.004,
+    min_ssim: 0.999,
+    max_rms: 0.003,
+    max_changed_fraction: 0.003,
 };
 
 impl Metrics {

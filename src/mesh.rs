@@ -151,7 +151,7 @@ pub struct Welder {
     pub positions: Vec<Vec3>,
     /// First true normal seen for each welded vertex.
     pub normals: Vec<Vec3>,
-    index: HashMap<[i64; 3], u32>,
+    index: HashMap<(u8, [i64; 3]), u32>,
     /// Positions closer than this (in scene units) count as the same vertex.
     tolerance: f64,
 }
@@ -167,7 +167,13 @@ impl Welder {
 
     /// The index of `p` (with true normal `n`), adding it if no welded vertex is there yet.
     pub fn vertex(&mut self, p: DVec3, n: Vec3) -> u32 {
-        let key = (p / self.tolerance).round().as_i64vec3().to_array();
+        self.vertex_in(0, p, n)
+    }
+
+    /// Like [`Welder::vertex`], but only merges with vertices of the same `part`: separate
+    /// surfaces that merely touch (the teapot's handle and body) keep separate vertices.
+    pub fn vertex_in(&mut self, part: u8, p: DVec3, n: Vec3) -> u32 {
+        let key = (part, (p / self.tolerance).round().as_i64vec3().to_array());
         *self.index.entry(key).or_insert_with(|| {
             self.positions.push(p.as_vec3());
             self.normals.push(n);

@@ -42,6 +42,9 @@ pub enum OrientationCheck {
     RayParity,
 }
 
+/// A small vector with no symmetry, added to parity rays' directions.
+const PARITY_TILT: Vec3 = Vec3::new(0.0123, 0.0171, 0.0089);
+
 /// The number of faces whose normal points into the object, and how that was decided.
 pub fn inward_faces(mesh: &Mesh, bvh: &Bvh) -> (usize, OrientationCheck) {
     let normals = face_normals(mesh);
@@ -62,7 +65,10 @@ pub fn inward_faces(mesh: &Mesh, bvh: &Bvh) -> (usize, OrientationCheck) {
         .filter(|&i| {
             let [a, b, c] = mesh.corners(i);
             let n = normals[i];
-            let ray = Ray::new(offset_ray_origin((a + b + c) / 3.0, n), n);
+            // Tilt off the normal by a generic small vector, so that a symmetric mesh's
+            // ray does not run exactly through a shared edge (counted once per triangle).
+            let direction = (n + PARITY_TILT).normalize();
+            let ray = Ray::new(offset_ray_origin((a + b + c) / 3.0, n), direction);
             bvh.count_hits(&ray) % 2 == 1
         })
         .count();

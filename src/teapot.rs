@@ -16,6 +16,18 @@ const TEAPOT_BPT: &str = include_str!("teapot.bpt");
 /// Points closer than this are welded into one vertex (the data's unit; the teapot is ~6 wide).
 const WELD_TOLERANCE: f64 = 1e-6;
 
+/// The teapot's separate surfaces, by patch: rim, body and bottom are one (their seams are
+/// smooth); handle, spout and lid are others. The handle touches the body at one control point
+/// (its normals there differ by 114°), so vertices are welded only within a part.
+pub fn part_of_patch(patch: usize) -> u8 {
+    match patch {
+        0..=11 | 28..=31 => 0,
+        12..=15 => 1,
+        16..=19 => 2,
+        _ => 3,
+    }
+}
+
 /// The 32 patches in world coordinates, parsed once.
 pub fn teapot_patches() -> Arc<Vec<BicubicPatch>> {
     static PATCHES: OnceLock<Arc<Vec<BicubicPatch>>> = OnceLock::new();
@@ -89,8 +101,9 @@ pub fn parse_bpt(text: &str) -> Result<Vec<BicubicPatch>> {
 }
 
 /// The teapot as triangles: each patch cut into `n × n` quads, two triangles each, vertices
-/// welded across patch seams, zero-area triangles (at the lid's top and the bottom's centre,
-/// where a patch edge is a single point) dropped and counted. Each vertex keeps its exact normal
+/// welded across patch seams within each part, zero-area triangles (at the lid's top and the
+/// bottom's centre, where a patch edge is a single point; at n = 1 also the flattened spout lip)
+/// dropped and counted. Each vertex keeps its exact normal
 /// and each triangle its patch and corner (u, v).
 pub fn teapot(n: u32) -> Result<Mesh> {
     if n == 0 {
@@ -109,7 +122,7 @@ pub fn teapot(n: u32) -> Result<Mesh> {
             for j in 0..=n {
                 let (u, v) = (i as f64 / n as f64, j as f64 / n as f64);
                 let (p, _, _) = patch.evaluate(u, v);
-                let id = welder.vertex(p, patch.normal(u, v).as_vec3());
+                let id = welder.vertex_in(part_of_patch(pi), p, patch.normal(u, v).as_vec3());
                 grid.push((id, Vec2::new(u as f32, v as f32)));
             }
         }

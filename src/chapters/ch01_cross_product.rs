@@ -1,45 +1,17 @@
-//! What each chapter renders and measures. The binaries, the golden tests and the tour all
-//! call these, so a chapter's image is defined once.
+//! Chapter 1 — the cross product: face normals, the mesh's figures, normals as colours.
 
+use super::{limit_bounds, limit_surface_area, load, render_and_write};
 use crate::bvh::Bvh;
+use crate::cli::CommonArgs;
+use crate::error::Result;
 use crate::figures::Figures;
-use crate::mesh::{Bounds, Mesh};
+use crate::mesh::Mesh;
 use crate::normals::{face_normal, face_normal_written_out, inward_faces};
 use crate::scene::{Scene, Shader};
-use crate::surface::Surface;
-use glam::Vec3;
-use std::f64::consts::PI;
-
-/// The exact area of the surface a mesh approximates, when it is known.
-pub fn limit_surface_area(mesh: &Mesh) -> Option<f64> {
-    match &mesh.surface {
-        Surface::Unknown => None,
-        Surface::Sphere { radius, .. } => Some(4.0 * PI * (*radius as f64).powi(2)),
-        Surface::Torus { major, minor, .. } => Some(4.0 * PI * PI * *major as f64 * *minor as f64),
-        Surface::Patches { patches, .. } => Some(patches.iter().map(|p| p.area(8)).sum()),
-    }
-}
-
-/// The bounds of the exact surface behind a mesh (Bézier patches sampled 64 × 64 each).
-pub fn limit_bounds(mesh: &Mesh) -> Option<Bounds> {
-    let Surface::Patches { patches, .. } = &mesh.surface else {
-        return None;
-    };
-    let (mut min, mut max) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-    for patch in patches.iter() {
-        for i in 0..=64 {
-            for j in 0..=64 {
-                let p = patch.evaluate(i as f64 / 64.0, j as f64 / 64.0).0.as_vec3();
-                (min, max) = (min.min(p), max.max(p));
-            }
-        }
-    }
-    Some(Bounds { min, max })
-}
 
 /// Chapter 1's figures: the mesh's size, area, bounds and orientation, and a check that the
 /// written-out cross product is glam's.
-pub fn ch01_figures(mesh: &Mesh, bvh: &Bvh) -> Figures {
+pub fn figures(mesh: &Mesh, bvh: &Bvh) -> Figures {
     let mut f = Figures::new("ch01_cross_product");
     let max_difference = (0..mesh.triangles.len())
         .map(|i| {
@@ -74,13 +46,17 @@ pub fn ch01_figures(mesh: &Mesh, bvh: &Bvh) -> Figures {
 }
 
 /// Chapter 1's image: each triangle coloured by its face normal, unlit.
-pub fn ch01_scene(mesh: Mesh) -> Scene {
+pub fn scene(mesh: Mesh) -> Scene {
     let mut scene = Scene::standard(mesh);
     scene.shader = Shader::FaceNormalColor;
     scene
 }
 
-/// Chapter 2's image: one normal per triangle, Phong lighting, hard shadows.
-pub fn ch02_scene(mesh: Mesh) -> Scene {
-    Scene::standard(mesh)
+/// Runs chapter 1: figures of the mesh, and its image.
+pub fn run(args: &CommonArgs) -> Result<Figures> {
+    let scene = scene(load(args)?);
+    let mut f = figures(&scene.mesh, &scene.bvh);
+    f.set("tessellation", args.tessellation);
+    render_and_write(&scene, args, "ch01_cross_product", &mut f)?;
+    Ok(f)
 }

@@ -1,0 +1,73 @@
+//! The chapter tour: every chapter in order, each image and its figures under `out/`
+//! (`out/<chapter>.png`, `out/<chapter>.json`), then a summary table.
+//!
+//! Run: `cargo run --release --bin tour`
+
+use clap::Parser;
+use smoothray::chapters::CHAPTERS;
+use smoothray::cli::{self, CommonArgs};
+use smoothray::output::write_atomic;
+use smoothray::progress::Progress;
+use std::time::Instant;
+
+/// Runs every chapter in order with the same flags and prints a summary.
+#[derive(Parser)]
+#[command(version, about)]
+struct Args {
+    #[command(flatten)]
+    common: CommonArgs,
+}
+
+fn main() {
+    let args: Args = cli::parse();
+    cli::run(|| {
+        let a = &args.common;
+        let progress = Progress::new(CHAPTERS.len() as u64, "chapters");
+        let mut rows = Vec::new();
+        for chapter in CHAPTERS {
+            let start = Instant::now();
+            let figures = (chapter.run)(a)?;
+            let seconds = start.elapsed().as_secs_f64();
+            let json = serde_json::to_string_pretty(&figures.to_json()).unwrap_or_default();
+            let json_path = a.out_path(chapter.name).with_extension("json");
+            write_atomic(&json_path, json.as_bytes())?;
+            let key = figures.get(chapter.key_figure).cloned().unwrap_or_default();
+            let image = figures
+                .get("image")
+                .and_then(|v| v.as_str())
+                .unwrap_or("")
+                .to_string();
+            rows.push((chapter.name, image, chapter.key_figure, key, seconds));
+            progress.inc();
+        }
+        progress.finish();
+        if a.json {
+            let summary: Vec<_> = rows
+                .iter()
+                .map(|(name, image, key, value, s)| {
+                    serde_json::json!({ "chapter": name, "image": image, "key_figure": key, "value": value, "seconds": s })
+                })
+                .collect();
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&serde_json::json!({ "chapters": summary }))
+                    .unwrap_or_default()
+            );
+        } else {
+            println!(
+                "{:<22} {:<30} {:>28} {:>8}",
+                "chapter", "image", "key figure", "time"
+            );
+            for (name, image, key, value, s) in rows {
+                let value = value
+                    .as_f64()
+                    .map_or(value.to_string(), |x| format!("{x:.3}"));
+                println!(
+                    "{name:<22} {image:<30} {:>28} {s:>7.2}s",
+                    format!("{key} {value}")
+                );
+            }
+        }
+        Ok(())
+    });
+}

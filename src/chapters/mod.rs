@@ -1,0 +1,132 @@
+//! What each chapter renders and measures, one file per chapter named like its binary
+//! (`chapters/ch01_cross_product.rs` parses flags; `src/chapters/ch01_cross_product.rs` holds
+//! the scene and the figures). The binaries, the golden tests and the tour all call these.
+
+pub mod ch01_cross_product;
+pub mod ch02_flat_shading;
+
+use crate::cli::CommonArgs;
+use crate::error::Result;
+use crate::figures::Figures;
+use crate::mesh::{Bounds, Mesh};
+use crate::output::write_png;
+use crate::render::render;
+use crate::scene::Scene;
+use crate::surface::Surface;
+use glam::Vec3;
+use std::f64::consts::PI;
+use std::time::Instant;
+/// The exact area of the surface a mesh approximates, when it is known.
+pub fn limit_surface_area(mesh: &Mesh) -> Option<f64> {
+    match &mesh.surface {
+        Surface::Unknown => None,
+        Surface::Sphere { radius, .. } => Some(4.0 * PI * (*radius as f64).powi(2)),
+        Surface::Torus { major, minor, .. } => Some(4.0 * PI * PI * *major as f64 * *minor as f64),
+        Surface::Patches { patches, .. } => Some(patches.iter().map(|p| p.area(8)).sum()),
+    }
+}
+
+/// The bounds of the exact surface behind a mesh (Bézier patches sampled 64 × 64 each).
+pub fn limit_bounds(mesh: &Mesh) -> Option<Bounds> {
+    let Surface::Patches { patches, .. } = &mesh.surface else {
+        return None;
+    };
+    let (mut min, mut max) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+    for patch in patches.iter() {
+        for i in 0..=64 {
+            for j in 0..=64 {
+                let p = patch.evaluate(i as f64 / 64.0, j as f64 / 64.0).0.as_vec3();
+                (min, max) = (min.min(p), max.max(p));
+            }
+        }
+    }
+    Some(Bounds { min, max })
+}
+
+/// Renders `scene` as `args` ask, writes the PNG to `args.out_path(chapter)`, and records the
+/// image's figures (path, size, rays per pixel, time).
+pub fn render_and_write(
+    scene: &Scene,
+    args: &CommonArgs,
+    chapter: &str,
+    figures: &mut Figures,
+) -> Result<()> {
+    let start = Instant::now();
+    let image = render(scene, args.width, args.height, args.samples).to_rgb8();
+    let render_ms = start.elapsed().as_secs_f64() * 1e3;
+    let path = args.out_path(chapter);
+    write_png(&path, &image)?;
+    figures
+        .set("image", path.display().to_string())
+        .set("width", args.width)
+        .set("height", args.height)
+        .set("samples_per_pixel", args.samples * args.samples)
+        .set("render_ms", render_ms);
+    Ok(())
+}
+
+/// Loads the mesh `args` name, printing the loader's warnings to stderr.
+pub fn load(args: &CommonArgs) -> Result<Mesh> {
+    let loaded = crate::cli::load_mesh(&args.mesh, args.tessellation)?;
+    loaded
+        .warnings
+        .iter()
+        .for_each(|w| eprintln!("warning: {w}"));
+    Ok(loaded.mesh)
+}
+
+/// A chapter as the tour sees it: its name, how to run it, and the figure that sums it up.
+pub struct Chapter {
+    /// The binary's name, e.g. `ch01_cross_product`.
+    pub name: &'static str,
+    /// Runs the chapter with the shared flags (its own flags at their defaults).
+    pub run: fn(&CommonArgs) -> Result<Figures>,
+    /// The key in its figures that sums it up.
+    pub key_figure: &'static str,
+}
+
+/// Every chapter, in order.
+pub const CHAPTERS: &[Chapter] = &[
+    Chapter {
+        name: "ch01_cross_product",
+        run: ch01_cross_product::run,
+        key_figure: "area_error_percent",
+    },
+    Chapter {
+        name: "ch02_flat_shading",
+        run: ch02_flat_shading::run,
+        key_figure: "render_ms",
+    },
+];
+
+/// Golden images are small so the suite stays fast: 256 × 192, 2 × 2 rays per pixel, the
+/// teapot at tessellation 8.
+pub const GOLDEN_SIZE: (u32, u32) = (256, 192);
+/// Rays per pixel along each axis in golden renders.
+pub const GOLDEN_SAMPLES: u32 = 2;
+/// Teapot tessellation in golden renders.
+pub const GOLDEN_TESSELLATION: u32 = 8;
+
+/// Every golden image, in chapter order.
+pub const GOLDEN_NAMES: &[&str] = &["ch01_cross_product", "ch02_flat_shading"];
+
+/// The scene of golden image `name`.
+pub fn golden_scene(name: &str) -> crate::error::Result<Scene> {
+    let teapot = || crate::teapot::teapot(GOLDEN_TESSELLATION);
+    Ok(match name {
+        "ch01_cross_product" => ch01_cross_product::scene(teapot()?),
+        "ch02_flat_shading" => ch02_flat_shading::scene(teapot()?),
+        other => {
+            return Err(crate::error::Error::new(format!(
+                "no golden image named '{other}'"
+            )))
+        }
+    })
+}
+
+/// Renders golden image `name` at the golden size.
+pub fn render_golden(name: &str) -> crate::error::Result<image::RgbImage> {
+    let scene = golden_scene(name)?;
+    let (w, h) = GOLDEN_SIZE;
+    Ok(crate::render::render(&scene, w, h, GOLDEN_SAMPLES).to_rgb8())
+}

@@ -1,0 +1,151 @@
+//! The chapter binaries as a user runs them: JSON on stdout, errors as one line and exit 1.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn run(bin: &str, args: &[&str]) -> Output {
+    Command::new(bin)
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+const CH01: &str = env!("CARGO_BIN_EXE_ch01_cross_product");
+const CH02: &str = env!("CARGO_BIN_EXE_ch02_flat_shading");
+
+#[test]
+fn ch01_json_reports_the_teapot_figures() {
+    let out = tmp("ch01.png");
+    let o = run(
+        CH01,
+        &[
+            "--json",
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value =
+        serde_json::from_slice(&o.stdout).expect("stdout is one JSON object");
+    let area = v["surface_area"].as_f64().unwrap();
+    let limit = v["limit_surface_area"].as_f64().unwrap();
+    assert!(
+        ((area - limit) / limit).abs() < 0.01,
+        "area {area} vs limit {limit}"
+    );
+    let mut extent: Vec<f64> = v["limit_extent"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    extent.sort_by(f64::total_cmp);
+    for (got, want) in extent.iter().zip([3.15, 4.0, 6.434]) {
+        assert!((got - want).abs() < 5e-4, "limit extent {extent:?}");
+    }
+    assert_eq!(v["inward_faces"], 0);
+    assert_eq!(v["dropped_degenerate"], 64);
+    assert!(image::open(&out).is_ok());
+}
+
+#[test]
+fn ch02_writes_a_png_of_the_requested_size() {
+    let out = tmp("ch02.png");
+    let o = run(
+        CH02,
+        &[
+            "--width",
+            "80",
+            "--height",
+            "60",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let img = image::open(&out).unwrap();
+    assert_eq!((img.width(), img.height()), (80, 60));
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("shading"),
+        "a human table on stdout"
+    );
+}
+
+fn assert_one_line_error(o: &Output, needle: &str) {
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "exit code; stderr: {stderr}");
+    assert!(!stderr.contains("panicked"), "panic: {stderr}");
+    assert_eq!(stderr.trim().lines().count(), 1, "one line: {stderr}");
+    assert!(stderr.contains(needle), "expected '{needle}' in: {stderr}");
+    assert!(o.stdout.is_empty(), "nothing on stdout");
+}
+
+#[test]
+fn a_malformed_obj_exits_1_with_a_message() {
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/index_out_of_range.obj"
+    );
+    let out = tmp("never.png");
+    let o = run(CH02, &["--mesh", file, "--out", out.to_str().unwrap()]);
+    assert_one_line_error(&o, "index_out_of_range.obj: line 4");
+    assert!(!out.exists(), "no image for a failed run");
+}
+
+#[test]
+fn bad_flags_exit_1_with_a_message() {
+    assert_one_line_error(&run(CH01, &["--width", "0"]), "--width");
+    assert_one_line_error(&run(CH01, &["--width", "100000"]), "--width");
+    assert_one_line_error(&run(CH01, &["--tessellation", "abc"]), "--tessellation");
+    assert_one_line_error(&run(CH01, &["--no-such-flag"]), "--no-such-flag");
+    assert_one_line_error(
+        &run(CH01, &["--mesh", "dodecahedron"]),
+        "unknown mesh 'dodecahedron'",
+    );
+}
+
+#[test]
+fn an_unwritable_output_exits_1_and_leaves_nothing() {
+    let blocker = tmp("a_file");
+    std::fs::write(&blocker, b"x").unwrap();
+    let out = blocker.join("image.png");
+    let o = run(
+        CH02,
+        &[
+            "--width",
+            "8",
+            "--height",
+            "8",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert_one_line_error(&o, "cannot");
+}
+
+#[test]
+fn help_lists_the_shared_flags() {
+    let o = run(CH02, &["--help"]);
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    for flag in [
+        "--width",
+        "--height",
+        "--out",
+        "--mesh",
+        "--tessellation",
+        "--json",
+    ] {
+        assert!(text.contains(flag), "--help lacks {flag}");
+    }
+}

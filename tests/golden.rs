@@ -1,0 +1,142 @@
+//! Golden images: every chapter's image against its reference, the harness's teeth, and
+//! determinism. Update with `UPDATE_GOLDEN=1 cargo test --test golden`, then `cargo insta review`.
+
+use glam::Vec3;
+use smoothray::chapters::{golden_scene, render_golden, GOLDEN_NAMES, GOLDEN_SAMPLES, GOLDEN_SIZE};
+use smoothray::golden::{self, compare, TOLERANCE};
+use smoothray::render::render;
+use smoothray::scene::Scene;
+
+fn render_scene(scene: &Scene) -> image::RgbImage {
+    render(scene, GOLDEN_SIZE.0, GOLDEN_SIZE.1, GOLDEN_SAMPLES).to_rgb8()
+}
+
+fn check_golden(name: &str) {
+    let image = render_golden(name).unwrap();
+    match golden::check(name, &image) {
+        Ok(m) => insta::assert_json_snapshot!(format!("{name}_vs_golden"), m.rounded()),
+        Err(message) => panic!("{message}"),
+    }
+}
+
+#[test]
+fn ch01_cross_product_matches_golden() {
+    check_golden("ch01_cross_product");
+}
+
+#[test]
+fn ch02_flat_shading_matches_golden() {
+    check_golden("ch02_flat_shading");
+}
+
+/// Each chapter's image differs from the previous one by more than the tolerance, and the
+/// difference is recorded so a review sees it quantified.
+#[test]
+fn each_chapter_changes_the_image() {
+    let images: Vec<_> = GOLDEN_NAMES
+        .iter()
+        .map(|n| render_golden(n).unwrap())
+        .collect();
+    let mut steps = serde_json::Map::new();
+    for k in 1..images.len() {
+        let m = compare(&images[k - 1], &images[k]).unwrap();
+        assert!(
+            !m.within(&TOLERANCE),
+            "{} looks like {}: {m:?}",
+            GOLDEN_NAMES[k],
+            GOLDEN_NAMES[k - 1]
+        );
+        steps.insert(
+            format!("{} -> {}", GOLDEN_NAMES[k - 1], GOLDEN_NAMES[k]),
+            m.rounded(),
+        );
+    }
+    insta::assert_json_snapshot!("chapter_steps", steps);
+}
+
+/// The harness can fail: the flat teapot with its key light moved is caught.
+#[test]
+fn a_moved_light_fails_the_golden() {
+    let golden = render_golden("ch02_flat_shading").unwrap();
+    let mut scene = golden_scene("ch02_flat_shading").unwrap();
+    scene.lights[0].position += Vec3::new(2.0, 0.0, 0.0);
+    let m = compare(&golden, &render_scene(&scene)).unwrap();
+    assert!(
+        !m.within(&TOLERANCE),
+        "a light moved by 2 units passed: {m:?}"
+    );
+}
+
+/// The harness can fail: one patch of faces turned inside out (flipped normals) is caught.
+#[test]
+fn flipped_normals_fail_the_golden() {
+    let golden = render_golden("ch01_cross_product").unwrap();
+    let mut scene = golden_scene("ch01_cross_product").unwrap();
+    // Flip the winding of the body's front patches (each patch has 128 triangles).
+    for t in &mut scene.mesh.triangles[4 * 128..8 * 128] {
+        t.swap(1, 2);
+    }
+    scene.bvh = smoothray::bvh::Bvh::build(&scene.mesh.positions, &scene.mesh.triangles);
+    let m = compare(&golden, &render_scene(&scene)).unwrap();
+    assert!(!m.within(&TOLERANCE), "flipped faces passed: {m:?}");
+}
+
+/// The tolerance is not tighter than noise: moving the camera and lights by 1e-5 of the scene
+/// size (a stand-in for another platform's rounding) stays within it.
+#[test]
+fn rounding_noise_stays_within_tolerance() {
+    for name in GOLDEN_NAMES {
+        let golden = render_golden(name).unwrap();
+        let mut scene = golden_scene(name).unwrap();
+        let nudge = Vec3::new(1.0, -1.0, 1.0) * 1e-5 * scene.mesh.bounds().extent().length();
+        scene.camera = smoothray::camera::Camera::look_at(
+            scene.camera.eye + nudge,
+            scene.mesh.bounds().center(),
+            Vec3::Y,
+            35.0,
+        );
+        for light in &mut scene.lights {
+            light.position += nudge;
+        }
+        let m = compare(&golden, &render_scene(&scene)).unwrap();
+        eprintln!("{name}: noise {m:?}");
+        assert!(
+            m.within(&TOLERANCE),
+            "{name}: rounding-sized noise fails the tolerance: {m:?}"
+        );
+    }
+}
+
+/// Rendering is deterministic: the same bytes on 1 thread and on 4.
+#[test]
+fn same_bytes_for_one_thread_or_many() {
+    let on = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| render_golden("ch02_flat_shading").unwrap())
+    };
+    let (one, many) = (on(1), on(4));
+    assert_eq!(
+        one.as_raw(),
+        many.as_raw(),
+        "1-thread and 4-thread renders differ"
+    );
+    assert_eq!(one.as_raw(), on(4).as_raw(), "two 4-thread renders differ");
+}
+
+/// A missing golden is a failure naming the update command, and nothing is written.
+#[test]
+fn a_missing_golden_fails_with_the_update_command() {
+    if golden::updating() {
+        return;
+    }
+    let image = image::RgbImage::new(4, 4);
+    let err = golden::check("no_such_chapter", &image).unwrap_err();
+    assert!(
+        err.contains("missing") && err.contains("UPDATE_GOLDEN=1"),
+        "{err}"
+    );
+    assert!(!golden::golden_path("no_such_chapter").exists());
+}

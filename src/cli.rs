@@ -19,13 +19,14 @@ pub struct CommonArgs {
     /// Where to write the image [default: out/<chapter>.png].
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// teapot, sphere, icosphere, torus, cube, or the path of an OBJ file.
-    #[arg(long, default_value = "teapot")]
-    pub mesh: String,
+    /// teapot, sphere, icosphere, torus, cube, or the path of an OBJ file [default: the
+    /// chapter's own, usually teapot].
+    #[arg(long)]
+    pub mesh: Option<String>,
     /// Mesh resolution: teapot n×n quads per patch; sphere 4n×2n; torus 4n×2n; cube n×n per
-    /// face; icosphere about as fine as the sphere (1 to 256).
-    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..=256))]
-    pub tessellation: u32,
+    /// face; icosphere about as fine as the sphere (1 to 256) [default: the chapter's, usually 8].
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=256))]
+    pub tessellation: Option<u32>,
     /// Print exactly one JSON object on stdout instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -35,6 +36,16 @@ pub struct CommonArgs {
 }
 
 impl CommonArgs {
+    /// `--mesh`, or the chapter's default.
+    pub fn mesh_or<'a>(&'a self, default: &'a str) -> &'a str {
+        self.mesh.as_deref().unwrap_or(default)
+    }
+
+    /// `--tessellation`, or the chapter's default.
+    pub fn tessellation_or(&self, default: u32) -> u32 {
+        self.tessellation.unwrap_or(default)
+    }
+
     /// The image path: `--out`, or `out/<chapter>.png`.
     pub fn out_path(&self, chapter: &str) -> PathBuf {
         self.out

@@ -7,6 +7,8 @@ use serde_json::{Map, Value};
 #[derive(Debug, Default, Clone)]
 pub struct Figures {
     map: Map<String, Value>,
+    /// Keys shown to people as prepared text (a table) instead of their raw value.
+    tables: Vec<(String, String)>,
 }
 
 impl Figures {
@@ -21,6 +23,14 @@ impl Figures {
     pub fn set(&mut self, key: &str, value: impl Serialize) -> &mut Self {
         let v = serde_json::to_value(value).unwrap_or(Value::Null);
         self.map.insert(key.to_string(), v);
+        self
+    }
+
+    /// Sets `key` to `value` in JSON, shown to people as `text` (e.g. a table of rows).
+    pub fn set_with_table(&mut self, key: &str, value: impl Serialize, text: String) -> &mut Self {
+        self.set(key, value);
+        self.tables.retain(|(k, _)| k != key);
+        self.tables.push((key.to_string(), text));
         self
     }
 
@@ -39,7 +49,10 @@ impl Figures {
         let width = self.map.keys().map(String::len).max().unwrap_or(0);
         let mut out = String::new();
         for (k, v) in &self.map {
-            out.push_str(&format!("{k:<width$}  {}\n", readable(v)));
+            match self.tables.iter().find(|(t, _)| t == k) {
+                Some((_, text)) => out.push_str(&format!("{k}:\n{text}")),
+                None => out.push_str(&format!("{k:<width$}  {}\n", readable(v))),
+            }
         }
         out
     }

@@ -3,6 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::output::{read_png, write_png};
+use crate::picture::heatmap;
 use image::{Rgb, RgbImage};
 use std::path::PathBuf;
 
@@ -44,6 +45,15 @@ pub const TOLERANCE: Tolerance = Tolerance {
     min_ssim: 0.999,
     max_rms: 0.003,
     max_changed_fraction: 0.003,
+};
+
+/// Heatmaps (chapter 4) trace one ray per pixel and have hard, high-contrast edges: a flipped
+/// silhouette pixel costs up to 200 levels where an antialiased render's costs ~30. Bounded the
+/// same way (1e-5 nudge): SSIM 0.99959, RMS 0.00355, 0.057% of pixels changed; limits at ~3×.
+pub const HEATMAP_TOLERANCE: Tolerance = Tolerance {
+    min_ssim: 0.9985,
+    max_rms: 0.011,
+    max_changed_fraction: 0.002,
 };
 
 impl Metrics {
@@ -99,83 +109,18 @@ fn channel_diff(a: &Rgb<u8>, b: &Rgb<u8>) -> u8 {
     (0..3).map(|c| a.0[c].abs_diff(b.0[c])).max().unwrap_or(0)
 }
 
-/// A heatmap of the per-pixel largest channel difference (black = equal, then blue, yellow,
-/// red = 255 levels), with a legend strip along the bottom marked 0, 64, 128, 192, 255.
+/// A heatmap of the per-pixel largest channel difference, 0 to 255 levels, with its legend.
 pub fn difference_heatmap(a: &RgbImage, b: &RgbImage) -> RgbImage {
-    const LEGEND: u32 = 14;
-    let (w, h) = a.dimensions();
-    let mut out = RgbImage::new(w, h + LEGEND);
-    for (x, y, pa) in a.enumerate_pixels() {
-        let d = b
-            .get_pixel_checked(x, y)
-            .map_or(255, |pb| channel_diff(pa, pb));
-        out.put_pixel(x, y, heat(d));
-    }
-    for x in 0..w {
-        let level = (x * 255 / w.saturating_sub(1).max(1)) as u8;
-        for y in h..h + 6 {
-            out.put_pixel(x, y, heat(level));
-        }
-    }
-    for level in [0u32, 64, 128, 192, 255] {
-        let x = level * w.saturating_sub(1) / 255;
-        let label = level.to_string();
-        let width = label.len() as u32 * 4;
-        draw_digits(
-            &mut out,
-            x.saturating_sub(width / 2).min(w.saturating_sub(width)),
-            h + 8,
-            &label,
-        );
-    }
-    out
-}
-
-/// The heatmap's colour ramp: 0 black; small differences already visible.
-pub fn heat(d: u8) -> Rgb<u8> {
-    if d == 0 {
-        return Rgb([0, 0, 0]);
-    }
-    let t = (d as f32 / 255.0).sqrt();
-    let stops = [
-        (0.0, [20.0, 30.0, 160.0]),
-        (0.5, [250.0, 220.0, 40.0]),
-        (1.0, [230.0, 30.0, 20.0]),
-    ];
-    let k = if t < 0.5 { 0 } else { 1 };
-    let (t0, c0) = stops[k];
-    let (t1, c1) = stops[k + 1];
-    let f = (t - t0) / (t1 - t0);
-    Rgb(std::array::from_fn(|i| (c0[i] + (c1[i] - c0[i]) * f) as u8))
-}
-
-/// Draws digits in a 3×5 pixel font, white, at (x, y).
-fn draw_digits(img: &mut RgbImage, x: u32, y: u32, text: &str) {
-    const FONT: [u16; 10] = [
-        0b111_101_101_101_111,
-        0b010_110_010_010_111,
-        0b111_001_111_100_111,
-        0b111_001_111_001_111,
-        0b101_101_111_001_001,
-        0b111_100_111_001_111,
-        0b111_100_111_101_111,
-        0b111_001_001_001_001,
-        0b111_101_111_101_111,
-        0b111_101_111_001_111,
-    ];
-    for (k, ch) in text.chars().filter_map(|c| c.to_digit(10)).enumerate() {
-        let glyph = FONT[ch as usize];
-        for row in 0..5 {
-            for col in 0..3 {
-                if glyph >> (14 - (row * 3 + col)) & 1 == 1 {
-                    let (px, py) = (x + k as u32 * 4 + col, y + row);
-                    if px < img.width() && py < img.height() {
-                        img.put_pixel(px, py, Rgb([255, 255, 255]));
-                    }
-                }
-            }
-        }
-    }
+    let values: Vec<Option<f32>> = a
+        .enumerate_pixels()
+        .map(|(x, y, pa)| {
+            Some(
+                b.get_pixel_checked(x, y)
+                    .map_or(255, |pb| channel_diff(pa, pb)) as f32,
+            )
+        })
+        .collect();
+    heatmap(&values, a.width(), a.height(), 255.0)
 }
 
 /// Where golden `name` lives: `golden/<name>.png` in the crate.
@@ -201,10 +146,14 @@ pub fn updating() -> bool {
     std::env::var("UPDATE_GOLDEN").is_ok_and(|v| v == "1")
 }
 
-/// Checks `actual` against golden `name`. With `UPDATE_GOLDEN=1`, writes it instead (after
+/// Checks `actual` against golden `name` within `tolerance`. With `UPDATE_GOLDEN=1`, writes it instead (after
 /// printing how it differs from the old one). A missing golden is a failure, never written
 /// silently. On failure the message holds the metrics, the evidence paths and the update command.
-pub fn check(name: &str, actual: &RgbImage) -> std::result::Result<Metrics, String> {
+pub fn check(
+    name: &str,
+    actual: &RgbImage,
+    tolerance: &Tolerance,
+) -> std::result::Result<Metrics, String> {
     let path = golden_path(name);
     let old = path
         .exists()
@@ -238,7 +187,7 @@ pub fn check(name: &str, actual: &RgbImage) -> std::result::Result<Metrics, Stri
             path.display()
         ));
     };
-    if m.within(&TOLERANCE) {
+    if m.within(tolerance) {
         return Ok(m);
     }
     let dir = diff_dir();
@@ -254,11 +203,11 @@ pub fn check(name: &str, actual: &RgbImage) -> std::result::Result<Metrics, Stri
         "golden {name} differs: ssim {:.4} (min {}), rms {:.4} (max {}), changed {:.3}% (max {}%), \
          max channel diff {}\n  actual: {}\n  difference: {}{}\n  if the change is intended: {UPDATE_COMMAND}",
         m.ssim,
-        TOLERANCE.min_ssim,
+        tolerance.min_ssim,
         m.rms,
-        TOLERANCE.max_rms,
+        tolerance.max_rms,
         m.changed_fraction * 100.0,
-        TOLERANCE.max_changed_fraction * 100.0,
+        tolerance.max_changed_fraction * 100.0,
         m.max_channel_diff,
         actual_path.display(),
         diff_path.display(),

@@ -3,6 +3,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod barycentric;
 pub mod bezier;
 pub mod bvh;
 pub mod camera;
@@ -16,12 +17,14 @@ pub mod mesh;
 pub mod normals;
 pub mod obj;
 pub mod output;
+pub mod picture;
 pub mod progress;
 pub mod ray;
 pub mod render;
 pub mod scene;
 pub mod shading;
 pub mod shapes;
+pub mod stats;
 pub mod surface;
 pub mod teapot;
 pub mod triangle;

@@ -28,6 +28,17 @@ pub struct Ground {
     pub colors: [Vec3; 2],
 }
 
+/// How corner normals are blended at a hit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum Interpolation {
+    /// True barycentric coordinates from the intersection.
+    #[default]
+    Barycentric,
+    /// The tutorial's u/v projection (chapter 4).
+    Article,
+}
+
 /// How a mesh hit becomes a colour.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Shader {
@@ -47,6 +58,8 @@ pub struct Scene {
     pub bvh: Bvh,
     /// Per-corner shading normals; `None` is flat shading.
     pub corner_normals: Option<Vec<[Vec3; 3]>>,
+    /// How corner normals are blended: true barycentrics, or the tutorial's u/v.
+    pub interpolation: Interpolation,
     /// The camera.
     pub camera: Camera,
     /// Lights (each casts hard shadows).
@@ -93,6 +106,7 @@ impl Scene {
             material: Phong::GLAZED,
             shader: Shader::Phong,
             corner_normals: None,
+            interpolation: Interpolation::Barycentric,
             mesh,
             bvh,
         }
@@ -100,9 +114,10 @@ impl Scene {
 
     /// The shading normals in use.
     pub fn normals(&self) -> Normals<'_> {
-        match &self.corner_normals {
-            Some(c) => Normals::Interpolated(c),
-            None => Normals::Flat,
+        match (&self.corner_normals, self.interpolation) {
+            (Some(c), Interpolation::Barycentric) => Normals::Interpolated(c),
+            (Some(c), Interpolation::Article) => Normals::ArticleUv(c),
+            (None, _) => Normals::Flat,
         }
     }
 

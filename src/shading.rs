@@ -1,6 +1,7 @@
 //! From a hit to a surface point with two normals: the geometric normal (the face's cross
 //! product) and the shading normal (flat: the same; smooth: interpolated from the corners).
 
+use crate::barycentric::{article_blend, article_uv};
 use crate::bvh::MeshHit;
 use crate::mesh::Mesh;
 use crate::normals::face_normal;
@@ -15,6 +16,34 @@ pub enum Normals<'a> {
     Flat,
     /// Blended from per-corner normals `corner[triangle][k]` with the hit's barycentrics.
     Interpolated(&'a [[Vec3; 3]]),
+    /// Blended from the same corner normals with the tutorial's u/v (chapter 4).
+    ArticleUv(&'a [[Vec3; 3]]),
+}
+
+/// The unit shading normal at a point of triangle `tri`, on the side its face normal points to.
+/// `bary` are the hit's barycentrics; `position` is used by the tutorial's method.
+pub fn shading_normal(
+    mesh: &Mesh,
+    tri: usize,
+    bary: [f32; 3],
+    position: Vec3,
+    normals: Normals,
+) -> Vec3 {
+    let [a, b, c] = mesh.corners(tri);
+    let geometric = face_normal(a, b, c).try_normalize().unwrap_or(Vec3::Y);
+    let blend = match normals {
+        Normals::Flat => return geometric,
+        Normals::Interpolated(corners) => {
+            let [na, nb, nc] = corners[tri];
+            na * bary[0] + nb * bary[1] + nc * bary[2]
+        }
+        Normals::ArticleUv(corners) => {
+            let [na, nb, nc] = corners[tri];
+            article_blend(&article_uv(position, a, b, c), na, nb, nc)
+        }
+    };
+    // A zero-length blend (opposite corner normals) has no direction: use the face's.
+    blend.try_normalize().unwrap_or(geometric)
 }
 
 /// A shaded point of a mesh.
@@ -42,16 +71,7 @@ pub fn surface_point(mesh: &Mesh, hit: &MeshHit, ray: &Ray, normals: Normals) ->
     // The hit point from the barycentrics: exact on the triangle's plane, unlike origin + t·d.
     let position = a * bary[0] + b * bary[1] + c * bary[2];
     let geometric = face_normal(a, b, c).try_normalize().unwrap_or(Vec3::Y);
-    let shading = match normals {
-        Normals::Flat => geometric,
-        Normals::Interpolated(corners) => {
-            let [na, nb, nc] = corners[tri];
-            // A zero-length blend (opposite corner normals) has no direction: use the face's.
-            (na * bary[0] + nb * bary[1] + nc * bary[2])
-                .try_normalize()
-                .unwrap_or(geometric)
-        }
-    };
+    let shading = shading_normal(mesh, tri, bary, position, normals);
     // Two-sided: both normals face the viewer's side of the triangle.
     let front_face = geometric.dot(ray.direction) < 0.0;
     let side = if front_face { 1.0 } else { -1.0 };

@@ -236,3 +236,38 @@ pub fn cube(n: u32) -> Result<Mesh> {
     };
     finish("cube", w, triangles, outward, Surface::Unknown, false)
 }
+
+/// An open cylinder (radius 1, height 2) of rectangles, each split so that both triangles have
+/// their right angle at corner 1 (the tutorial's vb): the mesh on which the tutorial's u/v
+/// method is exact. `4n` segments around, `2n` up; the exact normals are radial.
+pub fn right_angle_cylinder(n: u32) -> Result<Mesh> {
+    check("right-angle cylinder", n, 1024)?;
+    let (around, up) = (4 * n as usize, 2 * n as usize);
+    let mut w = Welder::new(WELD_TOLERANCE);
+    // φ runs clockwise seen from +y, so (around × up) points outward.
+    let mut vertex = |i: usize, j: usize| {
+        let phi = 2.0 * PI * i as f64 / around as f64;
+        let normal = DVec3::new(phi.cos(), 0.0, -phi.sin());
+        w.vertex(
+            normal + DVec3::new(0.0, 2.0 * j as f64 / up as f64 - 1.0, 0.0),
+            normal.as_vec3(),
+        )
+    };
+    let mut triangles = Vec::new();
+    for i in 0..around {
+        for j in 0..up {
+            let (a, b, c, d) = (
+                vertex(i, j),
+                vertex(i + 1, j),
+                vertex(i + 1, j + 1),
+                vertex(i, j + 1),
+            );
+            // Right angles at b in (a, b, c) and at d in (c, d, a).
+            triangles.push([a, b, c]);
+            triangles.push([c, d, a]);
+        }
+    }
+    let mut mesh = Mesh::new("right_angle_cylinder", w.positions, triangles)?;
+    mesh.true_normals = Some(w.normals);
+    Ok(mesh)
+}

@@ -2,7 +2,10 @@
 //! determinism. Update with `UPDATE_GOLDEN=1 cargo test --test golden`, then `cargo insta review`.
 
 use glam::Vec3;
-use smoothray::chapters::{golden_scene, render_golden, GOLDEN_NAMES, GOLDEN_SAMPLES, GOLDEN_SIZE};
+use smoothray::chapters::{
+    golden_scene, golden_tolerance, render_golden, render_golden_scene, GOLDEN_NAMES,
+    GOLDEN_SAMPLES, GOLDEN_SIZE,
+};
 use smoothray::golden::{self, compare, TOLERANCE};
 use smoothray::render::render;
 use smoothray::scene::Scene;
@@ -13,7 +16,7 @@ fn render_scene(scene: &Scene) -> image::RgbImage {
 
 fn check_golden(name: &str) {
     let image = render_golden(name).unwrap();
-    match golden::check(name, &image) {
+    match golden::check(name, &image, &golden_tolerance(name)) {
         Ok(m) => insta::assert_json_snapshot!(format!("{name}_vs_golden"), m.rounded()),
         Err(message) => panic!("{message}"),
     }
@@ -29,29 +32,65 @@ fn ch02_flat_shading_matches_golden() {
     check_golden("ch02_flat_shading");
 }
 
-/// Each chapter's image differs from the previous one by more than the tolerance, and the
-/// difference is recorded so a review sees it quantified.
+#[test]
+fn ch03_cube_no_crease_matches_golden() {
+    check_golden("ch03_cube_no_crease");
+}
+
+#[test]
+fn ch03_cube_crease_matches_golden() {
+    check_golden("ch03_cube_crease");
+}
+
+#[test]
+fn ch04_uv_vs_barycentric_matches_golden() {
+    check_golden("ch04_uv_vs_barycentric");
+}
+
+#[test]
+fn ch05_smooth_shading_matches_golden() {
+    check_golden("ch05_smooth_shading");
+}
+
+#[test]
+fn ch05_smooth_article_uv_matches_golden() {
+    check_golden("ch05_smooth_article_uv");
+}
+
+/// The harness can fail: the flat teapot compared with the smooth golden is caught.
+#[test]
+fn flat_shading_fails_the_smooth_golden() {
+    let smooth = render_golden("ch05_smooth_shading").unwrap();
+    let flat = render_golden("ch02_flat_shading").unwrap();
+    let m = compare(&smooth, &flat).unwrap();
+    assert!(!m.within(&TOLERANCE), "flat passed as smooth: {m:?}");
+}
+
+/// Each step of the tour changes the image by more than the tolerance, and the change is
+/// recorded so a review sees it quantified. (Chapter 4's heatmap is a different kind of image.)
 #[test]
 fn each_chapter_changes_the_image() {
-    let images: Vec<_> = GOLDEN_NAMES
-        .iter()
-        .map(|n| render_golden(n).unwrap())
-        .collect();
-    let mut steps = serde_json::Map::new();
-    for k in 1..images.len() {
-        let m = compare(&images[k - 1], &images[k]).unwrap();
+    let steps = [
+        ("ch01_cross_product", "ch02_flat_shading"),
+        ("ch03_cube_no_crease", "ch03_cube_crease"),
+        ("ch02_flat_shading", "ch05_smooth_shading"),
+        ("ch05_smooth_shading", "ch05_smooth_article_uv"),
+    ];
+    let mut recorded = serde_json::Map::new();
+    for (before, after) in steps {
+        let m = compare(
+            &render_golden(before).unwrap(),
+            &render_golden(after).unwrap(),
+        )
+        .unwrap();
         assert!(
-            !m.within(&TOLERANCE),
-            "{} looks like {}: {m:?}",
-            GOLDEN_NAMES[k],
-            GOLDEN_NAMES[k - 1]
+            !m.within(&golden_tolerance(after)),
+            "{after} looks like {before}: {m:?}"
         );
-        steps.insert(
-            format!("{} -> {}", GOLDEN_NAMES[k - 1], GOLDEN_NAMES[k]),
-            m.rounded(),
-        );
+        recorded.insert(format!("{before} -> {after}"), m.rounded());
     }
-    insta::assert_json_snapshot!("chapter_steps", steps);
+    assert_eq!(recorded.len(), steps.len());
+    insta::assert_json_snapshot!("chapter_steps", recorded);
 }
 
 /// The harness can fail: the flat teapot with its key light moved is caught.
@@ -98,10 +137,10 @@ fn rounding_noise_stays_within_tolerance() {
         for light in &mut scene.lights {
             light.position += nudge;
         }
-        let m = compare(&golden, &render_scene(&scene)).unwrap();
+        let m = compare(&golden, &render_golden_scene(name, &scene)).unwrap();
         eprintln!("{name}: noise {m:?}");
         assert!(
-            m.within(&TOLERANCE),
+            m.within(&golden_tolerance(name)),
             "{name}: rounding-sized noise fails the tolerance: {m:?}"
         );
     }
@@ -133,7 +172,7 @@ fn a_missing_golden_fails_with_the_update_command() {
         return;
     }
     let image = image::RgbImage::new(4, 4);
-    let err = golden::check("no_such_chapter", &image).unwrap_err();
+    let err = golden::check("no_such_chapter", &image, &TOLERANCE).unwrap_err();
     assert!(
         err.contains("missing") && err.contains("UPDATE_GOLDEN=1"),
         "{err}"

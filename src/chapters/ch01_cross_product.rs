@@ -1,6 +1,6 @@
 //! Chapter 1 — the cross product: face normals, the mesh's figures, normals as colours.
 
-use super::{limit_bounds, limit_surface_area, load, render_and_write};
+use super::{limit_bounds, limit_surface_area, load, render_and_write, DEFAULT_MESH};
 use crate::bvh::Bvh;
 use crate::cli::CommonArgs;
 use crate::error::Result;
@@ -54,9 +54,9 @@ pub fn scene(mesh: Mesh) -> Scene {
 
 /// Runs chapter 1: figures of the mesh, and its image.
 pub fn run(args: &CommonArgs) -> Result<Figures> {
-    let scene = scene(load(args)?);
+    let scene = scene(load(args, DEFAULT_MESH)?);
     let mut f = figures(&scene.mesh, &scene.bvh);
-    f.set("tessellation", args.tessellation);
+    f.set("tessellation", args.tessellation_or(DEFAULT_MESH.1));
     render_and_write(&scene, args, "ch01_cross_product", &mut f)?;
     Ok(f)
 }

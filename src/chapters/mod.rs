@@ -4,14 +4,18 @@
 
 pub mod ch01_cross_product;
 pub mod ch02_flat_shading;
+pub mod ch03_vertex_normals;
+pub mod ch04_uv_vs_barycentric;
+pub mod ch05_smooth_shading;
 
 use crate::cli::CommonArgs;
 use crate::error::Result;
 use crate::figures::Figures;
 use crate::mesh::{Bounds, Mesh};
+use crate::normals::Weighting;
 use crate::output::write_png;
 use crate::render::render;
-use crate::scene::Scene;
+use crate::scene::{Interpolation, Scene};
 use crate::surface::Surface;
 use glam::Vec3;
 use std::f64::consts::PI;
@@ -65,9 +69,12 @@ pub fn render_and_write(
     Ok(())
 }
 
-/// Loads the mesh `args` name, printing the loader's warnings to stderr.
-pub fn load(args: &CommonArgs) -> Result<Mesh> {
-    let loaded = crate::cli::load_mesh(&args.mesh, args.tessellation)?;
+/// The teapot at tessellation 8: the mesh most chapters use unless told otherwise.
+pub const DEFAULT_MESH: (&str, u32) = ("teapot", 8);
+
+/// Loads the mesh `args` name (or `default`), printing the loader's warnings to stderr.
+pub fn load(args: &CommonArgs, default: (&str, u32)) -> Result<Mesh> {
+    let loaded = crate::cli::load_mesh(args.mesh_or(default.0), args.tessellation_or(default.1))?;
     loaded
         .warnings
         .iter()
@@ -97,6 +104,21 @@ pub const CHAPTERS: &[Chapter] = &[
         run: ch02_flat_shading::run,
         key_figure: "render_ms",
     },
+    Chapter {
+        name: "ch03_vertex_normals",
+        run: |a| ch03_vertex_normals::run(a, ch03_vertex_normals::DEFAULT_CREASE_DEG),
+        key_figure: "two_sided_sheet_fallbacks",
+    },
+    Chapter {
+        name: "ch04_uv_vs_barycentric",
+        run: ch04_uv_vs_barycentric::run,
+        key_figure: "teapot_mean_deg",
+    },
+    Chapter {
+        name: "ch05_smooth_shading",
+        run: |a| ch05_smooth_shading::run(a, Weighting::Area, Interpolation::Barycentric),
+        key_figure: "smooth_mean_deg",
+    },
 ];
 
 /// Golden images are small so the suite stays fast: 256 × 192, 2 × 2 rays per pixel, the
@@ -108,7 +130,24 @@ pub const GOLDEN_SAMPLES: u32 = 2;
 pub const GOLDEN_TESSELLATION: u32 = 8;
 
 /// Every golden image, in chapter order.
-pub const GOLDEN_NAMES: &[&str] = &["ch01_cross_product", "ch02_flat_shading"];
+pub const GOLDEN_NAMES: &[&str] = &[
+    "ch01_cross_product",
+    "ch02_flat_shading",
+    "ch03_cube_no_crease",
+    "ch03_cube_crease",
+    "ch04_uv_vs_barycentric",
+    "ch05_smooth_shading",
+    "ch05_smooth_article_uv",
+];
+
+/// The tolerance golden `name` is checked with: heatmaps have their own (see `golden.rs`).
+pub fn golden_tolerance(name: &str) -> crate::golden::Tolerance {
+    if name == "ch04_uv_vs_barycentric" {
+        crate::golden::HEATMAP_TOLERANCE
+    } else {
+        crate::golden::TOLERANCE
+    }
+}
 
 /// The scene of golden image `name`.
 pub fn golden_scene(name: &str) -> crate::error::Result<Scene> {
@@ -116,6 +155,17 @@ pub fn golden_scene(name: &str) -> crate::error::Result<Scene> {
     Ok(match name {
         "ch01_cross_product" => ch01_cross_product::scene(teapot()?),
         "ch02_flat_shading" => ch02_flat_shading::scene(teapot()?),
+        "ch03_cube_no_crease" => ch03_vertex_normals::cube_scene(None)?,
+        "ch03_cube_crease" => {
+            ch03_vertex_normals::cube_scene(Some(ch03_vertex_normals::DEFAULT_CREASE_DEG))?
+        }
+        "ch04_uv_vs_barycentric" => ch04_uv_vs_barycentric::smooth(teapot()?),
+        "ch05_smooth_shading" => {
+            ch05_smooth_shading::scene(teapot()?, Weighting::Area, Interpolation::Barycentric)
+        }
+        "ch05_smooth_article_uv" => {
+            ch05_smooth_shading::scene(teapot()?, Weighting::Area, Interpolation::Article)
+        }
         other => {
             return Err(crate::error::Error::new(format!(
                 "no golden image named '{other}'"
@@ -126,7 +176,16 @@ pub fn golden_scene(name: &str) -> crate::error::Result<Scene> {
 
 /// Renders golden image `name` at the golden size.
 pub fn render_golden(name: &str) -> crate::error::Result<image::RgbImage> {
-    let scene = golden_scene(name)?;
+    Ok(render_golden_scene(name, &golden_scene(name)?))
+}
+
+/// Renders `scene` the way golden `name` is made (a possibly altered copy of its scene, for
+/// tests that perturb it). Chapter 4's golden is its heatmap.
+pub fn render_golden_scene(name: &str, scene: &Scene) -> image::RgbImage {
     let (w, h) = GOLDEN_SIZE;
-    Ok(crate::render::render(&scene, w, h, GOLDEN_SAMPLES).to_rgb8())
+    if name == "ch04_uv_vs_barycentric" {
+        let (map, _) = ch04_uv_vs_barycentric::difference_map(scene, w, h);
+        return crate::picture::heatmap(&map, w, h, ch04_uv_vs_barycentric::HEATMAP_MAX_DEG);
+    }
+    crate::render::render(scene, w, h, GOLDEN_SAMPLES).to_rgb8()
 }

@@ -4,6 +4,7 @@ use crate::bvh::Bvh;
 use crate::camera::Camera;
 use crate::material::Phong;
 use crate::mesh::Mesh;
+use crate::normals::{corner_normals, Weighting};
 use crate::ray::{offset_ray_origin, Ray};
 use crate::shading::{surface_point, Normals, SurfacePoint};
 use glam::Vec3;
@@ -110,6 +111,21 @@ impl Scene {
             mesh,
             bvh,
         }
+    }
+
+    /// The standard scene smooth-shaded: corner normals summed by `weighting` (kept apart at
+    /// edges sharper than `crease_deg`, if given), blended by `interpolation`.
+    pub fn smooth(
+        mesh: Mesh,
+        weighting: Weighting,
+        crease_deg: Option<f32>,
+        interpolation: Interpolation,
+    ) -> Scene {
+        let corners = corner_normals(&mesh, weighting, crease_deg).normals;
+        let mut scene = Scene::standard(mesh);
+        scene.corner_normals = Some(corners);
+        scene.interpolation = interpolation;
+        scene
     }
 
     /// The shading normals in use.

@@ -5,10 +5,10 @@ use crate::cli::{load_mesh, CommonArgs};
 use crate::error::Result;
 use crate::figures::Figures;
 use crate::mesh::Mesh;
-use crate::normals::{corner_normals, face_normals, vertex_normals, Weighting};
+use crate::normals::{face_normals, vertex_normals, Weighting};
 use crate::picture::side_by_side;
 use crate::render::render;
-use crate::scene::Scene;
+use crate::scene::{Interpolation, Scene};
 use crate::shapes;
 use crate::stats::{angle_deg, AngleStats};
 use glam::Vec3;
@@ -110,10 +110,12 @@ pub const DEFAULT_CREASE_DEG: f32 = 30.0;
 /// The cube smooth-shaded with the tutorial's area weighting, with or without a crease angle.
 pub fn cube_scene(crease_deg: Option<f32>) -> Result<Scene> {
     let mesh = shapes::cube(CUBE_TESSELLATION)?;
-    let corners = corner_normals(&mesh, Weighting::Area, crease_deg);
-    let mut scene = Scene::standard(mesh);
-    scene.corner_normals = Some(corners.normals);
-    Ok(scene)
+    Ok(Scene::smooth(
+        mesh,
+        Weighting::Area,
+        crease_deg,
+        Interpolation::Barycentric,
+    ))
 }
 
 /// The largest angle between a corner's normal and its own face's normal, in degrees: 0 for a

@@ -7,11 +7,11 @@ use crate::cli::CommonArgs;
 use crate::error::Result;
 use crate::figures::Figures;
 use crate::mesh::Mesh;
-use crate::normals::{corner_normals, Weighting};
+use crate::normals::Weighting;
 use crate::output::write_png;
 use crate::picture::heatmap;
 use crate::render::par_pixels;
-use crate::scene::Scene;
+use crate::scene::{Interpolation, Scene};
 use crate::shading::{shading_normal, Normals};
 use crate::shapes;
 use crate::stats::{angle_deg, AngleStats};
@@ -40,10 +40,7 @@ pub struct Disagreement {
 
 /// A smooth-shaded scene of `mesh` with the tutorial's area-weighted vertex normals.
 pub fn smooth(mesh: Mesh) -> Scene {
-    let corners = corner_normals(&mesh, Weighting::Area, None).normals;
-    let mut scene = Scene::standard(mesh);
-    scene.corner_normals = Some(corners);
-    scene
+    Scene::smooth(mesh, Weighting::Area, None, Interpolation::Barycentric)
 }
 
 /// Per pixel (one ray through each centre): the angle between the two interpolated normals, or

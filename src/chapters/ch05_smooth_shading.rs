@@ -7,7 +7,7 @@ use crate::error::Result;
 use crate::figures::Figures;
 use crate::golden::{compare, difference_heatmap};
 use crate::mesh::Mesh;
-use crate::normals::{corner_normals, Weighting};
+use crate::normals::Weighting;
 use crate::output::write_png;
 use crate::picture::side_by_side;
 use crate::render::{par_pixels, render};
@@ -17,11 +17,7 @@ use crate::stats::{angle_deg, AngleStats};
 
 /// The smooth scene: corner normals by `weighting`, blended by `interpolation`.
 pub fn scene(mesh: Mesh, weighting: Weighting, interpolation: Interpolation) -> Scene {
-    let corners = corner_normals(&mesh, weighting, None).normals;
-    let mut scene = Scene::standard(mesh);
-    scene.corner_normals = Some(corners);
-    scene.interpolation = interpolation;
-    scene
+    Scene::smooth(mesh, weighting, None, interpolation)
 }
 
 /// One method's error against the exact surface normal.

@@ -172,18 +172,6 @@ impl Bvh {
         }
     }
 
-    /// Number of nodes.
-    pub fn node_count(&self) -> usize {
-        self.nodes.len()
-    }
-
-    /// Bytes held by the hierarchy (nodes, copied vertices, ids).
-    pub fn memory_bytes(&self) -> usize {
-        self.nodes.len() * std::mem::size_of::<Node>()
-            + self.vertices.len() * std::mem::size_of::<[Vec3; 3]>()
-            + self.triangle_ids.len() * 4
-    }
-
     /// The nearest hit with `t < t_max`, using the watertight test.
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<MeshHit> {
         self.intersect_with(ray, t_max, Method::Watertight)

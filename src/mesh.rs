@@ -130,17 +130,6 @@ impl Mesh {
         }
         Bounds { min, max }
     }
-
-    /// The mesh scaled by `scale` about the origin, then moved by `offset`: for stability tests
-    /// far from the origin and at other scales. Normals and surface data follow.
-    pub fn transformed(&self, scale: f32, offset: Vec3) -> Mesh {
-        let mut m = self.clone();
-        for p in &mut m.positions {
-            *p = *p * scale + offset;
-        }
-        m.surface = m.surface.transformed(scale, offset);
-        m
-    }
 }
 
 /// Collects vertices and merges those that coincide, so that triangles from different patches

@@ -29,6 +29,17 @@ pub struct Ground {
     pub colors: [Vec3; 2],
 }
 
+/// A pixel's primary hit on the mesh.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PixelHit {
+    /// The triangle hit.
+    pub triangle: usize,
+    /// Weights of its corners 0, 1, 2.
+    pub barycentric: [f32; 3],
+    /// The hit point, rebuilt from the barycentrics.
+    pub position: Vec3,
+}
+
 /// How corner normals are blended at a hit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
@@ -137,10 +148,22 @@ impl Scene {
         }
     }
 
-    /// The nearest mesh hit along `ray`, as a surface point.
-    pub fn hit_mesh(&self, ray: &Ray) -> Option<SurfacePoint> {
-        let hit = self.bvh.intersect(ray, f32::INFINITY)?;
-        Some(surface_point(&self.mesh, &hit, ray, self.normals()))
+    /// Where the ray through the centre of pixel (`x`, `y`) first meets the mesh (the ground
+    /// ignored): for per-pixel measurements.
+    pub fn primary_hit(&self, x: u32, y: u32, width: u32, height: u32) -> Option<PixelHit> {
+        let ray = self
+            .camera
+            .ray(x as f32 + 0.5, y as f32 + 0.5, width, height);
+        let hit = self.bvh.intersect(&ray, f32::INFINITY)?;
+        let triangle = hit.triangle as usize;
+        let [a, b, c] = self.mesh.corners(triangle);
+        let barycentric = [hit.hit.b0, hit.hit.b1, hit.hit.b2];
+        let position = a * barycentric[0] + b * barycentric[1] + c * barycentric[2];
+        Some(PixelHit {
+            triangle,
+            barycentric,
+            position,
+        })
     }
 
     /// The radiance (linear RGB) arriving along `ray`.

@@ -10,6 +10,27 @@ use std::f64::consts::PI;
 /// Welding tolerance for the unit-sized shapes.
 const WELD_TOLERANCE: f64 = 1e-9;
 
+/// The quads (a, b, c, d) of an `nu × nv` grid of vertices `vertex(i, j)`, `i` along the first
+/// direction: a = (i, j), b = (i + 1, j), c = (i + 1, j + 1), d = (i, j + 1).
+fn grid_quads(
+    nu: usize,
+    nv: usize,
+    vertex: &mut impl FnMut(usize, usize) -> u32,
+) -> impl Iterator<Item = [u32; 4]> {
+    let mut quads = Vec::with_capacity(nu * nv);
+    for i in 0..nu {
+        for j in 0..nv {
+            quads.push([
+                vertex(i, j),
+                vertex(i + 1, j),
+                vertex(i + 1, j + 1),
+                vertex(i, j + 1),
+            ]);
+        }
+    }
+    quads.into_iter()
+}
+
 /// Builds a mesh from a welder's output, turning any inward-wound triangle outward.
 fn finish(
     name: &str,
@@ -60,19 +81,9 @@ pub fn uv_sphere(n: u32) -> Result<Mesh> {
         // The poles weld all their slices into one vertex.
         w.vertex(p, p.as_vec3())
     };
-    let mut triangles = Vec::new();
-    for i in 0..stacks {
-        for j in 0..slices {
-            let (a, b, c, d) = (
-                vertex(i, j),
-                vertex(i + 1, j),
-                vertex(i + 1, j + 1),
-                vertex(i, j + 1),
-            );
-            triangles.push([a, b, c]);
-            triangles.push([a, c, d]);
-        }
-    }
+    let triangles: Vec<[u32; 3]> = grid_quads(stacks, slices, &mut vertex)
+        .flat_map(|[a, b, c, d]| [[a, b, c], [a, c, d]])
+        .collect();
     let surface = Surface::Sphere {
         center: Vec3::ZERO,
         radius: 1.0,
@@ -169,19 +180,9 @@ pub fn torus(n: u32) -> Result<Mesh> {
         let p = DVec3::new(major * u.cos(), 0.0, major * u.sin()) + minor * normal;
         w.vertex(p, normal.as_vec3())
     };
-    let mut triangles = Vec::new();
-    for i in 0..nu {
-        for j in 0..nv {
-            let (a, b, c, d) = (
-                vertex(i, j),
-                vertex(i + 1, j),
-                vertex(i + 1, j + 1),
-                vertex(i, j + 1),
-            );
-            triangles.push([a, b, c]);
-            triangles.push([a, c, d]);
-        }
-    }
+    let triangles: Vec<[u32; 3]> = grid_quads(nu, nv, &mut vertex)
+        .flat_map(|[a, b, c, d]| [[a, b, c], [a, c, d]])
+        .collect();
     let outward = |c: Vec3| c - Vec3::new(c.x, 0.0, c.z).normalize_or_zero() * major as f32;
     let surface = Surface::Torus {
         center: Vec3::ZERO,
@@ -209,18 +210,9 @@ pub fn cube(n: u32) -> Result<Mesh> {
                 p[va] = 2.0 * j as f64 / n as f64 - 1.0;
                 w.vertex(p, normal.as_vec3())
             };
-            for i in 0..n {
-                for j in 0..n {
-                    let (a, b, c, d) = (
-                        vertex(i, j),
-                        vertex(i + 1, j),
-                        vertex(i + 1, j + 1),
-                        vertex(i, j + 1),
-                    );
-                    triangles.push([a, b, c]);
-                    triangles.push([a, c, d]);
-                }
-            }
+            triangles.extend(
+                grid_quads(n, n, &mut vertex).flat_map(|[a, b, c, d]| [[a, b, c], [a, c, d]]),
+            );
         }
     }
     // Outward for a triangle: its centroid's largest axis.
@@ -253,20 +245,10 @@ pub fn right_angle_cylinder(n: u32) -> Result<Mesh> {
             normal.as_vec3(),
         )
     };
-    let mut triangles = Vec::new();
-    for i in 0..around {
-        for j in 0..up {
-            let (a, b, c, d) = (
-                vertex(i, j),
-                vertex(i + 1, j),
-                vertex(i + 1, j + 1),
-                vertex(i, j + 1),
-            );
-            // Right angles at b in (a, b, c) and at d in (c, d, a).
-            triangles.push([a, b, c]);
-            triangles.push([c, d, a]);
-        }
-    }
+    // Right angles at b in (a, b, c) and at d in (c, d, a).
+    let triangles: Vec<[u32; 3]> = grid_quads(around, up, &mut vertex)
+        .flat_map(|[a, b, c, d]| [[a, b, c], [c, d, a]])
+        .collect();
     let mut mesh = Mesh::new("right_angle_cylinder", w.positions, triangles)?;
     mesh.true_normals = Some(w.normals);
     Ok(mesh)

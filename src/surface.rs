@@ -1,7 +1,7 @@
 //! The exact surface a mesh approximates, so that any hit can be compared with the truth.
 
 use crate::bezier::BicubicPatch;
-use glam::{DVec3, Vec2, Vec3};
+use glam::{Vec2, Vec3};
 use std::sync::Arc;
 
 /// What is known of the surface behind a mesh.
@@ -74,45 +74,6 @@ impl Surface {
             triangle_patch.retain(|_| *k.next().unwrap());
             let mut k = keep.iter();
             corner_uv.retain(|_| *k.next().unwrap());
-        }
-    }
-
-    /// The same surface scaled about the origin, then moved.
-    pub fn transformed(&self, scale: f32, offset: Vec3) -> Surface {
-        match self {
-            Surface::Unknown => Surface::Unknown,
-            Surface::Sphere { center, radius } => Surface::Sphere {
-                center: *center * scale + offset,
-                radius: radius * scale,
-            },
-            Surface::Torus {
-                center,
-                major,
-                minor,
-            } => Surface::Torus {
-                center: *center * scale + offset,
-                major: major * scale,
-                minor: minor * scale,
-            },
-            Surface::Patches {
-                patches,
-                triangle_patch,
-                corner_uv,
-            } => {
-                // Bézier patches are affine invariant: transform the control points.
-                let (s, o) = (scale as f64, offset.as_dvec3());
-                let moved = patches
-                    .iter()
-                    .map(|p| BicubicPatch {
-                        points: p.points.map(|row| row.map(|c: DVec3| c * s + o)),
-                    })
-                    .collect();
-                Surface::Patches {
-                    patches: Arc::new(moved),
-                    triangle_patch: triangle_patch.clone(),
-                    corner_uv: corner_uv.clone(),
-                }
-            }
         }
     }
 }

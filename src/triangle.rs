@@ -5,7 +5,7 @@
 //! share it. Möller–Trumbore, the classic test, is kept beside it for comparison (chapter 9).
 
 use crate::ray::Ray;
-use glam::{DVec3, Vec3};
+use glam::Vec3;
 
 /// Where a ray meets a triangle `(p0, p1, p2)`: the distance `t` along the ray and the
 /// barycentric coordinates, so that the hit point is `b0 * p0 + b1 * p1 + b2 * p2`.
@@ -155,25 +155,4 @@ pub fn intersect_moller_trumbore(
         b1,
         b2,
     })
-}
-
-/// The same watertight test in f64, used as a reference by tests and measurements.
-pub fn intersect_reference(ray: &Ray, p0: Vec3, p1: Vec3, p2: Vec3) -> Option<(f64, [f64; 3])> {
-    let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3());
-    let (a, b, c) = (p0.as_dvec3() - o, p1.as_dvec3() - o, p2.as_dvec3() - o);
-    // Barycentrics as signed volumes with the ray direction: exact sign logic in f64.
-    let u = d.dot(c.cross(b));
-    let v = d.dot(a.cross(c));
-    let w = d.dot(b.cross(a));
-    if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
-        return None;
-    }
-    let det = u + v + w;
-    if det == 0.0 {
-        return None;
-    }
-    let (b0, b1, b2) = (u / det, v / det, w / det);
-    let p: DVec3 = b0 * a + b1 * b + b2 * c;
-    let t = p.dot(d) / d.length_squared();
-    (t > 0.0).then_some((t, [b0, b1, b2]))
 }

@@ -48,14 +48,9 @@ pub fn smooth(mesh: Mesh) -> Scene {
 pub fn difference_map(scene: &Scene, width: u32, height: u32) -> (Vec<Option<f32>>, Disagreement) {
     let corners = scene.corner_normals.as_deref().expect("a smooth scene");
     let per_pixel = par_pixels(width, height, "u/v vs bary", |x, y| {
-        let ray = scene
-            .camera
-            .ray(x as f32 + 0.5, y as f32 + 0.5, width, height);
-        let hit = scene.bvh.intersect(&ray, f32::INFINITY)?;
-        let tri = hit.triangle as usize;
+        let hit = scene.primary_hit(x, y, width, height)?;
+        let (tri, bary, p) = (hit.triangle, hit.barycentric, hit.position);
         let [a, b, c] = scene.mesh.corners(tri);
-        let bary = [hit.hit.b0, hit.hit.b1, hit.hit.b2];
-        let p = a * bary[0] + b * bary[1] + c * bary[2];
         let true_uv = shading_normal(&scene.mesh, tri, bary, p, Normals::Interpolated(corners));
         let tutorial = shading_normal(&scene.mesh, tri, bary, p, Normals::ArticleUv(corners));
         Some((angle_deg(true_uv, tutorial) as f32, article_uv(p, a, b, c)))

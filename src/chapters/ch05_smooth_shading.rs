@@ -41,14 +41,8 @@ pub fn accuracy(scene: &Scene, width: u32, height: u32) -> Option<Vec<Accuracy>>
         ("smooth_barycentric", Normals::Interpolated(corners)),
     ];
     let per_pixel = par_pixels(width, height, "accuracy", |x, y| {
-        let ray = scene
-            .camera
-            .ray(x as f32 + 0.5, y as f32 + 0.5, width, height);
-        let hit = scene.bvh.intersect(&ray, f32::INFINITY)?;
-        let tri = hit.triangle as usize;
-        let bary = [hit.hit.b0, hit.hit.b1, hit.hit.b2];
-        let [a, b, c] = scene.mesh.corners(tri);
-        let p = a * bary[0] + b * bary[1] + c * bary[2];
+        let hit = scene.primary_hit(x, y, width, height)?;
+        let (tri, bary, p) = (hit.triangle, hit.barycentric, hit.position);
         let truth = scene.mesh.surface.normal_at(tri, bary, p)?;
         Some(methods.map(|(_, m)| angle_deg(shading_normal(&scene.mesh, tri, bary, p, m), truth)))
     });
@@ -77,8 +71,12 @@ pub fn run(
 ) -> Result<Figures> {
     let mut f = Figures::new("ch05_smooth_shading");
     let mesh = load(args, DEFAULT_MESH)?;
-    let flat = super::ch02_flat_shading::scene(mesh.clone());
     let smooth = scene(mesh, weighting, interpolation);
+    // The flat scene is the same scene (and hierarchy) without the corner normals: chapter 2's.
+    let flat = Scene {
+        corner_normals: None,
+        ..smooth.clone()
+    };
     let (w, h) = (args.width, args.height);
     let flat_image = render(&flat, w, h, args.samples).to_rgb8();
     let smooth_image = render(&smooth, w, h, args.samples).to_rgb8();

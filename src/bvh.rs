@@ -1,11 +1,13 @@
 //! A bounding volume hierarchy over a triangle mesh: binned SAH build, stack traversal.
 //!
 //! The tutorial tests every triangle for every ray; chapter 8 shows why that cannot scale.
-//! Children of an interior node sit next to each other, so a node is 32 bytes.
+//! Children of an interior node sit next to each other, so a node is 32 bytes. The build is
+//! parallel (rayon) and deterministic: the tree depends only on the triangles.
 
 use crate::ray::Ray;
 use crate::triangle::{intersect_moller_trumbore, intersect_watertight, Hit, WatertightRay};
-use glam::Vec3;
+use glam::{BVec4A, Vec3, Vec4};
+use rayon::prelude::*;
 
 /// Which triangle test the traversal calls.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -26,60 +28,98 @@ pub struct MeshHit {
     pub hit: Hit,
 }
 
+/// A node: its box, with the child or leaf index in `min.w` and the leaf's triangle count in
+/// `max.w` (as bit patterns), so a node is two SIMD loads and 32 bytes: two to a cache line.
 #[derive(Debug, Clone, Copy)]
+#[repr(C, align(32))]
 struct Node {
-    min: Vec3,
-    /// Interior: index of the first child (the second follows). Leaf: first triangle slot.
-    first: u32,
-    max: Vec3,
-    /// 0 for an interior node, else the number of triangles in the leaf.
-    count: u32,
+    min: Vec4,
+    max: Vec4,
 }
+
+impl Node {
+    /// Interior: `first` is the first child (the second follows), `count` is 0.
+    /// Leaf: `first` is the first triangle slot, `count` the number of triangles.
+    fn new(b: &Aabb, first: u32, count: u32) -> Node {
+        Node {
+            min: b.min.truncate().extend(f32::from_bits(first)),
+            max: b.max.truncate().extend(f32::from_bits(count)),
+        }
+    }
+    fn first(&self) -> usize {
+        self.min.w.to_bits() as usize
+    }
+    fn count(&self) -> usize {
+        self.max.w.to_bits() as usize
+    }
+}
+
+/// Two sibling nodes in one 64-byte cache line: a traversal step reads one line.
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(64))]
+struct Pair([Node; 2]);
 
 /// A BVH over a fixed set of triangles, with their vertices copied in leaf order.
 #[derive(Debug, Clone)]
 pub struct Bvh {
-    nodes: Vec<Node>,
+    root: Node,
+    /// Interior nodes' children, by pair: a node's `first` names its pair.
+    pairs: Vec<Pair>,
     /// Triangle vertices in leaf order, so a leaf reads one contiguous run.
     vertices: Vec<[Vec3; 3]>,
     /// Mesh index of each slot.
     triangle_ids: Vec<u32>,
 }
 
+/// A box; the w lanes are ignored.
 #[derive(Clone, Copy)]
 struct Aabb {
-    min: Vec3,
-    max: Vec3,
+    min: Vec4,
+    max: Vec4,
 }
 
 impl Aabb {
     const EMPTY: Aabb = Aabb {
-        min: Vec3::splat(f32::INFINITY),
-        max: Vec3::splat(f32::NEG_INFINITY),
+        min: Vec4::splat(f32::INFINITY),
+        max: Vec4::splat(f32::NEG_INFINITY),
     };
     fn grow(&mut self, b: &Aabb) {
         self.min = self.min.min(b.min);
         self.max = self.max.max(b.max);
     }
-    fn grow_point(&mut self, p: Vec3) {
+    fn grow_point(&mut self, p: Vec4) {
         self.min = self.min.min(p);
         self.max = self.max.max(p);
     }
+    fn union(mut self, b: &Aabb) -> Aabb {
+        self.grow(b);
+        self
+    }
     fn half_area(&self) -> f32 {
-        let e = (self.max - self.min).max(Vec3::ZERO);
+        let e = (self.max - self.min).truncate().max(Vec3::ZERO);
         e.x * e.y + e.y * e.z + e.z * e.x
     }
 }
 
+/// A triangle's box during the build, with its mesh index in `bounds.min.w` (bit pattern).
 #[derive(Clone, Copy)]
 struct Primitive {
     bounds: Aabb,
-    centroid: Vec3,
-    id: u32,
+}
+
+impl Primitive {
+    fn id(&self) -> u32 {
+        self.bounds.min.w.to_bits()
+    }
+    /// Twice the box centre (the factor cancels in binning); w is meaningless.
+    fn centroid2(&self) -> Vec4 {
+        self.bounds.min + self.bounds.max
+    }
 }
 
 enum BuildNode {
-    Leaf(Vec<u32>, Aabb),
+    /// Primitives `start .. start + count` of the reordered array.
+    Leaf(u32, u32, Aabb),
     Interior(Box<BuildNode>, Box<BuildNode>, Aabb),
 }
 
@@ -87,89 +127,72 @@ enum BuildNode {
 const BINS: usize = 16;
 /// Leaves never hold more than this many triangles (unless their centroids coincide).
 const MAX_LEAF: usize = 8;
+/// Deeper nodes become leaves, so the traversal stack (64 entries) never overflows.
+const MAX_DEPTH: usize = 60;
 /// Cost of visiting a node, relative to one triangle test.
 const TRAVERSAL_COST: f32 = 1.0;
 /// Subtrees at least this large are built on another thread.
 const PARALLEL_THRESHOLD: usize = 4096;
+/// Nodes at least this large are binned in parallel chunks of this size.
+const PARALLEL_BINNING: usize = 32 * 1024;
+/// Slab distances are rounded; widening the far one by 2γ₃ (pbrt-v4, after Ize 2013) keeps a
+/// triangle lying exactly on a box face from being culled by a rounding error.
+const FAR_WIDENING: f32 = 1.0 + 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5);
 
 impl Bvh {
     /// Builds the hierarchy. Triangles are given by vertex positions and index triples.
     pub fn build(positions: &[Vec3], triangles: &[[u32; 3]]) -> Bvh {
         let mut prims: Vec<Primitive> = triangles
-            .iter()
+            .par_iter()
             .enumerate()
             .map(|(i, t)| {
                 let mut bounds = Aabb::EMPTY;
                 for &v in t {
-                    bounds.grow_point(positions[v as usize]);
+                    bounds.grow_point(positions[v as usize].extend(0.0));
                 }
-                Primitive {
-                    bounds,
-                    centroid: (bounds.min + bounds.max) * 0.5,
-                    id: i as u32,
-                }
+                bounds.min.w = f32::from_bits(i as u32);
+                Primitive { bounds }
             })
             .collect();
         let mut bvh = Bvh {
-            nodes: Vec::with_capacity(2 * triangles.len().max(1)),
+            root: Node::new(&Aabb::EMPTY, 0, 0),
+            pairs: Vec::with_capacity(triangles.len() / 2),
             vertices: Vec::with_capacity(triangles.len()),
             triangle_ids: Vec::with_capacity(triangles.len()),
         };
         if prims.is_empty() {
-            bvh.nodes.push(Node {
-                min: Vec3::ZERO,
-                first: 0,
-                max: Vec3::ZERO,
-                count: 0,
-            });
             return bvh;
         }
-        let root = build_node(&mut prims);
+        let (bounds, centroids) = bounds_of(&prims);
+        let root = build_node(&mut prims, 0, 0, bounds, centroids);
         // Flatten depth-first: the layout depends only on the tree, not on thread timing.
-        bvh.nodes.push(Node {
-            min: Vec3::ZERO,
-            first: 0,
-            max: Vec3::ZERO,
-            count: 0,
-        });
-        bvh.flatten(&root, 0, positions, triangles);
+        bvh.root = bvh.flatten(&root);
+        for p in &prims {
+            let t = triangles[p.id() as usize];
+            bvh.vertices.push(t.map(|v| positions[v as usize]));
+            bvh.triangle_ids.push(p.id());
+        }
         bvh
     }
 
-    fn flatten(&mut self, node: &BuildNode, slot: usize, pos: &[Vec3], tris: &[[u32; 3]]) {
+    /// The node for `node`, with its descendants' pairs appended.
+    fn flatten(&mut self, node: &BuildNode) -> Node {
         match node {
-            BuildNode::Leaf(ids, b) => {
-                self.nodes[slot] = Node {
-                    min: b.min,
-                    first: self.vertices.len() as u32,
-                    max: b.max,
-                    count: ids.len() as u32,
-                };
-                for &id in ids {
-                    let t = tris[id as usize];
-                    self.vertices.push([
-                        pos[t[0] as usize],
-                        pos[t[1] as usize],
-                        pos[t[2] as usize],
-                    ]);
-                    self.triangle_ids.push(id);
-                }
-            }
+            BuildNode::Leaf(start, count, b) => Node::new(b, *start, *count),
             BuildNode::Interior(left, right, b) => {
-                let first = self.nodes.len();
-                self.nodes[slot] = Node {
-                    min: b.min,
-                    first: first as u32,
-                    max: b.max,
-                    count: 0,
-                };
-                let empty = self.nodes[slot];
-                self.nodes.push(empty);
-                self.nodes.push(empty);
-                self.flatten(left, first, pos, tris);
-                self.flatten(right, first + 1, pos, tris);
+                let pair = self.pairs.len();
+                self.pairs.push(Pair([self.root; 2]));
+                self.pairs[pair] = Pair([self.flatten(left), self.flatten(right)]);
+                Node::new(b, pair as u32, 0)
             }
         }
+    }
+
+    /// Bytes held: nodes, the reordered vertices and their mesh ids.
+    pub fn memory_bytes(&self) -> usize {
+        (self.pairs.len() * std::mem::size_of::<Pair>() + std::mem::size_of::<Node>())
+            + self.vertices.len() * std::mem::size_of::<[Vec3; 3]>()
+            + self.triangle_ids.len() * 4
     }
 
     /// The nearest hit with `t < t_max`, using the watertight test.
@@ -229,28 +252,35 @@ impl Bvh {
             return;
         }
         let prepared = WatertightRay::new(ray);
-        let inv_dir = ray.direction.recip();
-        let origin_scaled = ray.origin * inv_dir;
+        // A zero direction component becomes a tiny one, so no slab distance is 0 × ∞ = NaN.
+        let d = ray.direction;
+        let nonzero = |x: f32| if x == 0.0 { 1e-30f32.copysign(x) } else { x };
+        let inv_dir = Vec4::new(nonzero(d.x), nonzero(d.y), nonzero(d.z), 1.0).recip();
+        // w lanes: origin 0 and inverse 0 make lane w of t0 and t1 zero, which clamps `near`
+        // at the ray's start; `far` takes t_max in that lane instead.
+        let inv_dir = inv_dir * Vec4::new(1.0, 1.0, 1.0, 0.0);
+        let origin = ray.origin.extend(0.0);
+        let xyz = BVec4A::new(true, true, true, false);
         let slab = |n: &Node, t_max: f32| -> Option<f32> {
-            let t0 = n.min * inv_dir - origin_scaled;
-            let t1 = n.max * inv_dir - origin_scaled;
-            // f32::max/min ignore a NaN (0 * inf when the origin lies on a slab plane).
-            let near = t0.min(t1).max_element().max(0.0);
-            let far = t0.max(t1).min_element().min(t_max);
-            (near <= far).then_some(near)
+            let t0 = (n.min - origin) * inv_dir;
+            let t1 = (n.max - origin) * inv_dir;
+            let near = t0.min(t1).max_element();
+            let far = Vec4::select(xyz, t0.max(t1), Vec4::splat(t_max)).min_element();
+            (near <= far * FAR_WIDENING).then_some(near)
         };
-        let root = &self.nodes[0];
-        if slab(root, *t_max).is_none() {
+        let Some(root_near) = slab(&self.root, *t_max) else {
             return;
-        }
-        let mut stack = [0u32; 64];
+        };
+        // Nodes still to visit, with their entry distance: skipped once a hit is nearer.
+        // An entry names a node by its pair and side: `2 * pair + side`.
+        let mut stack = [0u32; MAX_DEPTH + 4];
+        let _ = root_near;
         let mut depth = 0usize;
-        let mut current = 0usize;
+        let mut node = &self.root;
         loop {
-            let node = &self.nodes[current];
-            if node.count > 0 {
-                let first = node.first as usize;
-                for slot in first..first + node.count as usize {
+            if node.count() > 0 {
+                let first = node.first();
+                for slot in first..first + node.count() {
                     let [p0, p1, p2] = self.vertices[slot];
                     let hit = match method {
                         Method::Watertight => intersect_watertight(&prepared, p0, p1, p2, *t_max),
@@ -268,29 +298,26 @@ impl Bvh {
                 }
             } else {
                 // Go to the nearer child; remember the farther one.
-                let left = node.first as usize;
-                let (hl, hr) = (
-                    slab(&self.nodes[left], *t_max),
-                    slab(&self.nodes[left + 1], *t_max),
-                );
-                match (hl, hr) {
+                let pair = node.first();
+                let [left, right] = &self.pairs[pair].0;
+                match (slab(left, *t_max), slab(right, *t_max)) {
                     (Some(a), Some(b)) => {
                         let (near, far) = if a <= b {
-                            (left, left + 1)
+                            (left, 2 * pair as u32 + 1)
                         } else {
-                            (left + 1, left)
+                            (right, 2 * pair as u32)
                         };
-                        stack[depth] = far as u32;
+                        stack[depth] = far;
                         depth += 1;
-                        current = near;
+                        node = near;
                         continue;
                     }
                     (Some(_), None) => {
-                        current = left;
+                        node = left;
                         continue;
                     }
                     (None, Some(_)) => {
-                        current = left + 1;
+                        node = right;
                         continue;
                     }
                     (None, None) => {}
@@ -302,9 +329,10 @@ impl Bvh {
                     return;
                 }
                 depth -= 1;
-                let candidate = stack[depth] as usize;
-                if slab(&self.nodes[candidate], *t_max).is_some() {
-                    current = candidate;
+                let entry = stack[depth] as usize;
+                let candidate = &self.pairs[entry / 2].0[entry % 2];
+                if slab(candidate, *t_max).is_some() {
+                    node = candidate;
                     break;
                 }
             }
@@ -318,106 +346,219 @@ enum Visit {
     Continue,
 }
 
+/// The bounds of the primitives and of their (doubled) centroids.
 fn bounds_of(prims: &[Primitive]) -> (Aabb, Aabb) {
     let mut b = Aabb::EMPTY;
     let mut c = Aabb::EMPTY;
     for p in prims {
         b.grow(&p.bounds);
-        c.grow_point(p.centroid);
+        c.grow_point(p.centroid2());
     }
     (b, c)
 }
 
-fn build_node(prims: &mut [Primitive]) -> BuildNode {
-    let (bounds, centroids) = bounds_of(prims);
-    let leaf = |prims: &[Primitive]| BuildNode::Leaf(prims.iter().map(|p| p.id).collect(), bounds);
-    if prims.len() <= 2 {
-        return leaf(prims);
+/// Builds the subtree over `prims`, which start at slot `offset` of the whole array and have
+/// these bounds and centroid bounds. Reorders `prims` so that every leaf is one run.
+fn build_node(
+    prims: &mut [Primitive],
+    offset: usize,
+    depth: usize,
+    bounds: Aabb,
+    centroids: Aabb,
+) -> BuildNode {
+    let leaf = BuildNode::Leaf(offset as u32, prims.len() as u32, bounds);
+    if prims.len() <= 2 || depth >= MAX_DEPTH {
+        return leaf;
     }
-    let Some((axis, split_bin, cost)) = best_split(prims, &centroids) else {
+    let Some(split) = best_split(prims, &bounds, &centroids) else {
         // All centroids coincide: no plane separates them; split the list in half.
         if prims.len() <= MAX_LEAF {
-            return leaf(prims);
+            return leaf;
         }
         let mid = prims.len() / 2;
         let (l, r) = prims.split_at_mut(mid);
-        return interior(l, r, bounds);
+        let (lb, rb) = (bounds_of(l).0, bounds_of(r).0);
+        return interior(
+            l,
+            r,
+            offset,
+            depth,
+            [(lb, centroids), (rb, centroids)],
+            bounds,
+        );
     };
-    let leaf_cost = prims.len() as f32;
-    if cost >= leaf_cost && prims.len() <= MAX_LEAF {
-        return leaf(prims);
+    if split.cost >= prims.len() as f32 && prims.len() <= MAX_LEAF {
+        return leaf;
     }
-    // Partition by bin: left of the plane first.
-    let (lo, extent) = (
-        centroids.min[axis],
-        centroids.max[axis] - centroids.min[axis],
-    );
-    let scale = BINS as f32 / extent;
-    let mut mid = 0;
-    for i in 0..prims.len() {
-        let bin = (((prims[i].centroid[axis] - lo) * scale) as usize).min(BINS - 1);
-        if bin <= split_bin {
-            prims.swap(i, mid);
-            mid += 1;
+    // Partition by bin, left of the plane first (the same arithmetic as the binning).
+    let binning = Binning::new(&centroids);
+    let (mut lo, mut hi) = (0, prims.len());
+    while lo < hi {
+        if binning.bin(&prims[lo], split.axis) <= split.bin {
+            lo += 1;
+        } else {
+            hi -= 1;
+            prims.swap(lo, hi);
         }
     }
-    let mid = mid.clamp(1, prims.len() - 1);
-    let (l, r) = prims.split_at_mut(mid);
-    interior(l, r, bounds)
+    let (l, r) = prims.split_at_mut(lo);
+    let centroid_bounds = |p: &[Primitive]| {
+        p.iter().fold(Aabb::EMPTY, |mut c, p| {
+            c.grow_point(p.centroid2());
+            c
+        })
+    };
+    let (lc, rc) = (centroid_bounds(l), centroid_bounds(r));
+    interior(
+        l,
+        r,
+        offset,
+        depth,
+        [(split.left, lc), (split.right, rc)],
+        bounds,
+    )
 }
 
-fn interior(l: &mut [Primitive], r: &mut [Primitive], bounds: Aabb) -> BuildNode {
+fn interior(
+    l: &mut [Primitive],
+    r: &mut [Primitive],
+    offset: usize,
+    depth: usize,
+    [(lb, lc), (rb, rc)]: [(Aabb, Aabb); 2],
+    bounds: Aabb,
+) -> BuildNode {
+    let right_offset = offset + l.len();
     let (a, b) = if l.len() + r.len() >= PARALLEL_THRESHOLD {
-        rayon::join(|| build_node(l), || build_node(r))
+        rayon::join(
+            || build_node(l, offset, depth + 1, lb, lc),
+            || build_node(r, right_offset, depth + 1, rb, rc),
+        )
     } else {
-        (build_node(l), build_node(r))
+        (
+            build_node(l, offset, depth + 1, lb, lc),
+            build_node(r, right_offset, depth + 1, rb, rc),
+        )
     };
     BuildNode::Interior(Box::new(a), Box::new(b), bounds)
 }
 
-/// The best binned SAH plane: (axis, last bin on the left, cost in triangle tests).
-fn best_split(prims: &[Primitive], centroids: &Aabb) -> Option<(usize, usize, f32)> {
-    let mut best: Option<(usize, usize, f32)> = None;
-    let parent_area = bounds_of(prims).0.half_area().max(f32::MIN_POSITIVE);
-    for axis in 0..3 {
-        let (lo, extent) = (
-            centroids.min[axis],
-            centroids.max[axis] - centroids.min[axis],
+/// Maps a primitive's centroid to its bin on each axis.
+struct Binning {
+    lo: Vec4,
+    scale: Vec4,
+}
+
+impl Binning {
+    fn new(centroids: &Aabb) -> Binning {
+        let extent = centroids.max - centroids.min;
+        let scale = Vec4::select(
+            extent.cmpgt(Vec4::ZERO),
+            Vec4::splat(BINS as f32) / extent,
+            Vec4::ZERO,
         );
-        if extent <= 0.0 {
+        Binning {
+            lo: centroids.min,
+            scale,
+        }
+    }
+    #[inline]
+    fn bin(&self, p: &Primitive, axis: usize) -> usize {
+        let c = p.bounds.min.to_array()[axis] + p.bounds.max.to_array()[axis];
+        let x = (c - self.lo.to_array()[axis]) * self.scale.to_array()[axis];
+        (x.max(0.0) as usize).min(BINS - 1)
+    }
+    #[inline]
+    fn bins(&self, p: &Primitive) -> [usize; 3] {
+        let b = ((p.centroid2() - self.lo) * self.scale).max(Vec4::ZERO);
+        [b.x, b.y, b.z].map(|x| (x as usize).min(BINS - 1))
+    }
+}
+
+/// Per axis, per bin: the bounds and the number of primitives.
+type Bins = [[(Aabb, u32); BINS]; 3];
+
+fn bin_primitives(prims: &[Primitive], binning: &Binning) -> Bins {
+    let mut bins = [[(Aabb::EMPTY, 0u32); BINS]; 3];
+    for p in prims {
+        for (axis, bin) in binning.bins(p).into_iter().enumerate() {
+            let slot = &mut bins[axis][bin];
+            slot.0.grow(&p.bounds);
+            slot.1 += 1;
+        }
+    }
+    bins
+}
+
+fn merge_bins(mut a: Bins, b: Bins) -> Bins {
+    for (axis, bins) in b.iter().enumerate() {
+        for (bin, (bounds, count)) in bins.iter().enumerate() {
+            a[axis][bin].0.grow(bounds);
+            a[axis][bin].1 += count;
+        }
+    }
+    a
+}
+
+/// A SAH split plane: after bin `bin` on `axis`, with the two sides' bounds.
+struct Split {
+    axis: usize,
+    bin: usize,
+    cost: f32,
+    left: Aabb,
+    right: Aabb,
+}
+
+/// The best binned SAH plane, its cost in triangle tests, and the bounds either side.
+fn best_split(prims: &[Primitive], bounds: &Aabb, centroids: &Aabb) -> Option<Split> {
+    let binning = Binning::new(centroids);
+    // Min, max and counts do not depend on order: parallel binning gives the same bins.
+    let bins = if prims.len() >= PARALLEL_BINNING {
+        prims
+            .par_chunks(PARALLEL_BINNING)
+            .map(|chunk| bin_primitives(chunk, &binning))
+            .reduce(|| [[(Aabb::EMPTY, 0); BINS]; 3], merge_bins)
+    } else {
+        bin_primitives(prims, &binning)
+    };
+    let mut best: Option<Split> = None;
+    for (axis, bins) in bins.iter().enumerate() {
+        if binning.scale[axis] == 0.0 {
             continue;
         }
-        let scale = BINS as f32 / extent;
-        let mut bins = [(Aabb::EMPTY, 0usize); BINS];
-        for p in prims {
-            let bin = (((p.centroid[axis] - lo) * scale) as usize).min(BINS - 1);
-            bins[bin].0.grow(&p.bounds);
-            bins[bin].1 += 1;
-        }
-        // Sweep from the right to get the area and count right of each plane.
-        let mut right_area = [0.0f32; BINS];
-        let mut right_count = [0usize; BINS];
-        let (mut acc, mut n) = (Aabb::EMPTY, 0);
+        // Sweep from the right for the bounds and count right of each plane.
+        let mut right = [(Aabb::EMPTY, 0u32); BINS];
         for i in (1..BINS).rev() {
-            acc.grow(&bins[i].0);
-            n += bins[i].1;
-            right_area[i] = acc.half_area();
-            right_count[i] = n;
+            let next = if i + 1 < BINS {
+                right[i + 1]
+            } else {
+                (Aabb::EMPTY, 0)
+            };
+            right[i] = (next.0.union(&bins[i].0), next.1 + bins[i].1);
         }
-        let (mut acc, mut n) = (Aabb::EMPTY, 0);
+        let (mut left, mut n) = (Aabb::EMPTY, 0);
         for i in 0..BINS - 1 {
-            acc.grow(&bins[i].0);
+            left.grow(&bins[i].0);
             n += bins[i].1;
-            if n == 0 || right_count[i + 1] == 0 {
+            let (right_bounds, right_count) = right[i + 1];
+            if n == 0 || right_count == 0 {
                 continue;
             }
-            let cost = TRAVERSAL_COST
-                + (acc.half_area() * n as f32 + right_area[i + 1] * right_count[i + 1] as f32)
-                    / parent_area;
-            if best.is_none_or(|b| cost < b.2) {
-                best = Some((axis, i, cost));
+            // The sides' areas times their counts; normalised by the parent's area below.
+            let cost = left.half_area() * n as f32 + right_bounds.half_area() * right_count as f32;
+            if best.as_ref().is_none_or(|b| cost < b.cost) {
+                best = Some(Split {
+                    axis,
+                    bin: i,
+                    cost,
+                    left,
+                    right: right_bounds,
+                });
             }
         }
     }
-    best
+    let parent_area = bounds.half_area().max(f32::MIN_POSITIVE);
+    best.map(|b| Split {
+        cost: TRAVERSAL_COST + b.cost / parent_area,
+        ..b
+    })
 }

@@ -3,7 +3,7 @@
 use crate::bvh::Bvh;
 use crate::camera::Camera;
 use crate::material::Phong;
-use crate::mesh::Mesh;
+use crate::mesh::{Bounds, Mesh};
 use crate::normals::{corner_normals, Weighting};
 use crate::ray::{offset_ray_origin, Ray};
 use crate::shading::{surface_point, Normals, SurfacePoint};
@@ -94,12 +94,8 @@ impl Scene {
         let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
         let bounds = mesh.bounds();
         let (center, radius) = (bounds.center(), (bounds.extent().length() * 0.5).max(1e-6));
-        // Back off until the bounding sphere nearly fits the field of view: a box's corners
-        // are never all in view at once, so 0.8 of the sphere's distance still frames it.
-        let distance = radius / (FOV_DEG.to_radians() * 0.5).sin() * 0.8;
-        let eye = center + Vec3::new(0.25, 0.5, 1.0).normalize() * distance;
         Scene {
-            camera: Camera::look_at(eye, center, Vec3::Y, FOV_DEG),
+            camera: framing_camera(bounds),
             lights: vec![
                 Light {
                     position: center + Vec3::new(-2.5, 4.0, 3.0) * radius,
@@ -238,6 +234,16 @@ impl Scene {
             .is_some_and(|t| t < distance && ray.origin.y > self.ground.unwrap().height + 1e-4);
         ground || self.bvh.occluded(ray, distance)
     }
+}
+
+/// The standard camera for a mesh with these bounds: in front, slightly right and above.
+pub fn framing_camera(bounds: Bounds) -> Camera {
+    let (center, radius) = (bounds.center(), (bounds.extent().length() * 0.5).max(1e-6));
+    // Back off until the bounding sphere nearly fits the field of view: a box's corners
+    // are never all in view at once, so 0.8 of the sphere's distance still frames it.
+    let distance = radius / (FOV_DEG.to_radians() * 0.5).sin() * 0.8;
+    let eye = center + Vec3::new(0.25, 0.5, 1.0).normalize() * distance;
+    Camera::look_at(eye, center, Vec3::Y, FOV_DEG)
 }
 
 /// Ray parameter where `ray` meets the ground, if it does in front of its origin.

@@ -253,3 +253,74 @@ pub fn right_angle_cylinder(n: u32) -> Result<Mesh> {
     mesh.true_normals = Some(w.normals);
     Ok(mesh)
 }
+
+/// The Embree benchmark's torus (`../shared/anchors/README.md`), built exactly as it is there
+/// so that chapter 8 and Embree trace the same triangles: R = 1, r = 0.4 around z, tilted 30°
+/// about x, `nv = round(sqrt(N / 4))` (at least 3), `nu = 2 nv`, triangles in its order.
+pub fn bench_torus(target_triangles: usize) -> Result<Mesh> {
+    let nv = ((target_triangles as f64 / 4.0).sqrt().round() as usize).max(3);
+    check("bench-torus", nv as u32, 8192)?;
+    let nu = 2 * nv;
+    let (sa, ca) = (30f64.to_radians().sin(), 30f64.to_radians().cos());
+    let mut positions = Vec::with_capacity(nu * nv);
+    for i in 0..nu {
+        for j in 0..nv {
+            let u = 2.0 * PI * i as f64 / nu as f64;
+            let w = 2.0 * PI * j as f64 / nv as f64;
+            let rho = 1.0 + 0.4 * w.cos();
+            let (x, y, z) = (rho * u.cos(), rho * u.sin(), 0.4 * w.sin());
+            positions.push(DVec3::new(x, y * ca - z * sa, y * sa + z * ca).as_vec3());
+        }
+    }
+    let index = |i: usize, j: usize| ((i % nu) * nv + j % nv) as u32;
+    let mut triangles = Vec::with_capacity(2 * nu * nv);
+    for i in 0..nu {
+        for j in 0..nv {
+            let (a, b, c, d) = (
+                index(i, j),
+                index(i + 1, j),
+                index(i + 1, j + 1),
+                index(i, j + 1),
+            );
+            triangles.push([a, b, c]);
+            triangles.push([a, c, d]);
+        }
+    }
+    Mesh::new("bench-torus", positions, triangles)
+}
+
+/// The Embree benchmark's UV sphere: radius 1.2, `stacks = round(sqrt(N / 4))` (at least 3),
+/// `slices = 2 stacks`, pole fans and quads in its order (2 · slices · (stacks − 1) triangles).
+pub fn bench_sphere(target_triangles: usize) -> Result<Mesh> {
+    let st = ((target_triangles as f64 / 4.0).sqrt().round() as usize).max(3);
+    check("bench-sphere", st as u32, 8192)?;
+    let sl = 2 * st;
+    let mut positions = vec![Vec3::new(0.0, 1.2, 0.0)];
+    for k in 1..st {
+        for j in 0..sl {
+            let th = PI * k as f64 / st as f64;
+            let ph = 2.0 * PI * j as f64 / sl as f64;
+            let p = DVec3::new(th.sin() * ph.cos(), th.cos(), th.sin() * ph.sin()) * 1.2;
+            positions.push(p.as_vec3());
+        }
+    }
+    let bottom = positions.len() as u32;
+    positions.push(Vec3::new(0.0, -1.2, 0.0));
+    let ring = |k: usize, j: usize| (1 + (k - 1) * sl + j % sl) as u32;
+    let mut triangles = Vec::with_capacity(2 * sl * (st - 1));
+    triangles.extend((0..sl).map(|j| [0, ring(1, j + 1), ring(1, j)]));
+    for k in 1..st - 1 {
+        for j in 0..sl {
+            let (a, b, c, d) = (
+                ring(k, j),
+                ring(k, j + 1),
+                ring(k + 1, j + 1),
+                ring(k + 1, j),
+            );
+            triangles.push([a, b, c]);
+            triangles.push([a, c, d]);
+        }
+    }
+    triangles.extend((0..sl).map(|j| [ring(st - 1, j), ring(st - 1, j + 1), bottom]));
+    Mesh::new("bench-sphere", positions, triangles)
+}

@@ -28,7 +28,6 @@ pub struct WatertightRay {
     origin: Vec3,
     kx: usize,
     ky: usize,
-    kz: usize,
     sx: f32,
     sy: f32,
     sz: f32,
@@ -49,7 +48,6 @@ impl WatertightRay {
             origin: ray.origin,
             kx,
             ky,
-            kz,
             sx: d[kx] / d[kz],
             sy: d[ky] / d[kz],
             sz: 1.0 / d[kz],
@@ -67,17 +65,43 @@ pub fn intersect_watertight(
     p2: Vec3,
     t_max: f32,
 ) -> Option<Hit> {
-    let (kx, ky, kz) = (ray.kx, ray.ky, ray.kz);
+    // The axis order is fixed per ray; naming it at compile time keeps the vertices in
+    // registers (an indexed Vec3 would go through memory). The branch is always predicted.
+    match (ray.kx, ray.ky) {
+        (0, 1) => sheared::<0, 1, 2>(ray, p0, p1, p2, t_max),
+        (1, 0) => sheared::<1, 0, 2>(ray, p0, p1, p2, t_max),
+        (1, 2) => sheared::<1, 2, 0>(ray, p0, p1, p2, t_max),
+        (2, 1) => sheared::<2, 1, 0>(ray, p0, p1, p2, t_max),
+        (2, 0) => sheared::<2, 0, 1>(ray, p0, p1, p2, t_max),
+        _ => sheared::<0, 2, 1>(ray, p0, p1, p2, t_max),
+    }
+}
+
+/// Woop et al.'s test with the ray's axes `KX, KY, KZ` (the ray runs along `KZ`).
+#[inline(always)]
+fn sheared<const KX: usize, const KY: usize, const KZ: usize>(
+    ray: &WatertightRay,
+    p0: Vec3,
+    p1: Vec3,
+    p2: Vec3,
+    t_max: f32,
+) -> Option<Hit> {
+    let axis = |v: Vec3, k: usize| match k {
+        0 => v.x,
+        1 => v.y,
+        _ => v.z,
+    };
     // Vertices relative to the origin, sheared so that the ray runs along +z.
     let a = p0 - ray.origin;
     let b = p1 - ray.origin;
     let c = p2 - ray.origin;
-    let ax = a[kx] - ray.sx * a[kz];
-    let ay = a[ky] - ray.sy * a[kz];
-    let bx = b[kx] - ray.sx * b[kz];
-    let by = b[ky] - ray.sy * b[kz];
-    let cx = c[kx] - ray.sx * c[kz];
-    let cy = c[ky] - ray.sy * c[kz];
+    let (az, bz, cz) = (axis(a, KZ), axis(b, KZ), axis(c, KZ));
+    let ax = axis(a, KX) - ray.sx * az;
+    let ay = axis(a, KY) - ray.sy * az;
+    let bx = axis(b, KX) - ray.sx * bz;
+    let by = axis(b, KY) - ray.sy * bz;
+    let cx = axis(c, KX) - ray.sx * cz;
+    let cy = axis(c, KY) - ray.sy * cz;
 
     // Scaled barycentrics: the 2D edge functions of the projected triangle.
     let mut u = cx * by - cy * bx;
@@ -101,7 +125,7 @@ pub fn intersect_watertight(
     }
 
     // Distance along the ray, still scaled by det.
-    let scaled_t = u * ray.sz * a[kz] + v * ray.sz * b[kz] + w * ray.sz * c[kz];
+    let scaled_t = u * ray.sz * az + v * ray.sz * bz + w * ray.sz * cz;
     let inv_det = 1.0 / det;
     let t = scaled_t * inv_det;
     if !(t > 0.0 && t < t_max) {

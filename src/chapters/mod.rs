@@ -7,6 +7,7 @@ pub mod ch02_flat_shading;
 pub mod ch03_vertex_normals;
 pub mod ch04_uv_vs_barycentric;
 pub mod ch05_smooth_shading;
+pub mod ch08_acceleration;
 
 use crate::cli::CommonArgs;
 use crate::error::Result;

@@ -8,6 +8,7 @@ pub mod bezier;
 pub mod bvh;
 pub mod camera;
 pub mod chapters;
+pub mod chart;
 pub mod cli;
 pub mod error;
 pub mod figures;

@@ -18,6 +18,7 @@ fn tmp(name: &str) -> PathBuf {
 
 const CH01: &str = env!("CARGO_BIN_EXE_ch01_cross_product");
 const CH02: &str = env!("CARGO_BIN_EXE_ch02_flat_shading");
+const CH08: &str = env!("CARGO_BIN_EXE_ch08_acceleration");
 
 #[test]
 fn ch01_json_reports_the_teapot_figures() {
@@ -148,4 +149,89 @@ fn help_lists_the_shared_flags() {
     ] {
         assert!(text.contains(flag), "--help lacks {flag}");
     }
+}
+
+#[test]
+fn ch08_sweeps_charts_and_reports_primary_ray_figures() {
+    let dir = tmp("ch08");
+    let out = dir.join("ch08.png");
+    let o = run(
+        CH08,
+        &[
+            "--triangles",
+            "1100",
+            "--width",
+            "48",
+            "--height",
+            "32",
+            "--reps",
+            "1",
+            "--json",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["disagreements"], 0);
+    let sweep = v["sweep"].as_array().unwrap();
+    // Torus 100 and 1000 (1024 triangles), teapot 1, 2, 4 (52, 240, 992).
+    assert_eq!(sweep.len(), 5, "{sweep:?}");
+    for key in ["csv", "throughput_chart", "build_chart", "image"] {
+        let path = v[key].as_str().unwrap();
+        assert!(
+            std::fs::metadata(path).unwrap().len() > 1000,
+            "{key}: {path}"
+        );
+    }
+    let chart = image::open(v["throughput_chart"].as_str().unwrap())
+        .unwrap()
+        .into_rgb8();
+    let coloured = chart
+        .pixels()
+        .filter(|p| p.0[0].abs_diff(p.0[2]) > 60)
+        .count();
+    assert!(
+        coloured > 500,
+        "the chart draws its series ({coloured} coloured pixels)"
+    );
+    let csv = std::fs::read_to_string(v["csv"].as_str().unwrap()).unwrap();
+    assert_eq!(csv.lines().count(), 6);
+
+    let o = run(
+        CH08,
+        &[
+            "--mesh",
+            "bench-torus",
+            "--triangles",
+            "4000",
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "--primary-only",
+            "--reps",
+            "1",
+            "--json",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in [
+        "build_ms",
+        "build_ms_1t",
+        "rays",
+        "mrays_per_s",
+        "mrays_per_s_1t",
+        "hit_fraction",
+        "accel_bytes_per_triangle",
+    ] {
+        assert!(
+            v[key].as_f64().is_some_and(|x| x > 0.0),
+            "{key}: {}",
+            v[key]
+        );
+    }
+    assert_eq!(v["rays"], 64 * 48);
+    assert_eq!(v["triangles"], 4000);
 }

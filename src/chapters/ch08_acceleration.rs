@@ -7,7 +7,7 @@ use crate::camera::Camera;
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::ray::Ray;
-use crate::scene::framing_camera;
+use crate::scene::{framing_camera, Scene};
 use crate::triangle::{intersect_watertight, WatertightRay};
 use glam::Vec3;
 use rayon::prelude::*;
@@ -101,37 +101,32 @@ pub fn trace_primary(bvh: &Bvh, eye: &Eye, width: u32, height: u32) -> Checksum 
 }
 
 /// The tutorial's way: every triangle for every ray. Traces every `stride`-th pixel (in
-/// scanline order) so that huge meshes still finish; the checksum covers those rays only.
+/// scanline order) so that huge meshes still finish, and returns each one's nearest hit
+/// (triangle, distance).
 pub fn trace_primary_brute_force(
     mesh: &Mesh,
     eye: &Eye,
     width: u32,
     height: u32,
     stride: usize,
-) -> Checksum {
+) -> Vec<Option<(u32, f32)>> {
     let corners: Vec<[Vec3; 3]> = (0..mesh.triangles.len()).map(|i| mesh.corners(i)).collect();
     let pixels: Vec<u32> = (0..width * height).step_by(stride.max(1)).collect();
-    let per_ray: Vec<Checksum> = pixels
+    pixels
         .par_iter()
         .map(|&p| {
             let ray = eye.ray(p % width, p / width, width, height);
             let prepared = WatertightRay::new(&ray);
-            let mut nearest: Option<(usize, f32)> = None;
+            let mut nearest: Option<(u32, f32)> = None;
             for (i, [a, b, c]) in corners.iter().enumerate() {
                 let t_max = nearest.map_or(f32::INFINITY, |n| n.1);
                 if let Some(h) = intersect_watertight(&prepared, *a, *b, *c, t_max) {
-                    nearest = Some((i, h.t));
+                    nearest = Some((i as u32, h.t));
                 }
             }
-            Checksum {
-                rays: 1,
-                hits: nearest.is_some() as u64,
-                sum_prim: nearest.map_or(0, |n| n.0 as u64),
-                sum_t: nearest.map_or(0.0, |n| n.1 as f64),
-            }
+            nearest
         })
-        .collect();
-    per_ray.into_iter().fold(Checksum::default(), Checksum::add)
+        .collect()
 }
 
 /// Runs `f` on a pool of `threads` threads (0 = all cores).
@@ -246,4 +241,251 @@ pub fn mesh_with_triangles(name: &str, triangles: usize) -> Result<(Mesh, Eye)> 
             "--triangles works with bench-torus, bench-sphere, torus, sphere or teapot, not '{other}'"
         ))),
     }
+}
+
+/// The process's peak resident memory in bytes (Linux `VmHWM`), if known.
+pub fn peak_memory_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
+}
+
+/// One point of the sweep: a mesh traced by brute force and through the BVH.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct SweepPoint {
+    /// `bench-torus` or `teapot`.
+    pub mesh: String,
+    /// Triangles in the mesh.
+    pub triangles: usize,
+    /// Median BVH build time, all threads.
+    pub build_ms: f64,
+    /// Primary rays per second through the BVH, all threads, millions.
+    pub bvh_mrays_per_s: f64,
+    /// Primary rays per second testing every triangle, all threads, millions.
+    pub brute_force_mrays_per_s: f64,
+    /// Rays the brute-force figure traced (every k-th pixel, so huge meshes finish).
+    pub brute_force_rays: u64,
+    /// Of those rays, how many the BVH and brute force disagree on (hit or miss, or distance).
+    pub disagreements: u64,
+}
+
+/// Brute force is timed on at most this many triangle tests per point.
+const BRUTE_FORCE_BUDGET: usize = 200_000_000;
+
+/// Measures one mesh both ways at `width × height`.
+pub fn sweep_point(mesh: &Mesh, eye: &Eye, width: u32, height: u32, reps: usize) -> SweepPoint {
+    let (build_s, bvh) = median_time(reps, || Bvh::build(&mesh.positions, &mesh.triangles));
+    let (trace_s, sum) = median_time(reps, || trace_primary(&bvh, eye, width, height));
+    let pixels = (width * height) as usize;
+    let stride = (pixels * mesh.triangles.len())
+        .div_ceil(BRUTE_FORCE_BUDGET)
+        .max(1);
+    let start = Instant::now();
+    let brute = trace_primary_brute_force(mesh, eye, width, height, stride);
+    let brute_s = start.elapsed().as_secs_f64();
+    // The same rays through the BVH: both must find the same nearest distance.
+    let disagreements = (0..width * height)
+        .step_by(stride)
+        .zip(&brute)
+        .filter(|&(p, slow)| {
+            let ray = eye.ray(p % width, p / width, width, height);
+            let fast = bvh.intersect(&ray, f32::INFINITY).map(|h| h.hit.t);
+            match (fast, slow.map(|s| s.1)) {
+                (Some(a), Some(b)) => a != b,
+                (None, None) => false,
+                _ => true,
+            }
+        })
+        .count() as u64;
+    SweepPoint {
+        mesh: mesh.name.clone(),
+        triangles: mesh.triangles.len(),
+        build_ms: build_s * 1e3,
+        bvh_mrays_per_s: sum.rays as f64 / trace_s / 1e6,
+        brute_force_mrays_per_s: brute.len() as f64 / brute_s / 1e6,
+        brute_force_rays: brute.len() as u64,
+        disagreements,
+    }
+}
+
+/// The sweep's meshes: the bench torus at 10² … 10⁶ triangles and the teapot at tessellations
+/// 1 … 128 (about 60 … 10⁶ triangles).
+pub const TORUS_TRIANGLES: [usize; 5] = [100, 1_000, 10_000, 100_000, 1_000_000];
+/// Teapot tessellations in the sweep.
+pub const TEAPOT_TESSELLATIONS: [u32; 8] = [1, 2, 4, 8, 16, 32, 64, 128];
+
+/// Writes the sweep's CSV and its two charts (throughput, build time) next to `image`.
+pub fn write_sweep(
+    points: &[SweepPoint],
+    image: &std::path::Path,
+) -> Result<[std::path::PathBuf; 3]> {
+    use crate::chart::{write_chart, Chart, Series, SeriesLabelPosition};
+    let stem = image.with_extension("");
+    let stem = stem.display();
+    let (csv, speed, build) = (
+        std::path::PathBuf::from(format!("{stem}.csv")),
+        std::path::PathBuf::from(format!("{stem}_throughput.png")),
+        std::path::PathBuf::from(format!("{stem}_build.png")),
+    );
+    let mut text = String::from("mesh,triangles,build_ms,bvh_mrays_per_s,brute_force_mrays_per_s,brute_force_rays,disagreements\n");
+    for p in points {
+        text.push_str(&format!(
+            "{},{},{:.3},{:.4},{:.6},{},{}\n",
+            p.mesh,
+            p.triangles,
+            p.build_ms,
+            p.bvh_mrays_per_s,
+            p.brute_force_mrays_per_s,
+            p.brute_force_rays,
+            p.disagreements
+        ));
+    }
+    crate::output::write_atomic(&csv, text.as_bytes())?;
+    let series = |mesh: &str, label: &str, y: fn(&SweepPoint) -> f64| Series {
+        name: format!("{label}, {mesh}"),
+        points: points
+            .iter()
+            .filter(|p| p.mesh == mesh)
+            .map(|p| (p.triangles as f64, y(p)))
+            .collect(),
+        line: true,
+    };
+    let meshes = ["bench-torus", "teapot"];
+    write_chart(
+        &Chart {
+            title: "Primary rays per second: BVH vs testing every triangle".into(),
+            x_label: "triangles".into(),
+            y_label: "million rays per second (all threads)".into(),
+            series: meshes
+                .iter()
+                .flat_map(|m| {
+                    [
+                        series(m, "BVH", |p| p.bvh_mrays_per_s),
+                        series(m, "brute force", |p| p.brute_force_mrays_per_s),
+                    ]
+                })
+                .collect(),
+            highlight: None,
+            legend: SeriesLabelPosition::LowerLeft,
+        },
+        &speed,
+    )?;
+    write_chart(
+        &Chart {
+            title: "BVH build time".into(),
+            x_label: "triangles".into(),
+            y_label: "build time (ms, all threads)".into(),
+            series: meshes
+                .iter()
+                .map(|m| series(m, "build", |p| p.build_ms))
+                .collect(),
+            highlight: None,
+            legend: SeriesLabelPosition::UpperLeft,
+        },
+        &build,
+    )?;
+    Ok([csv, speed, build])
+}
+
+/// Runs chapter 8. With `primary_only`, times primary rays through the BVH on one mesh of
+/// `triangles` (default 10⁶): the figures to set beside Embree's. Otherwise sweeps both meshes
+/// up to `triangles` (default: all of the sweep), charts it, and renders the largest teapot.
+pub fn run(
+    args: &crate::cli::CommonArgs,
+    triangles: Option<usize>,
+    primary_only: bool,
+    reps: usize,
+) -> Result<crate::figures::Figures> {
+    let mut f = crate::figures::Figures::new("ch08_acceleration");
+    let (w, h) = (args.width, args.height);
+    if primary_only {
+        let (mesh, eye) =
+            mesh_with_triangles(args.mesh_or("bench-torus"), triangles.unwrap_or(1_000_000))?;
+        let t = throughput(&mesh, &eye, w, h, reps)?;
+        f.set("mode", "primary_only");
+        if let serde_json::Value::Object(map) = serde_json::to_value(&t).unwrap_or_default() {
+            for (k, v) in map {
+                f.set(&k, v);
+            }
+        }
+        let peak = peak_memory_bytes();
+        f.set("peak_memory_bytes", peak).set(
+            "peak_memory_bytes_per_triangle",
+            peak.map(|p| p as f64 / t.triangles.max(1) as f64),
+        );
+        return Ok(f);
+    }
+    if args.mesh.is_some() {
+        return Err(Error::new(
+            "the sweep uses its own meshes: give --mesh only with --primary-only",
+        ));
+    }
+    let cap = triangles.unwrap_or(usize::MAX);
+    let mut meshes: Vec<(Mesh, Eye)> = Vec::new();
+    for &n in TORUS_TRIANGLES.iter().filter(|&&n| n <= cap) {
+        meshes.push((crate::shapes::bench_torus(n)?, Eye::Bench));
+    }
+    let mut teapot_n = 1;
+    for &n in &TEAPOT_TESSELLATIONS {
+        let mesh = crate::teapot::teapot(n)?;
+        if mesh.triangles.len() > cap && n > 1 {
+            break;
+        }
+        teapot_n = n;
+        let camera = framing_camera(mesh.bounds());
+        meshes.push((mesh, Eye::Camera(camera)));
+    }
+    let progress = crate::progress::Progress::new(meshes.len() as u64, "sweep");
+    let points: Vec<SweepPoint> = meshes
+        .iter()
+        .map(|(mesh, eye)| {
+            let p = sweep_point(mesh, eye, w, h, reps);
+            progress.inc();
+            p
+        })
+        .collect();
+    progress.finish();
+    drop(meshes);
+    // The chapter's picture: the finest teapot of the sweep, shaded, at the requested size.
+    let scene = Scene::standard(crate::teapot::teapot(teapot_n)?);
+    let mut table = format!(
+        "  {:<12} {:>9} {:>10} {:>12} {:>14} {:>6}\n",
+        "mesh", "triangles", "build ms", "BVH Mrays/s", "brute Mrays/s", "diff"
+    );
+    for p in &points {
+        table.push_str(&format!(
+            "  {:<12} {:>9} {:>10.2} {:>12.3} {:>14.6} {:>6}\n",
+            p.mesh,
+            p.triangles,
+            p.build_ms,
+            p.bvh_mrays_per_s,
+            p.brute_force_mrays_per_s,
+            p.disagreements
+        ));
+    }
+    f.set("mode", "sweep")
+        .set("width", w)
+        .set("height", h)
+        .set("threads", rayon::current_num_threads())
+        .set_with_table("sweep", &points, table)
+        .set(
+            "disagreements",
+            points.iter().map(|p| p.disagreements).sum::<u64>(),
+        );
+    let speedup = points
+        .iter()
+        .rfind(|p| p.mesh == "teapot")
+        .map(|p| p.bvh_mrays_per_s / p.brute_force_mrays_per_s);
+    f.set("largest_teapot_bvh_speedup", speedup)
+        .set("teapot_tessellation", teapot_n)
+        .set("triangles", scene.mesh.triangles.len());
+    super::render_and_write(&scene, args, "ch08_acceleration", &mut f)?;
+    let [csv, speed, build] = write_sweep(&points, &args.out_path("ch08_acceleration"))?;
+    let peak = peak_memory_bytes();
+    f.set("csv", csv.display().to_string())
+        .set("throughput_chart", speed.display().to_string())
+        .set("build_chart", build.display().to_string())
+        .set("peak_memory_bytes", peak);
+    Ok(f)
 }

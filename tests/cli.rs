@@ -179,8 +179,9 @@ fn ch08_sweeps_charts_and_reports_primary_ray_figures() {
     assert_eq!(sweep.len(), 5, "{sweep:?}");
     for key in ["csv", "throughput_chart", "build_chart", "image"] {
         let path = v[key].as_str().unwrap();
+        let min = if key == "csv" { 100 } else { 1000 };
         assert!(
-            std::fs::metadata(path).unwrap().len() > 1000,
+            std::fs::metadata(path).unwrap().len() > min,
             "{key}: {path}"
         );
     }

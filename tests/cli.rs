@@ -234,5 +234,6 @@ fn ch08_sweeps_charts_and_reports_primary_ray_figures() {
         );
     }
     assert_eq!(v["rays"], 64 * 48);
-    assert_eq!(v["triangles"], 4000);
+    // nv = round(sqrt(4000 / 4)) = 32, nu = 64: 4096 triangles, as Embree builds it.
+    assert_eq!(v["triangles"], 4096);
 }

@@ -252,16 +252,20 @@ impl Bvh {
             return;
         }
         let prepared = WatertightRay::new(ray);
-        // A zero direction component becomes a tiny one, so no slab distance is 0 × ∞ = NaN.
         let d = ray.direction;
-        let nonzero = |x: f32| if x == 0.0 { 1e-30f32.copysign(x) } else { x };
-        let inv_dir = Vec4::new(nonzero(d.x), nonzero(d.y), nonzero(d.z), 1.0).recip();
+        let inv_dir = Vec4::new(d.x, d.y, d.z, 1.0).recip();
         // w lanes: origin 0 and inverse 0 make lane w of t0 and t1 zero, which clamps `near`
         // at the ray's start; `far` takes t_max in that lane instead.
         let inv_dir = inv_dir * Vec4::new(1.0, 1.0, 1.0, 0.0);
         let origin = ray.origin.extend(0.0);
         let xyz = BVec4A::new(true, true, true, false);
+        // A ray with a zero direction component (axis-aligned, common in tests) would make
+        // 0 × ∞ = NaN on a slab plane through its origin; it takes an exact scalar path.
+        let axis_parallel = d.cmpeq(Vec3::ZERO).any();
         let slab = |n: &Node, t_max: f32| -> Option<f32> {
+            if axis_parallel {
+                return slab_axis_parallel(n, ray, t_max);
+            }
             let t0 = (n.min - origin) * inv_dir;
             let t1 = (n.max - origin) * inv_dir;
             let near = t0.min(t1).max_element();
@@ -338,6 +342,26 @@ impl Bvh {
             }
         }
     }
+}
+
+/// The slab test for a ray parallel to an axis: on that axis the ray is inside the slab for
+/// every t (if its origin is between the planes, boundaries included) or for none.
+fn slab_axis_parallel(n: &Node, ray: &Ray, t_max: f32) -> Option<f32> {
+    let (lo, hi) = (n.min.truncate().to_array(), n.max.truncate().to_array());
+    let (o, d) = (ray.origin.to_array(), ray.direction.to_array());
+    let (mut near, mut far) = (0.0f32, t_max);
+    for k in 0..3 {
+        if d[k] == 0.0 {
+            if o[k] < lo[k] || o[k] > hi[k] {
+                return None;
+            }
+        } else {
+            let (a, b) = ((lo[k] - o[k]) / d[k], (hi[k] - o[k]) / d[k]);
+            near = near.max(a.min(b));
+            far = far.min(a.max(b));
+        }
+    }
+    (near <= far * FAR_WIDENING).then_some(near)
 }
 
 enum Visit {

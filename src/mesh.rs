@@ -102,6 +102,19 @@ impl Mesh {
         (b - a).cross(c - a).length()
     }
 
+    /// The mesh scaled by `scale` about the origin, then moved by `offset` (positions in f32,
+    /// as a file far from the origin would store them). The exact surface is forgotten.
+    pub fn transformed(&self, scale: f32, offset: Vec3) -> Mesh {
+        Mesh {
+            name: self.name.clone(),
+            positions: self.positions.iter().map(|p| *p * scale + offset).collect(),
+            triangles: self.triangles.clone(),
+            true_normals: self.true_normals.clone(),
+            surface: Surface::Unknown,
+            dropped_degenerate: self.dropped_degenerate,
+        }
+    }
+
     /// The three corners of triangle `i`.
     pub fn corners(&self, i: usize) -> [Vec3; 3] {
         self.triangles[i].map(|v| self.positions[v as usize])

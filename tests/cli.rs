@@ -19,6 +19,7 @@ fn tmp(name: &str) -> PathBuf {
 const CH01: &str = env!("CARGO_BIN_EXE_ch01_cross_product");
 const CH02: &str = env!("CARGO_BIN_EXE_ch02_flat_shading");
 const CH08: &str = env!("CARGO_BIN_EXE_ch08_acceleration");
+const CH09: &str = env!("CARGO_BIN_EXE_ch09_stability");
 
 #[test]
 fn ch01_json_reports_the_teapot_figures() {
@@ -236,4 +237,27 @@ fn ch08_sweeps_charts_and_reports_primary_ray_figures() {
     assert_eq!(v["rays"], 64 * 48);
     // nv = round(sqrt(4000 / 4)) = 32, nu = 64: 4096 triangles, as Embree builds it.
     assert_eq!(v["triangles"], 4096);
+}
+
+#[test]
+fn ch09_prints_the_leak_table_as_json() {
+    let o = run(CH09, &["--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = v["leaks"].as_array().unwrap();
+    assert_eq!(rows.len(), 30, "2 methods × 3 meshes × 5 transforms");
+    assert_eq!(v["watertight_leaks"], 0);
+    assert!(v["moller_trumbore_near_leaks"].as_u64().unwrap() > 0);
+    for key in [
+        "method",
+        "mesh",
+        "transform",
+        "rays",
+        "leaks",
+        "near_rays",
+        "near_leaks",
+        "bvh_losses",
+    ] {
+        assert!(rows[0].get(key).is_some(), "{key}");
+    }
 }

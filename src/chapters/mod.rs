@@ -8,6 +8,7 @@ pub mod ch03_vertex_normals;
 pub mod ch04_uv_vs_barycentric;
 pub mod ch05_smooth_shading;
 pub mod ch08_acceleration;
+pub mod ch09_stability;
 
 use crate::cli::CommonArgs;
 use crate::error::Result;

@@ -121,6 +121,17 @@ pub const CHAPTERS: &[Chapter] = &[
         run: |a| ch05_smooth_shading::run(a, Weighting::Area, Interpolation::Barycentric),
         key_figure: "smooth_mean_deg",
     },
+    Chapter {
+        name: "ch08_acceleration",
+        // The tour sweeps up to 10^5 triangles; the chapter alone goes to 10^6.
+        run: |a| ch08_acceleration::run(a, Some(100_000), false, 3),
+        key_figure: "largest_teapot_bvh_speedup",
+    },
+    Chapter {
+        name: "ch09_stability",
+        run: ch09_stability::run,
+        key_figure: "watertight_leaks",
+    },
 ];
 
 /// Golden images are small so the suite stays fast: 256 × 192, 2 × 2 rays per pixel, the

@@ -40,6 +40,15 @@ fn the_bvh_agrees_with_brute_force_on_every_pixel() {
 }
 
 #[test]
+fn the_bench_camera_uses_the_benchmarks_tangent() {
+    use smoothray::chapters::ch08_acceleration::BENCH_TAN_HALF_FOV;
+    assert_eq!(
+        BENCH_TAN_HALF_FOV,
+        (45.0f64 * 0.5).to_radians().tan() as f32
+    );
+}
+
+#[test]
 fn the_checksum_is_the_same_on_one_thread_or_two() {
     let mesh = bench_torus(20_000).unwrap();
     let bvh = Bvh::build(&mesh.positions, &mesh.triangles);

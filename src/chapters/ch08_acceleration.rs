@@ -16,6 +16,10 @@ use std::time::Instant;
 /// Tiles are 16 × 16 pixels: neighbouring rays visit the same nodes, so a tile stays in cache.
 const TILE: u32 = 16;
 
+/// tan(45° / 2) = √2 − 1, rounded to f32 as the benchmark's `(float)tan(…)` is; a constant so
+/// that no ray pays for a tangent.
+pub const BENCH_TAN_HALF_FOV: f32 = (std::f64::consts::SQRT_2 - 1.0) as f32;
+
 /// Where primary rays come from.
 #[derive(Debug, Clone, Copy)]
 pub enum Eye {
@@ -32,7 +36,7 @@ impl Eye {
     pub fn ray(&self, x: u32, y: u32, width: u32, height: u32) -> Ray {
         match self {
             Eye::Bench => {
-                let tan_half = (45.0f64 * 0.5).to_radians().tan() as f32;
+                let tan_half = BENCH_TAN_HALF_FOV;
                 let aspect = width as f32 / height as f32;
                 let px = ((x as f32 + 0.5) / width as f32 * 2.0 - 1.0) * aspect * tan_half;
                 let py = (1.0 - (y as f32 + 0.5) / height as f32 * 2.0) * tan_half;

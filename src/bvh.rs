@@ -225,6 +225,36 @@ impl Bvh {
         found
     }
 
+    /// The nearest hit on any triangle but `skip`, and whether anything but `skip` blocks the
+    /// ray: chapter 6's acne oracle (a ray leaving a flat triangle cannot truly meet it again).
+    pub fn intersect_excluding(&self, ray: &Ray, t_max: f32, skip: u32) -> Option<MeshHit> {
+        let mut best: Option<MeshHit> = None;
+        let mut t_max = t_max;
+        self.traverse(ray, &mut t_max, Method::Watertight, |slot, hit| {
+            let triangle = self.triangle_ids[slot];
+            if triangle == skip {
+                return Visit::Continue;
+            }
+            best = Some(MeshHit { triangle, hit });
+            Visit::Shrink
+        });
+        best
+    }
+
+    /// Whether any triangle but `skip` blocks the ray before `t_max` (see `intersect_excluding`).
+    pub fn occluded_excluding(&self, ray: &Ray, t_max: f32, skip: u32) -> bool {
+        let mut found = false;
+        let mut t_max = t_max;
+        self.traverse(ray, &mut t_max, Method::Watertight, |slot, _| {
+            if self.triangle_ids[slot] == skip {
+                return Visit::Continue;
+            }
+            found = true;
+            Visit::Stop
+        });
+        found
+    }
+
     /// How many triangles the ray crosses (all of them, not just the nearest): for
     /// inside/outside parity tests.
     pub fn count_hits(&self, ray: &Ray) -> usize {

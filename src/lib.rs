@@ -23,6 +23,7 @@ pub mod progress;
 pub mod ray;
 pub mod render;
 pub mod scene;
+pub mod secondary;
 pub mod shading;
 pub mod shapes;
 pub mod stats;

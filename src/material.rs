@@ -1,8 +1,9 @@
-//! Materials: the chapters' Phong model.
+//! Materials: the chapters' Phong model, with a reflectance for chapter 6's mirrors.
 
 use glam::Vec3;
 
-/// Phong's model: ambient + diffuse (Lambert) + specular highlight, per point light.
+/// Phong's model: ambient + diffuse (Lambert) + specular highlight, per point light, blended
+/// with a mirror reflection by `reflectance`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Phong {
     /// Base colour (linear RGB).
@@ -15,6 +16,8 @@ pub struct Phong {
     pub specular: f32,
     /// Phong exponent: larger is a tighter highlight.
     pub shininess: f32,
+    /// Share of the colour that is mirror reflection: 0 is Phong alone, 1 a perfect mirror.
+    pub reflectance: f32,
 }
 
 impl Phong {
@@ -25,7 +28,28 @@ impl Phong {
         diffuse: 0.85,
         specular: 0.5,
         shininess: 60.0,
+        reflectance: 0.0,
     };
+
+    /// Chapter 6's polished metal: a pale grey, mostly mirror (the tutorial's fig. 3).
+    pub const CHROME: Phong = Phong {
+        color: Vec3::new(0.8, 0.8, 0.82),
+        ambient: 0.05,
+        diffuse: 0.6,
+        specular: 0.8,
+        shininess: 120.0,
+        reflectance: 0.8,
+    };
+
+    /// A matte prop for the mirror to show.
+    pub fn matte(color: Vec3) -> Phong {
+        Phong {
+            color,
+            specular: 0.2,
+            shininess: 20.0,
+            ..Phong::GLAZED
+        }
+    }
 
     /// Light reflected towards `to_eye` from one light in direction `to_light` (both unit)
     /// at a point with unit normal `n`, per unit of light intensity. Zero below the horizon.

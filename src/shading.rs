@@ -61,6 +61,14 @@ pub struct SurfacePoint {
     pub barycentric: [f32; 3],
     /// Whether the ray hit the side the face normal points to.
     pub front_face: bool,
+    /// A bound on the rounding error of each coordinate of `position` (pbrt-v4's, §6.8).
+    pub position_error: Vec3,
+}
+
+/// Higham's γ(n) = nε / (1 − nε): the relative error bound of n rounded f32 operations.
+pub fn gamma(n: u32) -> f32 {
+    let e = n as f32 * f32::EPSILON * 0.5;
+    e / (1.0 - e)
 }
 
 /// Builds the surface point for `hit`, seen along `ray`.
@@ -82,5 +90,8 @@ pub fn surface_point(mesh: &Mesh, hit: &MeshHit, ray: &Ray, normals: Normals) ->
         triangle: hit.triangle,
         barycentric: bary,
         front_face,
+        // b0·a + b1·b + b2·c in f32: seven roundings per coordinate.
+        position_error: gamma(7)
+            * ((bary[0] * a).abs() + (bary[1] * b).abs() + (bary[2] * c).abs()),
     }
 }

@@ -31,6 +31,21 @@ impl Camera {
         }
     }
 
+    /// The camera with its eye moved by `offset`, still aimed at the point `pivot` ahead of
+    /// the old eye: a small perturbation for tolerance tests.
+    pub fn nudged(&self, offset: Vec3, pivot: f32) -> Self {
+        let eye = self.eye + offset;
+        let forward = (self.eye + self.forward * pivot - eye).normalize();
+        let right = forward.cross(Vec3::Y).normalize();
+        Camera {
+            eye,
+            forward,
+            right,
+            up: right.cross(forward),
+            tan_half_fov: self.tan_half_fov,
+        }
+    }
+
     /// The ray through image position (`x`, `y`) in pixels, `y = 0` at the top; pixel centres
     /// sit at half-integers. The direction is unit length.
     pub fn ray(&self, x: f32, y: f32, width: u32, height: u32) -> Ray {

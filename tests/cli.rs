@@ -18,6 +18,7 @@ fn tmp(name: &str) -> PathBuf {
 
 const CH01: &str = env!("CARGO_BIN_EXE_ch01_cross_product");
 const CH02: &str = env!("CARGO_BIN_EXE_ch02_flat_shading");
+const CH06: &str = env!("CARGO_BIN_EXE_ch06_reflective");
 const CH08: &str = env!("CARGO_BIN_EXE_ch08_acceleration");
 const CH09: &str = env!("CARGO_BIN_EXE_ch09_stability");
 
@@ -260,4 +261,46 @@ fn ch09_prints_the_leak_table_as_json() {
     ] {
         assert!(rows[0].get(key).is_some(), "{key}");
     }
+}
+
+#[test]
+fn ch06_prints_acne_below_surface_and_terminator_figures() {
+    let dir = tmp("ch06");
+    let out = dir.join("ch06.png");
+    let o = run(
+        CH06,
+        &[
+            "--json",
+            "--width",
+            "96",
+            "--height",
+            "72",
+            "--depth",
+            "2",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["robust_acne_pixels"], 0);
+    assert!(v["naive_acne_pixels"].as_u64().unwrap() > 0);
+    assert_eq!(v["depth"], 2);
+    assert_eq!(v["acne"].as_array().unwrap().len(), 18, "3 offsets × 2 × 3");
+    for row in v["below_surface"].as_array().unwrap() {
+        assert_eq!(row["after_pixels"], 0, "{row}");
+    }
+    assert_eq!(v["terminator"].as_array().unwrap().len(), 8);
+    for key in [
+        "image",
+        "flat_image",
+        "acne_image",
+        "below_surface_image",
+        "terminator_image",
+    ] {
+        let path = v[key].as_str().unwrap();
+        assert!(image::open(path).is_ok(), "{key}: {path}");
+    }
+    assert_one_line_error(&run(CH06, &["--reflectance", "1.5"]), "--reflectance");
+    assert_one_line_error(&run(CH06, &["--depth", "99"]), "--depth");
 }

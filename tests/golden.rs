@@ -57,6 +57,31 @@ fn ch05_smooth_article_uv_matches_golden() {
     check_golden("ch05_smooth_article_uv");
 }
 
+#[test]
+fn ch06_reflective_flat_matches_golden() {
+    check_golden("ch06_reflective_flat");
+}
+
+#[test]
+fn ch06_reflective_smooth_matches_golden() {
+    check_golden("ch06_reflective_smooth");
+}
+
+#[test]
+fn ch06_below_surface_unbent_matches_golden() {
+    check_golden("ch06_below_surface_unbent");
+}
+
+#[test]
+fn ch06_terminator_flat_matches_golden() {
+    check_golden("ch06_terminator_flat");
+}
+
+#[test]
+fn ch06_terminator_hanika_matches_golden() {
+    check_golden("ch06_terminator_hanika");
+}
+
 /// The harness can fail: the flat teapot compared with the smooth golden is caught.
 #[test]
 fn flat_shading_fails_the_smooth_golden() {
@@ -75,6 +100,9 @@ fn each_chapter_changes_the_image() {
         ("ch03_cube_no_crease", "ch03_cube_crease"),
         ("ch02_flat_shading", "ch05_smooth_shading"),
         ("ch05_smooth_shading", "ch05_smooth_article_uv"),
+        ("ch05_smooth_shading", "ch06_reflective_smooth"),
+        ("ch06_reflective_flat", "ch06_reflective_smooth"),
+        ("ch06_terminator_flat", "ch06_terminator_hanika"),
     ];
     let mut recorded = serde_json::Map::new();
     for (before, after) in steps {
@@ -128,12 +156,8 @@ fn rounding_noise_stays_within_tolerance() {
         let golden = render_golden(name).unwrap();
         let mut scene = golden_scene(name).unwrap();
         let nudge = Vec3::new(1.0, -1.0, 1.0) * 1e-5 * scene.mesh.bounds().extent().length();
-        scene.camera = smoothray::camera::Camera::look_at(
-            scene.camera.eye + nudge,
-            scene.mesh.bounds().center(),
-            Vec3::Y,
-            35.0,
-        );
+        let pivot = (scene.camera.eye - scene.mesh.bounds().center()).length();
+        scene.camera = scene.camera.nudged(nudge, pivot);
         for light in &mut scene.lights {
             light.position += nudge;
         }

@@ -7,6 +7,7 @@ pub mod ch02_flat_shading;
 pub mod ch03_vertex_normals;
 pub mod ch04_uv_vs_barycentric;
 pub mod ch05_smooth_shading;
+pub mod ch06_reflective;
 pub mod ch08_acceleration;
 pub mod ch09_stability;
 
@@ -122,6 +123,17 @@ pub const CHAPTERS: &[Chapter] = &[
         key_figure: "smooth_mean_deg",
     },
     Chapter {
+        name: "ch06_reflective",
+        run: |a| {
+            ch06_reflective::run(
+                a,
+                ch06_reflective::DEFAULT_REFLECTANCE,
+                crate::scene::DEFAULT_DEPTH,
+            )
+        },
+        key_figure: "robust_acne_pixels",
+    },
+    Chapter {
         name: "ch08_acceleration",
         // The tour sweeps up to 10^5 triangles; the chapter alone goes to 10^6.
         run: |a| ch08_acceleration::run(a, Some(100_000), false, 3),
@@ -151,6 +163,11 @@ pub const GOLDEN_NAMES: &[&str] = &[
     "ch04_uv_vs_barycentric",
     "ch05_smooth_shading",
     "ch05_smooth_article_uv",
+    "ch06_reflective_flat",
+    "ch06_reflective_smooth",
+    "ch06_below_surface_unbent",
+    "ch06_terminator_flat",
+    "ch06_terminator_hanika",
 ];
 
 /// The tolerance golden `name` is checked with: heatmaps have their own (see `golden.rs`).
@@ -179,6 +196,29 @@ pub fn golden_scene(name: &str) -> crate::error::Result<Scene> {
         "ch05_smooth_article_uv" => {
             ch05_smooth_shading::scene(teapot()?, Weighting::Area, Interpolation::Article)
         }
+        "ch06_reflective_flat" | "ch06_reflective_smooth" => ch06_reflective::scene(
+            teapot()?,
+            name.ends_with("smooth"),
+            ch06_reflective::DEFAULT_REFLECTANCE,
+            crate::scene::DEFAULT_DEPTH,
+        ),
+        "ch06_below_surface_unbent" => Scene {
+            bend_reflections: false,
+            ..ch06_reflective::scene(
+                teapot()?,
+                true,
+                ch06_reflective::DEFAULT_REFLECTANCE,
+                crate::scene::DEFAULT_DEPTH,
+            )
+        },
+        "ch06_terminator_flat" | "ch06_terminator_hanika" => ch06_reflective::terminator_scene(
+            crate::teapot::teapot(ch06_reflective::TERMINATOR_IMAGE_TESSELLATION)?,
+            if name.ends_with("hanika") {
+                crate::scene::Terminator::Hanika
+            } else {
+                crate::scene::Terminator::Flat
+            },
+        ),
         other => {
             return Err(crate::error::Error::new(format!(
                 "no golden image named '{other}'"

@@ -44,7 +44,8 @@ fn tick(v: &f64) -> String {
         a if a >= 1e6 => format!("{}M", v / 1e6),
         a if a >= 1e4 => format!("{}k", v / 1e3),
         a if a >= 1.0 => format!("{}", (v * 100.0).round() / 100.0),
-        _ => format!("{}", (v * 1e4).round() / 1e4),
+        a if a >= 1e-3 || a == 0.0 => format!("{}", (v * 1e4).round() / 1e4),
+        _ => format!("{v:.0e}"),
     }
 }
 

@@ -52,6 +52,10 @@ pub enum Interpolation {
     Barycentric,
     /// The tutorial's u/v projection (chapter 4).
     Article,
+    /// No blend: the exact surface's normal at the hit (a reference; the teapot, sphere and
+    /// torus know theirs, other meshes fall back to flat). Not a flag value.
+    #[value(skip)]
+    Exact,
 }
 
 /// How a mesh hit becomes a colour.
@@ -165,6 +169,7 @@ impl Scene {
         match (&self.corner_normals, self.interpolation) {
             (Some(c), Interpolation::Barycentric) => Normals::Interpolated(c),
             (Some(c), Interpolation::Article) => Normals::ArticleUv(c),
+            (_, Interpolation::Exact) => Normals::Exact,
             (None, _) => Normals::Flat,
         }
     }

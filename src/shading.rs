@@ -18,6 +18,9 @@ pub enum Normals<'a> {
     Interpolated(&'a [[Vec3; 3]]),
     /// Blended from the same corner normals with the tutorial's u/v (chapter 4).
     ArticleUv(&'a [[Vec3; 3]]),
+    /// The exact surface's normal at the hit, where the mesh knows its surface: the
+    /// reference chapter 7 measures images against.
+    Exact,
 }
 
 /// The unit shading normal at a point of triangle `tri`, on the side its face normal points to.
@@ -41,6 +44,10 @@ pub fn shading_normal(
             let [na, nb, nc] = corners[tri];
             article_blend(&article_uv(position, a, b, c), na, nb, nc)
         }
+        Normals::Exact => mesh
+            .surface
+            .normal_at(tri, bary, position)
+            .unwrap_or(geometric),
     };
     // A zero-length blend (opposite corner normals) has no direction: use the face's.
     blend.try_normalize().unwrap_or(geometric)

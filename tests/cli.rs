@@ -19,6 +19,7 @@ fn tmp(name: &str) -> PathBuf {
 const CH01: &str = env!("CARGO_BIN_EXE_ch01_cross_product");
 const CH02: &str = env!("CARGO_BIN_EXE_ch02_flat_shading");
 const CH06: &str = env!("CARGO_BIN_EXE_ch06_reflective");
+const CH07: &str = env!("CARGO_BIN_EXE_ch07_speed_vs_accuracy");
 const CH08: &str = env!("CARGO_BIN_EXE_ch08_acceleration");
 const CH09: &str = env!("CARGO_BIN_EXE_ch09_stability");
 
@@ -303,4 +304,79 @@ fn ch06_prints_acne_below_surface_and_terminator_figures() {
     }
     assert_one_line_error(&run(CH06, &["--reflectance", "1.5"]), "--reflectance");
     assert_one_line_error(&run(CH06, &["--depth", "99"]), "--depth");
+}
+
+#[test]
+fn ch07_sweeps_charts_and_picks_the_cheapest_point_within_budget() {
+    let dir = tmp("ch07");
+    let out = dir.join("ch07.png");
+    let o = run(
+        CH07,
+        &[
+            "--json",
+            "--width",
+            "48",
+            "--height",
+            "36",
+            "--samples",
+            "1",
+            "--reps",
+            "1",
+            "--max-error",
+            "2",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(
+        points.len(),
+        2 * 7 * 6,
+        "2 surfaces × 7 tessellations × 6 methods"
+    );
+    let choice = &v["choice"];
+    let (cost, error) = (
+        choice["render_ms"].as_f64().unwrap(),
+        choice["mean_deg"].as_f64().unwrap(),
+    );
+    assert!(error <= 2.0, "{choice}");
+    assert_eq!(choice["pareto"], true);
+    for p in points.iter().filter(|p| p["surface"] == "teapot") {
+        if p["render_ms"].as_f64().unwrap() < cost {
+            assert!(
+                p["mean_deg"].as_f64().unwrap() > 2.0,
+                "cheaper within budget: {p}"
+            );
+        }
+    }
+    let csv = std::fs::read_to_string(v["csv"].as_str().unwrap()).unwrap();
+    assert_eq!(csv.lines().count(), 1 + points.len());
+    for chart in v["charts"].as_array().unwrap() {
+        let png = chart.as_str().unwrap();
+        assert!(image::open(png).is_ok(), "{png}");
+        assert!(std::path::Path::new(png).with_extension("svg").exists());
+    }
+    assert!(image::open(&out).is_ok());
+    assert_one_line_error(
+        &run(
+            CH07,
+            &[
+                "--max-error",
+                "1e-9",
+                "--width",
+                "16",
+                "--height",
+                "12",
+                "--reps",
+                "1",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+        ),
+        "no measured point",
+    );
+    assert_one_line_error(&run(CH07, &["--mesh", "cube"]), "teapot or sphere");
+    assert_one_line_error(&run(CH07, &["--max-error", "-1"]), "--max-error");
 }

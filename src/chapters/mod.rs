@@ -8,6 +8,7 @@ pub mod ch03_vertex_normals;
 pub mod ch04_uv_vs_barycentric;
 pub mod ch05_smooth_shading;
 pub mod ch06_reflective;
+pub mod ch07_speed_vs_accuracy;
 pub mod ch08_acceleration;
 pub mod ch09_stability;
 
@@ -132,6 +133,11 @@ pub const CHAPTERS: &[Chapter] = &[
             )
         },
         key_figure: "robust_acne_pixels",
+    },
+    Chapter {
+        name: "ch07_speed_vs_accuracy",
+        run: |a| ch07_speed_vs_accuracy::run(a, None, ch07_speed_vs_accuracy::DEFAULT_REPS),
+        key_figure: "cheapest_within_1_deg",
     },
     Chapter {
         name: "ch08_acceleration",

@@ -1,0 +1,118 @@
+//! Chapter 7: the sweep's accuracy figures behave as the mathematics says, the Pareto front
+//! is the set of undominated points, and `--max-error` picks the cheapest point in budget.
+
+use smoothray::chapters::ch07_speed_vs_accuracy::{
+    cheapest_within, mark_pareto, sweep, Point, SweepConfig,
+};
+
+/// A small sweep: the teapot at three tessellations, tiny images, one timed render each.
+fn small_sweep() -> Vec<Point> {
+    sweep(&SweepConfig {
+        surfaces: vec!["teapot".into()],
+        tessellations: vec![1, 4, 16],
+        size: (96, 72),
+        samples: 1,
+        reps: 1,
+    })
+    .unwrap()
+}
+
+fn find<'a>(points: &'a [Point], method: &str, n: u32) -> &'a Point {
+    points
+        .iter()
+        .find(|p| p.method == method && p.tessellation == n)
+        .unwrap_or_else(|| panic!("no point {method} n={n}"))
+}
+
+#[test]
+fn accuracy_improves_with_tessellation_and_barycentrics_beat_the_tutorial() {
+    let points = small_sweep();
+    assert_eq!(points.len(), 3 * 6, "3 tessellations × 6 methods");
+    for method in ["flat", "article_uv_area", "barycentric_area"] {
+        let errors: Vec<f64> = [1, 4, 16].map(|n| find(&points, method, n).mean_deg).into();
+        assert!(
+            errors.windows(2).all(|w| w[1] < w[0]),
+            "{method}: {errors:?}"
+        );
+        let image: Vec<f64> = [1, 4, 16]
+            .map(|n| find(&points, method, n).image_rms)
+            .into();
+        assert!(image.windows(2).all(|w| w[1] < w[0]), "{method}: {image:?}");
+    }
+    for n in [4, 16] {
+        let (flat, article, bary) = (
+            find(&points, "flat", n).mean_deg,
+            find(&points, "article_uv_area", n).mean_deg,
+            find(&points, "barycentric_area", n).mean_deg,
+        );
+        assert!(
+            bary < article && article < flat,
+            "n={n}: {bary} {article} {flat}"
+        );
+    }
+    for p in &points {
+        assert!(p.render_ms > 0.0 && p.ns_per_normal > 0.0, "{p:?}");
+        assert!(p.p95_deg >= p.mean_deg && p.max_deg >= p.p95_deg, "{p:?}");
+    }
+}
+
+/// The choice meets the budget, no cheaper measured point does, and it lies on the front.
+#[test]
+fn max_error_picks_the_cheapest_point_within_budget() {
+    let points = small_sweep();
+    let mut budgets: Vec<f64> = points.iter().map(|p| p.mean_deg * 1.01).collect();
+    budgets.sort_by(f64::total_cmp);
+    for budget in budgets {
+        let choice = cheapest_within(&points, "teapot", budget).expect("a point within");
+        assert!(choice.mean_deg <= budget);
+        for p in &points {
+            if p.render_ms < choice.render_ms {
+                assert!(p.mean_deg > budget, "{p:?} is cheaper and within {budget}");
+            }
+        }
+        assert!(
+            choice.pareto,
+            "the cheapest point in budget is dominated: {choice:?}"
+        );
+    }
+    let best = points.iter().map(|p| p.mean_deg).fold(f64::MAX, f64::min);
+    assert!(cheapest_within(&points, "teapot", best * 0.5).is_none());
+    assert!(
+        cheapest_within(&points, "sphere", 90.0).is_none(),
+        "not swept"
+    );
+}
+
+fn point(surface: &str, render_ms: f64, mean_deg: f64) -> Point {
+    Point {
+        surface: surface.into(),
+        method: "flat".into(),
+        tessellation: 1,
+        triangles: 1,
+        render_ms,
+        ns_per_normal: 1.0,
+        mean_deg,
+        p95_deg: mean_deg,
+        max_deg: mean_deg,
+        image_rms: 0.1,
+        image_ssim: 0.9,
+        pareto: false,
+    }
+}
+
+/// The front by hand: (1, 10) (2, 5) (4, 1) are undominated; (3, 6) is beaten by (2, 5);
+/// (4, 2) by (4, 1); a point of another surface is judged only against its own.
+#[test]
+fn pareto_front_is_the_undominated_points() {
+    let mut points = vec![
+        point("a", 1.0, 10.0),
+        point("a", 2.0, 5.0),
+        point("a", 3.0, 6.0),
+        point("a", 4.0, 1.0),
+        point("a", 4.0, 2.0),
+        point("b", 9.0, 9.0),
+    ];
+    mark_pareto(&mut points);
+    let front: Vec<bool> = points.iter().map(|p| p.pareto).collect();
+    assert_eq!(front, [true, true, false, true, false, true]);
+}

@@ -1,5 +1,5 @@
 //! The chapter tour: every chapter in order, each image and its figures under `out/`
-//! (`out/<chapter>.png`, `out/<chapter>.json`), then a summary table.
+//! (`out/<chapter>.png`, `out/<chapter>.json`), then a summary table and `out/report.html`.
 //!
 //! Run: `cargo run --release --bin tour`
 
@@ -8,6 +8,7 @@ use smoothray::chapters::CHAPTERS;
 use smoothray::cli::{self, CommonArgs};
 use smoothray::output::write_atomic;
 use smoothray::progress::Progress;
+use smoothray::report::write_report;
 use std::time::Instant;
 
 /// Runs every chapter in order with the same flags and prints a summary.
@@ -41,6 +42,13 @@ fn main() {
             progress.inc();
         }
         progress.finish();
+        // The report gathers every chapter's golden, current render and figures in one page.
+        let dir = a
+            .out_path("tour")
+            .parent()
+            .map(|d| d.to_path_buf())
+            .unwrap_or_default();
+        let report = write_report(&dir)?;
         if a.json {
             let summary: Vec<_> = rows
                 .iter()
@@ -50,8 +58,10 @@ fn main() {
                 .collect();
             println!(
                 "{}",
-                serde_json::to_string_pretty(&serde_json::json!({ "chapters": summary }))
-                    .unwrap_or_default()
+                serde_json::to_string_pretty(
+                    &serde_json::json!({ "chapters": summary, "report": report.page })
+                )
+                .unwrap_or_default()
             );
         } else {
             println!(
@@ -67,6 +77,10 @@ fn main() {
                     format!("{key} {value}")
                 );
             }
+            println!(
+                "report: {} ({} images; open it in a browser)",
+                report.page, report.images
+            );
         }
         Ok(())
     });

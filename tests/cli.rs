@@ -20,6 +20,8 @@ const CH01: &str = env!("CARGO_BIN_EXE_ch01_cross_product");
 const CH02: &str = env!("CARGO_BIN_EXE_ch02_flat_shading");
 const CH06: &str = env!("CARGO_BIN_EXE_ch06_reflective");
 const CH07: &str = env!("CARGO_BIN_EXE_ch07_speed_vs_accuracy");
+const COMPARE: &str = env!("CARGO_BIN_EXE_compare");
+const UPDATE_GOLDENS: &str = env!("CARGO_BIN_EXE_update_goldens");
 const CH08: &str = env!("CARGO_BIN_EXE_ch08_acceleration");
 const CH09: &str = env!("CARGO_BIN_EXE_ch09_stability");
 
@@ -379,4 +381,53 @@ fn ch07_sweeps_charts_and_picks_the_cheapest_point_within_budget() {
     );
     assert_one_line_error(&run(CH07, &["--mesh", "cube"]), "teapot or sphere");
     assert_one_line_error(&run(CH07, &["--max-error", "-1"]), "--max-error");
+}
+
+#[test]
+fn compare_two_files_writes_its_pictures_and_prints_json() {
+    let dir = tmp("compare");
+    let golden = |n: &str| format!("{}/golden/{n}.png", env!("CARGO_MANIFEST_DIR"));
+    let (a, b) = (golden("ch02_flat_shading"), golden("ch05_smooth_shading"));
+    let out = dir.to_str().unwrap();
+    let o = run(
+        COMPARE,
+        &[&a, &b, "--json", "--out", out, "--threshold", "10"],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in ["side_by_side", "heatmap", "flip_map"] {
+        assert!(image::open(v[key].as_str().unwrap()).is_ok(), "{key}");
+    }
+    let over = v["over_threshold_percent"].as_f64().unwrap();
+    assert!(over > 0.0 && over < 100.0 * v["changed_fraction"].as_f64().unwrap());
+    assert!(v["ssim"].as_f64().unwrap() < 1.0 && v["flip_mean"].as_f64().unwrap() > 0.0);
+    assert_eq!(v["threshold_levels"], 10);
+    let text = run(COMPARE, &["--chapters", "ch02", "ch05", "--out", out]);
+    assert!(text.status.success());
+    let text = String::from_utf8_lossy(&text.stdout);
+    for word in ["ssim", "rms", "flip", "over threshold"] {
+        assert!(text.contains(word), "{word} in {text}");
+    }
+    assert_one_line_error(&run(COMPARE, &["no_such.png", &b]), "no_such.png");
+    let small = dir.join("small.png");
+    image::RgbImage::new(4, 4).save(&small).unwrap();
+    assert_one_line_error(
+        &run(COMPARE, &[&a, small.to_str().unwrap()]),
+        "differ in size",
+    );
+    assert_one_line_error(&run(COMPARE, &["--chapters", "ch02", "ch99"]), "ch99");
+    assert_one_line_error(&run(COMPARE, &[&a]), "B");
+}
+
+#[test]
+fn update_goldens_dry_run_finds_every_golden_unchanged() {
+    let o = run(UPDATE_GOLDENS, &["--dry-run", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["changed"].as_array().unwrap().len(), 0, "{v}");
+    assert_eq!(v["written"], 0);
+    assert_eq!(
+        v["goldens"].as_array().unwrap().len(),
+        smoothray::chapters::GOLDEN_NAMES.len()
+    );
 }

@@ -1,5 +1,6 @@
 //! Golden images: every chapter's image against its reference, the harness's teeth, and
-//! determinism. Update with `UPDATE_GOLDEN=1 cargo test --test golden`, then `cargo insta review`.
+//! determinism. Update with `cargo run --release --bin update_goldens`, then `cargo insta review`
+//! (`UPDATE_GOLDEN=1 cargo test --test golden` does the same from the tests).
 
 use glam::Vec3;
 use smoothray::chapters::{
@@ -198,7 +199,7 @@ fn a_missing_golden_fails_with_the_update_command() {
     let image = image::RgbImage::new(4, 4);
     let err = golden::check("no_such_chapter", &image, &TOLERANCE).unwrap_err();
     assert!(
-        err.contains("missing") && err.contains("UPDATE_GOLDEN=1"),
+        err.contains("missing") && err.contains("update_goldens"),
         "{err}"
     );
     assert!(!golden::golden_path("no_such_chapter").exists());

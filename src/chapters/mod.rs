@@ -94,6 +94,8 @@ pub struct Chapter {
     pub run: fn(&CommonArgs) -> Result<Figures>,
     /// The key in its figures that sums it up.
     pub key_figure: &'static str,
+    /// Its idea in a sentence (for the tour and the report).
+    pub idea: &'static str,
 }
 
 /// Every chapter, in order.
@@ -102,26 +104,31 @@ pub const CHAPTERS: &[Chapter] = &[
         name: "ch01_cross_product",
         run: ch01_cross_product::run,
         key_figure: "area_error_percent",
+        idea: "A triangle's face normal is the cross product of two edges; its winding decides which way it points.",
     },
     Chapter {
         name: "ch02_flat_shading",
         run: ch02_flat_shading::run,
         key_figure: "render_ms",
+        idea: "One normal per triangle: Phong lighting shows every facet of the teapot.",
     },
     Chapter {
         name: "ch03_vertex_normals",
         run: |a| ch03_vertex_normals::run(a, ch03_vertex_normals::DEFAULT_CREASE_DEG),
         key_figure: "two_sided_sheet_fallbacks",
+        idea: "A vertex normal is the sum of its faces' normals; the weights (uniform, area, angle, Max) decide how good it is.",
     },
     Chapter {
         name: "ch04_uv_vs_barycentric",
         run: ch04_uv_vs_barycentric::run,
         key_figure: "teapot_mean_deg",
+        idea: "The tutorial's u/v (acos of a projection) against true barycentric coordinates: where and by how much it is wrong.",
     },
     Chapter {
         name: "ch05_smooth_shading",
         run: |a| ch05_smooth_shading::run(a, Weighting::Area, Interpolation::Barycentric),
         key_figure: "smooth_mean_deg",
+        idea: "Corner normals blended across each triangle: the facets vanish, the silhouette stays polygonal.",
     },
     Chapter {
         name: "ch06_reflective",
@@ -133,22 +140,26 @@ pub const CHAPTERS: &[Chapter] = &[
             )
         },
         key_figure: "robust_acne_pixels",
+        idea: "A mirror teapot, and secondary rays that stay stable: robust offsets, reflections bent above the surface, Hanika's terminator fix.",
     },
     Chapter {
         name: "ch07_speed_vs_accuracy",
         run: |a| ch07_speed_vs_accuracy::run(a, None, ch07_speed_vs_accuracy::DEFAULT_REPS),
         key_figure: "cheapest_within_1_deg",
+        idea: "Every method at every tessellation, cost against error, the Pareto front and the cheapest point within a budget.",
     },
     Chapter {
         name: "ch08_acceleration",
         // The tour sweeps up to 10^5 triangles; the chapter alone goes to 10^6.
         run: |a| ch08_acceleration::run(a, Some(100_000), false, 3),
         key_figure: "largest_teapot_bvh_speedup",
+        idea: "Brute force against a BVH, from 100 to a million triangles, beside Embree.",
     },
     Chapter {
         name: "ch09_stability",
         run: ch09_stability::run,
         key_figure: "watertight_leaks",
+        idea: "Rays aimed exactly where methods fail: shared edges and vertices, far from the origin, at tiny and huge scales.",
     },
 ];
 

@@ -1,0 +1,66 @@
+//! The report: `out/report.html`, a static page with every chapter's golden, current render,
+//! difference and FLIP map, metrics, and the figures, pictures and charts the tour left in
+//! `out/` (run the tour first for those). Open it in any browser; no server needed.
+//!
+//! Run: `cargo run --release --bin report`
+//! `--check-screenshot PNG` instead checks that a browser's screenshot of the page is not
+//! blank (used by `.ci/check_report`).
+
+use clap::Parser;
+use smoothray::cli;
+use smoothray::error::Error;
+use smoothray::output::read_png;
+use smoothray::report::{distinct_colors, write_report};
+use std::path::PathBuf;
+
+/// Write the HTML report of every chapter, or check a screenshot of it.
+#[derive(Parser)]
+#[command(version, about)]
+struct Args {
+    /// The folder the tour wrote into, and where report.html goes.
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// Print exactly one JSON object on stdout instead of a summary.
+    #[arg(long)]
+    json: bool,
+    /// Check that this screenshot of the page shows something (more than 16 colours).
+    #[arg(long, value_name = "PNG")]
+    check_screenshot: Option<PathBuf>,
+}
+
+fn main() {
+    let args: Args = cli::parse();
+    cli::run(|| {
+        if let Some(shot) = &args.check_screenshot {
+            let colors = distinct_colors(&read_png(shot)?);
+            if colors <= 16 {
+                return Err(Error::new(format!(
+                    "{}: the screenshot is blank ({colors} colours)",
+                    shot.display()
+                )));
+            }
+            println!("{}: {colors} colours, not blank", shot.display());
+            return Ok(());
+        }
+        let report = write_report(&args.out)?;
+        if args.json {
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&report).unwrap_or_default()
+            );
+        } else {
+            let failing: Vec<_> = report.goldens.iter().filter(|g| !g.passes).collect();
+            println!(
+                "{}: {} images, {} goldens ({} failing)",
+                report.page,
+                report.images,
+                report.goldens.len(),
+                failing.len()
+            );
+            for g in failing {
+                println!("  failing: {}", g.name);
+            }
+        }
+        Ok(())
+    });
+}

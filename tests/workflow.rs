@@ -1,0 +1,162 @@
+//! The reader's workflow: updating goldens lists exactly what changed and writes only that;
+//! compare writes its pictures and measures; the report links every image it shows.
+
+use smoothray::chapters::{golden_scene, render_golden, render_golden_scene, GOLDEN_NAMES};
+use smoothray::compare::{compare_images, golden_for, over_threshold_percent};
+use smoothray::golden::{apply_updates, golden_path, plan_updates, Change};
+use std::path::PathBuf;
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("workflow")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A copy of the goldens to update without touching the real ones.
+fn golden_copy(name: &str) -> PathBuf {
+    let dir = tmp(name);
+    for g in GOLDEN_NAMES {
+        std::fs::copy(golden_path(g), dir.join(format!("{g}.png"))).unwrap();
+    }
+    dir
+}
+
+/// Dimming the key light of every scene changes exactly the goldens it lights: not the
+/// unlit normals of chapter 1, not chapter 4's heatmap, not the terminator scenes (their own
+/// light). Only those are written, and afterwards nothing is left to update.
+#[test]
+fn a_dimmer_key_light_updates_exactly_the_lit_goldens() {
+    let dir = golden_copy("dim");
+    let dimmed = |name: &str| {
+        let mut scene = golden_scene(name)?;
+        if !name.starts_with("ch06_terminator") {
+            scene.lights[0].intensity *= 0.9;
+        }
+        Ok(render_golden_scene(name, &scene))
+    };
+    let updates = plan_updates(GOLDEN_NAMES, &dir, dimmed).unwrap();
+    let changed: Vec<&str> = updates
+        .iter()
+        .filter(|u| u.change != Change::Unchanged)
+        .map(|u| u.name.as_str())
+        .collect();
+    let expected: Vec<&str> = GOLDEN_NAMES
+        .iter()
+        .copied()
+        .filter(|n| {
+            !["ch01_cross_product", "ch04_uv_vs_barycentric"].contains(n)
+                && !n.starts_with("ch06_terminator")
+        })
+        .collect();
+    assert_eq!(changed, expected);
+    for u in &updates {
+        if let Change::Changed(m) = &u.change {
+            assert!(
+                m.max_channel_diff > 0 && m.flip_mean > 0.0,
+                "{}: {m:?}",
+                u.name
+            );
+        }
+    }
+    let before = std::fs::read(dir.join("ch01_cross_product.png")).unwrap();
+    assert_eq!(apply_updates(&updates, &dir).unwrap(), expected.len());
+    assert_eq!(
+        std::fs::read(dir.join("ch01_cross_product.png")).unwrap(),
+        before
+    );
+    let again = plan_updates(GOLDEN_NAMES, &dir, dimmed).unwrap();
+    assert!(again.iter().all(|u| u.change == Change::Unchanged));
+    // No temporary files are left behind by the atomic writes.
+    let leftovers = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .starts_with('.')
+        })
+        .count();
+    assert_eq!(leftovers, 0);
+}
+
+/// With nothing changed, the current goldens are all unchanged, and a missing one is new.
+#[test]
+fn unchanged_goldens_are_unchanged_and_missing_ones_new() {
+    let dir = golden_copy("same");
+    std::fs::remove_file(dir.join("ch02_flat_shading.png")).unwrap();
+    let updates = plan_updates(GOLDEN_NAMES, &dir, render_golden).unwrap();
+    for u in &updates {
+        let expected = if u.name == "ch02_flat_shading" {
+            Change::New
+        } else {
+            Change::Unchanged
+        };
+        assert_eq!(u.change, expected, "{}", u.name);
+    }
+}
+
+#[test]
+fn compare_writes_three_pictures_and_measures() {
+    let dir = tmp("compare");
+    let flat = render_golden("ch02_flat_shading").unwrap();
+    let smooth = render_golden("ch05_smooth_shading").unwrap();
+    let c = compare_images(("flat", &flat), ("smooth", &smooth), 2, &dir).unwrap();
+    for p in [&c.side_by_side, &c.heatmap, &c.flip_map] {
+        let img = image::open(p).unwrap();
+        assert!(img.width() >= flat.width(), "{p}");
+    }
+    assert_eq!(
+        image::open(&c.side_by_side).unwrap().width(),
+        3 * flat.width() + 8
+    );
+    assert!(
+        c.metrics.ssim < 0.999 && c.metrics.flip_mean > 0.001,
+        "{c:?}"
+    );
+    assert!((c.over_threshold_percent - c.metrics.changed_fraction * 100.0).abs() < 1e-9);
+    assert!(over_threshold_percent(&flat, &smooth, 50) < c.over_threshold_percent);
+    let same = compare_images(("a", &flat), ("b", &flat), 0, &dir).unwrap();
+    assert_eq!(same.metrics.flip_mean, 0.0);
+    assert_eq!(same.over_threshold_percent, 0.0);
+    assert!(same.metrics.ssim > 0.99999);
+}
+
+#[test]
+fn chapters_name_their_goldens() {
+    assert_eq!(golden_for("ch05").unwrap(), "ch05_smooth_shading");
+    assert_eq!(golden_for("5").unwrap(), "ch05_smooth_shading");
+    assert_eq!(
+        golden_for("ch05_smooth_article_uv").unwrap(),
+        "ch05_smooth_article_uv"
+    );
+    assert_eq!(golden_for("ch06").unwrap(), "ch06_reflective_flat");
+    for bad in ["ch99", "ch07", "teapot", ""] {
+        let e = golden_for(bad).unwrap_err().to_string();
+        assert!(e.contains("no such chapter image"), "{bad}: {e}");
+    }
+}
+
+/// The report shows every golden with its three comparison images, and every image it links
+/// exists beside it.
+#[test]
+fn the_report_links_only_images_that_exist() {
+    let dir = tmp("report");
+    let report = smoothray::report::write_report(&dir).unwrap();
+    let html = std::fs::read_to_string(&report.page).unwrap();
+    let sources: Vec<&str> = html
+        .split("src=\"")
+        .skip(1)
+        .map(|s| &s[..s.find('"').unwrap()])
+        .collect();
+    assert_eq!(sources.len(), report.images);
+    assert_eq!(report.images, 4 * GOLDEN_NAMES.len(), "no tour figures yet");
+    for src in sources {
+        assert!(dir.join(src).exists(), "{src}");
+    }
+    assert!(report.goldens.iter().all(|g| g.passes));
+    assert!(html.contains("data") && html.contains("imagesBroken"));
+}

@@ -38,6 +38,15 @@ pub fn read_png(path: &Path) -> Result<RgbImage> {
     Ok(img.into_rgb8())
 }
 
+/// A file beside `base` named after it: `out/ch06.png` with `flat`, `png` is `out/ch06_flat.png`.
+pub fn beside(base: &Path, suffix: &str, extension: &str) -> PathBuf {
+    let stem = base
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    base.with_file_name(format!("{stem}_{suffix}.{extension}"))
+}
+
 /// A sibling name unique to this process: `.name.png.tmp-<pid>`.
 fn temporary_name(path: &Path) -> PathBuf {
     let file = path

@@ -8,7 +8,7 @@ use crate::figures::Figures;
 use crate::golden::{compare, difference_heatmap};
 use crate::mesh::Mesh;
 use crate::normals::Weighting;
-use crate::output::write_png;
+use crate::output::{beside, write_png};
 use crate::picture::side_by_side;
 use crate::render::{par_pixels, render};
 use crate::scene::{Interpolation, Scene};
@@ -82,12 +82,7 @@ pub fn run(
     let smooth_image = render(&smooth, w, h, args.samples).to_rgb8();
     let path = args.out_path("ch05_smooth_shading");
     write_png(&path, &smooth_image)?;
-    let comparison_path = path.with_file_name(format!(
-        "{}_vs_flat.png",
-        path.file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default()
-    ));
+    let comparison_path = beside(&path, "vs_flat", "png");
     let diff = difference_heatmap(&flat_image, &smooth_image);
     write_png(
         &comparison_path,

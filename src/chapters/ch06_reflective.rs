@@ -11,7 +11,7 @@ use crate::golden::difference_heatmap;
 use crate::material::Phong;
 use crate::mesh::{Bounds, Mesh};
 use crate::normals::Weighting;
-use crate::output::write_png;
+use crate::output::{beside, write_png};
 use crate::picture::side_by_side;
 use crate::ray::Ray;
 use crate::render::{encode_srgb, par_pixels, render};
@@ -22,7 +22,6 @@ use crate::secondary::RayOffset;
 use crate::shading::surface_point;
 use glam::Vec3;
 use image::RgbImage;
-use std::path::{Path, PathBuf};
 
 /// The chapter's mirror: chrome, reflectance 0.8.
 pub const DEFAULT_REFLECTANCE: f32 = Phong::CHROME.reflectance;
@@ -325,15 +324,6 @@ pub fn terminator_table(size: (u32, u32)) -> Result<Vec<TerminatorRow>> {
     Ok(rows)
 }
 
-/// `base` with `_suffix` before the extension: `out/ch06.png` → `out/ch06_flat.png`.
-fn beside(base: &Path, suffix: &str) -> PathBuf {
-    let stem = base
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    base.with_file_name(format!("{stem}_{suffix}.png"))
-}
-
 /// Runs chapter 6: the smooth and flat mirror images, and the acne, below-surface and
 /// terminator tables with their comparison strips.
 pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
@@ -345,7 +335,7 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
     let smooth = scene(mesh.clone(), true, reflectance, depth);
     let flat = scene(mesh.clone(), false, reflectance, depth);
     write_png(&path, &render(&smooth, w, h, args.samples).to_rgb8())?;
-    let flat_path = beside(&path, "flat");
+    let flat_path = beside(&path, "flat", "png");
     write_png(&flat_path, &render(&flat, w, h, args.samples).to_rgb8())?;
 
     eprintln!("acne: 3 offsets x 2 shadings x 3 translations, each against its oracle");
@@ -362,7 +352,7 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
     let (robust_far, _) = render_logged(&far_scene, w, h);
     far_scene.offset = RayOffset::Naive;
     let (naive_far, _) = render_logged(&far_scene, w, h);
-    let acne_path = beside(&path, "acne_1e5");
+    let acne_path = beside(&path, "acne_1e5", "png");
     write_png(
         &acne_path,
         &side_by_side(&[
@@ -374,7 +364,7 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
 
     let (below_smooth, before, after) = below_surface(&smooth, (w, h));
     let (below_flat, _, _) = below_surface(&flat, (w, h));
-    let below_path = beside(&path, "below_surface");
+    let below_path = beside(&path, "below_surface", "png");
     write_png(
         &below_path,
         &side_by_side(&[&before, &after, &difference_heatmap(&before, &after)]),
@@ -395,7 +385,7 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
         args.samples,
     );
     let (jagged, lifted) = (jagged.to_rgb8(), lifted.to_rgb8());
-    let terminator_path = beside(&path, "terminator");
+    let terminator_path = beside(&path, "terminator", "png");
     write_png(
         &terminator_path,
         &side_by_side(&[&jagged, &lifted, &difference_heatmap(&jagged, &lifted)]),

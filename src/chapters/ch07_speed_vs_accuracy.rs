@@ -9,7 +9,7 @@ use crate::figures::Figures;
 use crate::golden::compare;
 use crate::mesh::Mesh;
 use crate::normals::{corner_normals, Weighting};
-use crate::output::{write_atomic, write_png};
+use crate::output::{beside, write_atomic, write_png};
 use crate::progress::Progress;
 use crate::render::{par_pixels, render};
 use crate::scene::{Interpolation, Scene};
@@ -17,7 +17,7 @@ use crate::shading::{shading_normal, Normals};
 use crate::stats::{angle_deg, AngleStats};
 use image::RgbImage;
 use std::hint::black_box;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 /// Teapot (and sphere) tessellations swept.
@@ -368,15 +368,6 @@ pub fn chart(points: &[Point], surface: &str, axis: ErrorAxis) -> Chart {
         }),
         legend: SeriesLabelPosition::UpperRight,
     }
-}
-
-/// `base` with `_suffix` and extension `ext`.
-fn beside(base: &Path, suffix: &str, ext: &str) -> PathBuf {
-    let stem = base
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    base.with_file_name(format!("{stem}_{suffix}.{ext}"))
 }
 
 /// Criterion's own median ns per normal, if `cargo bench --bench normals` has run here.

@@ -176,7 +176,7 @@ pub enum Change {
     Unchanged,
     /// Different pixels: the metrics of the new render against the old golden.
     Changed(Metrics),
-    /// No golden yet.
+    /// No golden yet, or one of another size (nothing to compare pixel by pixel).
     New,
 }
 

@@ -38,6 +38,10 @@ fn accuracy_improves_with_tessellation_and_barycentrics_beat_the_tutorial() {
             .map(|n| find(&points, method, n).image_rms)
             .into();
         assert!(image.windows(2).all(|w| w[1] < w[0]), "{method}: {image:?}");
+        let flip: Vec<f64> = [1, 4, 16]
+            .map(|n| find(&points, method, n).image_flip)
+            .into();
+        assert!(flip.windows(2).all(|w| w[1] < w[0]), "{method}: {flip:?}");
     }
     for n in [4, 16] {
         let (flat, article, bary) = (
@@ -96,6 +100,7 @@ fn point(surface: &str, render_ms: f64, mean_deg: f64) -> Point {
         max_deg: mean_deg,
         image_rms: 0.1,
         image_ssim: 0.9,
+        image_flip: 0.1,
         pareto: false,
     }
 }

@@ -112,6 +112,8 @@ pub struct Point {
     pub image_rms: f64,
     /// SSIM of the image against the reference.
     pub image_ssim: f64,
+    /// Mean FLIP (perceptual error, 0 = identical) of the image against the reference.
+    pub image_flip: f64,
     /// No other point of this surface is both cheaper (render_ms) and more accurate (mean_deg).
     pub pareto: bool,
 }
@@ -251,6 +253,7 @@ pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
                     max_deg: error.max_deg,
                     image_rms: metrics.rms,
                     image_ssim: metrics.ssim,
+                    image_flip: metrics.flip_mean,
                     pareto: false,
                 });
                 progress.inc();
@@ -292,11 +295,11 @@ pub fn cheapest_within<'a>(points: &'a [Point], surface: &str, max_deg: f64) -> 
 /// Writes the table as CSV.
 pub fn write_csv(points: &[Point], path: &Path) -> Result<()> {
     let mut csv = String::from(
-        "surface,method,tessellation,triangles,render_ms,ns_per_normal,mean_deg,p95_deg,max_deg,image_rms,image_ssim,pareto\n",
+        "surface,method,tessellation,triangles,render_ms,ns_per_normal,mean_deg,p95_deg,max_deg,image_rms,image_ssim,image_flip,pareto\n",
     );
     for p in points {
         csv += &format!(
-            "{},{},{},{},{:.3},{:.2},{:.4},{:.4},{:.4},{:.5},{:.5},{}\n",
+            "{},{},{},{},{:.3},{:.2},{:.4},{:.4},{:.4},{:.5},{:.5},{:.5},{}\n",
             p.surface,
             p.method,
             p.tessellation,
@@ -308,6 +311,7 @@ pub fn write_csv(points: &[Point], path: &Path) -> Result<()> {
             p.max_deg,
             p.image_rms,
             p.image_ssim,
+            p.image_flip,
             p.pareto
         );
     }

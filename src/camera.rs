@@ -46,6 +46,23 @@ impl Camera {
         }
     }
 
+    /// Where `p` appears in the image (pixels, `y = 0` at the top), if it is in front of the
+    /// camera: the inverse of `ray`.
+    pub fn project(&self, p: Vec3, width: u32, height: u32) -> Option<(f32, f32)> {
+        let d = p - self.eye;
+        let z = d.dot(self.forward);
+        if z <= 0.0 {
+            return None;
+        }
+        let aspect = width as f32 / height as f32;
+        let px = d.dot(self.right) / z / (aspect * self.tan_half_fov);
+        let py = d.dot(self.up) / z / self.tan_half_fov;
+        Some((
+            (px + 1.0) * 0.5 * width as f32,
+            (1.0 - py) * 0.5 * height as f32,
+        ))
+    }
+
     /// The ray through image position (`x`, `y`) in pixels, `y = 0` at the top; pixel centres
     /// sit at half-integers. The direction is unit length.
     pub fn ray(&self, x: f32, y: f32, width: u32, height: u32) -> Ray {

@@ -43,8 +43,8 @@ pub struct Tolerance {
 /// is for other platforms (another libm, FMA contraction). It was bounded by re-rendering every
 /// golden scene with the camera and lights moved by 1e-5 of the scene size, a stand-in for
 /// rounding differences that flips a few silhouette and shadow-edge pixels. Worst measured
-/// (ch02): SSIM 0.99970, RMS 0.00092, 0.098% of pixels changed; mean FLIP at most 0.00043
-/// (ch06_below_surface_unbent). The limits sit at about 3× that;
+/// (ch02): SSIM 0.99970, RMS 0.00092, 0.098% of pixels changed; mean FLIP at most 0.00044
+/// (ch09_leaks). The limits sit at about 3× that;
 /// `tests/golden.rs` re-measures it on every golden and checks that a moved light or flipped
 /// faces fail by a wide margin.
 pub const TOLERANCE: Tolerance = Tolerance {

@@ -83,6 +83,11 @@ fn ch06_terminator_hanika_matches_golden() {
     check_golden("ch06_terminator_hanika");
 }
 
+#[test]
+fn ch09_leaks_matches_golden() {
+    check_golden("ch09_leaks");
+}
+
 /// The harness can fail: the flat teapot compared with the smooth golden is caught.
 #[test]
 fn flat_shading_fails_the_smooth_golden() {

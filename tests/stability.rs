@@ -239,3 +239,22 @@ fn hostile_scenes_never_put_nan_in_a_pixel() {
         }
     }
 }
+
+/// Chapter 9's picture marks leaks: none on the watertight half, many on Möller–Trumbore's.
+#[test]
+fn the_leak_picture_marks_only_moller_trumbore() {
+    use smoothray::chapters::ch09_stability::{leak_picture, picture_scene};
+    let (w, h) = (160, 120);
+    let img = leak_picture(&picture_scene(smoothray::teapot::teapot(8).unwrap()), w, h);
+    let red = |x0: u32| {
+        (x0..x0 + w)
+            .flat_map(|x| (0..h).map(move |y| (x, y)))
+            .filter(|&(x, y)| {
+                let [r, g, b] = img.get_pixel(x, y).0;
+                r > 200 && g < 60 && b < 60
+            })
+            .count()
+    };
+    assert_eq!(red(0), 0, "the watertight half shows leaks");
+    assert!(red(w + 4) > 50, "the Möller–Trumbore half shows few leaks");
+}

@@ -9,6 +9,7 @@ use crate::figures::Figures;
 use crate::mesh::Mesh;
 use crate::normals::face_normal;
 use crate::ray::Ray;
+use crate::scene::Scene;
 use crate::triangle::{intersect_moller_trumbore, intersect_watertight, WatertightRay};
 use glam::Vec3;
 use std::collections::HashMap;
@@ -76,6 +77,9 @@ pub struct LeakRow {
     /// Rays that hit a triangle there, but that the BVH (same test) loses: a box culled by
     /// rounding.
     pub bvh_losses: usize,
+    /// The points the leaking rays (exact or near) aimed at, for the picture.
+    #[serde(skip)]
+    pub leaked_at: Vec<Vec3>,
 }
 
 /// Where each ray aims (a shared edge's midpoint or a shared vertex), the triangles that touch
@@ -182,6 +186,7 @@ pub fn leak_row(mesh: &Mesh, transform: &Transform, method: Method) -> LeakRow {
         })
         .collect();
     let (mut rays, mut leaks, mut losses) = ([0; 2], [0; 2], 0);
+    let mut leaked_at = Vec::new();
     for target in targets(&mesh) {
         let is_vertex = target.ends.is_none();
         let n = target.outward;
@@ -238,7 +243,10 @@ pub fn leak_row(mesh: &Mesh, transform: &Transform, method: Method) -> LeakRow {
                 .map(|h| h.t)
                 .reduce(f32::min);
             match local {
-                None => leaks[family] += 1,
+                None => {
+                    leaks[family] += 1;
+                    leaked_at.push(target.point);
+                }
                 Some(t) => {
                     let found = bvh.intersect_with(&ray, f32::INFINITY, method);
                     if found.is_none_or(|h| h.hit.t > t) {
@@ -260,7 +268,67 @@ pub fn leak_row(mesh: &Mesh, transform: &Transform, method: Method) -> LeakRow {
         near_rays: rays[1],
         near_leaks: leaks[1],
         bvh_losses: losses,
+        leaked_at,
     }
+}
+
+/// Radius of a leak's mark, in pixels.
+const DOT_RADIUS: f32 = 1.2;
+
+/// Chapter 9's picture: `scene`'s mesh with the points where rays slipped through marked in
+/// red (a soft dot where the point is visible), the watertight test on the left and
+/// Möller–Trumbore on the right.
+pub fn leak_picture(scene: &Scene, width: u32, height: u32) -> image::RgbImage {
+    let base = crate::render::render(scene, width, height, 2).to_rgb8();
+    let size = scene.mesh.bounds().extent().length();
+    let marked = |method: Method| {
+        let row = leak_row(&scene.mesh, &TRANSFORMS[0], method);
+        let mut img = base.clone();
+        for p in &row.leaked_at {
+            let Some((x, y)) = scene.camera.project(*p, width, height) else {
+                continue;
+            };
+            let (px, py) = (x.floor() as i64, y.floor() as i64);
+            if px < 0 || py < 0 || px >= width as i64 || py >= height as i64 {
+                continue;
+            }
+            // Only points the camera sees: nothing in front of them along the pixel's ray (a
+            // grazing ray that misses the mesh there still sees the point's edge).
+            let ray = scene.camera.ray(x, y, width, height);
+            let distance = (*p - scene.camera.eye).length();
+            let seen = scene
+                .bvh
+                .intersect(&ray, f32::INFINITY)
+                .is_none_or(|h| h.hit.t > distance - 0.01 * size);
+            if !seen {
+                continue;
+            }
+            // A soft dot, its coverage falling off with distance from the point: a tiny
+            // shift of the camera changes it a little, not by whole pixels.
+            for qy in (py - 2).max(0)..(py + 3).min(height as i64) {
+                for qx in (px - 2).max(0)..(px + 3).min(width as i64) {
+                    let d = ((qx as f32 + 0.5 - x).powi(2) + (qy as f32 + 0.5 - y).powi(2)).sqrt();
+                    let cover = (DOT_RADIUS + 0.5 - d).clamp(0.0, 1.0);
+                    if cover > 0.0 {
+                        let q = img.get_pixel_mut(qx as u32, qy as u32);
+                        for (c, red) in q.0.iter_mut().zip([230.0, 20.0, 20.0]) {
+                            *c = (*c as f32 + (red - *c as f32) * cover).round() as u8;
+                        }
+                    }
+                }
+            }
+        }
+        img
+    };
+    crate::picture::side_by_side(&[&marked(Method::Watertight), &marked(Method::MollerTrumbore)])
+}
+
+/// The scene of chapter 9's picture: the teapot at the origin, flat, in matte grey, so the
+/// red marks stand out.
+pub fn picture_scene(mesh: Mesh) -> Scene {
+    let mut scene = Scene::standard(mesh);
+    scene.material = crate::material::Phong::matte(Vec3::splat(0.7));
+    scene
 }
 
 /// The closed meshes of the leak table: the welded teapot body is open at the lid, so its
@@ -316,7 +384,15 @@ pub fn run(args: &crate::cli::CommonArgs) -> Result<Figures> {
             .map(|r| r.near_leaks)
             .sum::<usize>()
     };
+    let image = leak_picture(
+        &picture_scene(crate::teapot::teapot(n)?),
+        args.width,
+        args.height,
+    );
+    let path = args.out_path("ch09_stability");
+    crate::output::write_png(&path, &image)?;
     f.set("tessellation", n)
+        .set("image", path.display().to_string())
         .set_with_table("leaks", &rows, table)
         .set("watertight_leaks", total("watertight"))
         .set("moller_trumbore_leaks", total("moller_trumbore"))

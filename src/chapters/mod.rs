@@ -185,6 +185,7 @@ pub const GOLDEN_NAMES: &[&str] = &[
     "ch06_below_surface_unbent",
     "ch06_terminator_flat",
     "ch06_terminator_hanika",
+    "ch09_leaks",
 ];
 
 /// The tolerance golden `name` is checked with: heatmaps have their own (see `golden.rs`).
@@ -236,6 +237,7 @@ pub fn golden_scene(name: &str) -> crate::error::Result<Scene> {
                 crate::scene::Terminator::Flat
             },
         ),
+        "ch09_leaks" => ch09_stability::picture_scene(teapot()?),
         other => {
             return Err(crate::error::Error::new(format!(
                 "no golden image named '{other}'"
@@ -256,6 +258,9 @@ pub fn render_golden_scene(name: &str, scene: &Scene) -> image::RgbImage {
     if name == "ch04_uv_vs_barycentric" {
         let (map, _) = ch04_uv_vs_barycentric::difference_map(scene, w, h);
         return crate::picture::heatmap(&map, w, h, ch04_uv_vs_barycentric::HEATMAP_MAX_DEG);
+    }
+    if name == "ch09_leaks" {
+        return ch09_stability::leak_picture(scene, w, h);
     }
     crate::render::render(scene, w, h, GOLDEN_SAMPLES).to_rgb8()
 }

@@ -69,9 +69,11 @@ fn main() {
                 "chapter", "image", "key figure", "time"
             );
             for (name, image, key, value, s) in rows {
-                let value = value
-                    .as_f64()
-                    .map_or(value.to_string(), |x| format!("{x:.3}"));
+                let value = match (value.as_f64(), value.as_str()) {
+                    (Some(x), _) => format!("{x:.3}"),
+                    (_, Some(s)) => s.to_string(),
+                    _ => value.to_string(),
+                };
                 println!(
                     "{name:<22} {image:<30} {:>28} {s:>7.2}s",
                     format!("{key} {value}")

@@ -1,7 +1,8 @@
 //! A bounding volume hierarchy over a triangle mesh: binned SAH build, stack traversal.
 //!
 //! The tutorial tests every triangle for every ray; chapter 8 shows why that cannot scale.
-//! Children of an interior node sit next to each other, so a node is 32 bytes. The build is
+//! Children of an interior node sit next to each other, so a node is 32 bytes; a ray visits
+//! first the child on the side it comes from along the node's split axis. The build is
 //! parallel (rayon) and deterministic: the tree depends only on the triangles.
 
 use crate::ray::Ray;
@@ -47,12 +48,19 @@ impl Node {
         }
     }
     fn first(&self) -> usize {
-        self.min.w.to_bits() as usize
+        (self.min.w.to_bits() & !(3 << AXIS_SHIFT)) as usize
+    }
+    /// An interior node's split axis (0, 1, 2).
+    fn axis(&self) -> usize {
+        (self.min.w.to_bits() >> AXIS_SHIFT) as usize
     }
     fn count(&self) -> usize {
         self.max.w.to_bits() as usize
     }
 }
+
+/// Interior nodes keep their split axis in the top two bits of `first`.
+const AXIS_SHIFT: u32 = 30;
 
 /// Two sibling nodes in one 64-byte cache line: a traversal step reads one line.
 #[derive(Debug, Clone, Copy)]
@@ -120,7 +128,8 @@ impl Primitive {
 enum BuildNode {
     /// Primitives `start .. start + count` of the reordered array.
     Leaf(u32, u32, Aabb),
-    Interior(Box<BuildNode>, Box<BuildNode>, Aabb),
+    /// Children, bounds, and the axis the split plane is normal to.
+    Interior(Box<BuildNode>, Box<BuildNode>, Aabb, u32),
 }
 
 /// SAH bins per axis; 16 is the usual quality/speed balance for binned builds.
@@ -179,11 +188,11 @@ impl Bvh {
     fn flatten(&mut self, node: &BuildNode) -> Node {
         match node {
             BuildNode::Leaf(start, count, b) => Node::new(b, *start, *count),
-            BuildNode::Interior(left, right, b) => {
+            BuildNode::Interior(left, right, b, axis) => {
                 let pair = self.pairs.len();
                 self.pairs.push(Pair([self.root; 2]));
                 self.pairs[pair] = Pair([self.flatten(left), self.flatten(right)]);
-                Node::new(b, pair as u32, 0)
+                Node::new(b, pair as u32 | axis << AXIS_SHIFT, 0)
             }
         }
     }
@@ -292,6 +301,7 @@ impl Bvh {
         // A ray with a zero direction component (axis-aligned, common in tests) would make
         // 0 × ∞ = NaN on a slab plane through its origin; it takes an exact scalar path.
         let axis_parallel = d.cmpeq(Vec3::ZERO).any();
+        let dir_is_neg = [d.x < 0.0, d.y < 0.0, d.z < 0.0];
         let slab = |n: &Node, t_max: f32| -> Option<f32> {
             if axis_parallel {
                 return slab_axis_parallel(n, ray, t_max);
@@ -335,8 +345,11 @@ impl Bvh {
                 let pair = node.first();
                 let [left, right] = &self.pairs[pair].0;
                 match (slab(left, *t_max), slab(right, *t_max)) {
-                    (Some(a), Some(b)) => {
-                        let (near, far) = if a <= b {
+                    (Some(_), Some(_)) => {
+                        // The child on the side the ray comes from first (pbrt's choice): a
+                        // branch coherent rays agree on, where comparing entry distances is
+                        // a coin toss for the branch predictor.
+                        let (near, far) = if !dir_is_neg[node.axis()] {
                             (left, 2 * pair as u32 + 1)
                         } else {
                             (right, 2 * pair as u32)
@@ -433,6 +446,7 @@ fn build_node(
         let (l, r) = prims.split_at_mut(mid);
         let (lb, rb) = (bounds_of(l).0, bounds_of(r).0);
         return interior(
+            0,
             l,
             r,
             offset,
@@ -464,6 +478,7 @@ fn build_node(
     };
     let (lc, rc) = (centroid_bounds(l), centroid_bounds(r));
     interior(
+        split.axis as u32,
         l,
         r,
         offset,
@@ -474,6 +489,7 @@ fn build_node(
 }
 
 fn interior(
+    axis: u32,
     l: &mut [Primitive],
     r: &mut [Primitive],
     offset: usize,
@@ -493,7 +509,7 @@ fn interior(
             build_node(r, right_offset, depth + 1, rb, rc),
         )
     };
-    BuildNode::Interior(Box::new(a), Box::new(b), bounds)
+    BuildNode::Interior(Box::new(a), Box::new(b), bounds, axis)
 }
 
 /// Maps a primitive's centroid to its bin on each axis.

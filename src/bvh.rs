@@ -59,6 +59,9 @@ impl Node {
     }
 }
 
+/// No triangle has this id: `skip` for traversals that skip none.
+const NO_TRIANGLE: u32 = u32::MAX;
+
 /// Interior nodes keep their split axis in the top two bits of `first`.
 const AXIS_SHIFT: u32 = 30;
 
@@ -211,35 +214,29 @@ impl Bvh {
 
     /// The nearest hit with `t < t_max`, using the given triangle test.
     pub fn intersect_with(&self, ray: &Ray, t_max: f32, method: Method) -> Option<MeshHit> {
-        let mut best: Option<MeshHit> = None;
-        let mut t_max = t_max;
-        self.traverse(ray, &mut t_max, method, |slot, hit| {
-            best = Some(MeshHit {
-                triangle: self.triangle_ids[slot],
-                hit,
-            });
-            Visit::Shrink
-        });
-        best
+        self.nearest(ray, t_max, method, NO_TRIANGLE)
     }
 
     /// Whether anything blocks the ray before `t_max` (shadow rays).
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
-        let mut found = false;
-        let mut t_max = t_max;
-        self.traverse(ray, &mut t_max, Method::Watertight, |_, _| {
-            found = true;
-            Visit::Stop
-        });
-        found
+        self.any_hit(ray, t_max, NO_TRIANGLE)
     }
 
     /// The nearest hit on any triangle but `skip`, and whether anything but `skip` blocks the
     /// ray: chapter 6's acne oracle (a ray leaving a flat triangle cannot truly meet it again).
     pub fn intersect_excluding(&self, ray: &Ray, t_max: f32, skip: u32) -> Option<MeshHit> {
+        self.nearest(ray, t_max, Method::Watertight, skip)
+    }
+
+    /// Whether any triangle but `skip` blocks the ray before `t_max` (see `intersect_excluding`).
+    pub fn occluded_excluding(&self, ray: &Ray, t_max: f32, skip: u32) -> bool {
+        self.any_hit(ray, t_max, skip)
+    }
+
+    fn nearest(&self, ray: &Ray, t_max: f32, method: Method, skip: u32) -> Option<MeshHit> {
         let mut best: Option<MeshHit> = None;
         let mut t_max = t_max;
-        self.traverse(ray, &mut t_max, Method::Watertight, |slot, hit| {
+        self.traverse(ray, &mut t_max, method, |slot, hit| {
             let triangle = self.triangle_ids[slot];
             if triangle == skip {
                 return Visit::Continue;
@@ -250,8 +247,7 @@ impl Bvh {
         best
     }
 
-    /// Whether any triangle but `skip` blocks the ray before `t_max` (see `intersect_excluding`).
-    pub fn occluded_excluding(&self, ray: &Ray, t_max: f32, skip: u32) -> bool {
+    fn any_hit(&self, ray: &Ray, t_max: f32, skip: u32) -> bool {
         let mut found = false;
         let mut t_max = t_max;
         self.traverse(ray, &mut t_max, Method::Watertight, |slot, _| {

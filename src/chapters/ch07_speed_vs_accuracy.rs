@@ -15,7 +15,6 @@ use crate::render::{par_pixels, render};
 use crate::scene::{Interpolation, Scene};
 use crate::shading::{shading_normal, Normals};
 use crate::stats::{angle_deg, AngleStats};
-use image::RgbImage;
 use std::hint::black_box;
 use std::path::Path;
 use std::time::Instant;
@@ -196,13 +195,19 @@ pub struct SweepConfig {
     pub reps: usize,
 }
 
-/// The reference image for `surface`: the finest tessellation, exact normals.
-pub fn reference_image(surface: &str, config: &SweepConfig) -> Result<RgbImage> {
-    let mesh = load_mesh(surface, REFERENCE_TESSELLATION)?.mesh;
-    let mut scene = Scene::standard(mesh);
+/// The reference scene for `surface`: the finest tessellation, exact normals. Its camera,
+/// lights and ground frame every render of that surface (see `frame_like`).
+pub fn reference_scene(surface: &str) -> Result<Scene> {
+    let mut scene = Scene::standard(load_mesh(surface, REFERENCE_TESSELLATION)?.mesh);
     scene.interpolation = Interpolation::Exact;
-    let (w, h) = config.size;
-    Ok(render(&scene, w, h, config.samples).to_rgb8())
+    Ok(scene)
+}
+
+/// Gives `scene` the camera, lights and ground of `reference`, so images of one surface at
+/// any tessellation are comparable pixel for pixel.
+fn frame_like(scene: &mut Scene, reference: &Scene) {
+    (scene.camera, scene.lights, scene.ground) =
+        (reference.camera, reference.lights.clone(), reference.ground);
 }
 
 /// Measures every method at every tessellation of every surface, with a progress bar.
@@ -214,12 +219,11 @@ pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
     let (w, h) = config.size;
     let mut points = Vec::new();
     for surface in &config.surfaces {
-        let reference = reference_image(surface, config)?;
-        let framing = Scene::standard(load_mesh(surface, REFERENCE_TESSELLATION)?.mesh);
+        let reference_scene = reference_scene(surface)?;
+        let reference = render(&reference_scene, w, h, config.samples).to_rgb8();
         for &n in &config.tessellations {
             let mut base = Scene::standard(load_mesh(surface, n)?.mesh);
-            (base.camera, base.lights, base.ground) =
-                (framing.camera, framing.lights.clone(), framing.ground);
+            frame_like(&mut base, &reference_scene);
             let scenes: Vec<Scene> = methods.iter().map(|&m| method_scene(&base, m)).collect();
             // Round-robin over the methods, so that drift in the machine's speed (another
             // process, clock changes) falls on every method alike rather than on a few.
@@ -469,8 +473,7 @@ pub fn run(args: &CommonArgs, max_error_deg: Option<f64>, reps: usize) -> Result
         .expect("points name swept methods");
     let mesh = load_mesh(surface, shown.tessellation)?.mesh;
     let mut scene = method_scene(&Scene::standard(mesh), method);
-    let framing = Scene::standard(load_mesh(surface, REFERENCE_TESSELLATION)?.mesh);
-    (scene.camera, scene.lights, scene.ground) = (framing.camera, framing.lights, framing.ground);
+    frame_like(&mut scene, &reference_scene(surface)?);
     write_png(
         &path,
         &render(&scene, args.width, args.height, args.samples).to_rgb8(),

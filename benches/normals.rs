@@ -1,37 +1,42 @@
-//! Cost of one shading-normal evaluation per method (chapter 4's cost figure, charted in
-//! chapter 7): flat, blended by true barycentrics, blended by the tutorial's u/v.
+//! Cost of one hit's normals per method (chapter 4's cost figure, charted in chapter 7): the
+//! face normal plus a shading normal that is flat, blended by true barycentrics, or blended by
+//! the tutorial's u/v.
 //!
 //! Run: `cargo bench --bench normals`
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use smoothray::normals::{corner_normals, Weighting};
-use smoothray::shading::{shading_normal, Normals};
-use smoothray::teapot::teapot;
+use smoothray::geometry::normals::Weighting;
+use smoothray::geometry::teapot::teapot;
+use smoothray::render::surface_point::{hit_position, normals_at, Interpolation, ShadingNormals};
+use smoothray::trace::triangle::Hit;
 use std::hint::black_box;
 
 fn normal_evaluation(c: &mut Criterion) {
     let mesh = teapot(8).expect("the teapot builds");
-    let corners = corner_normals(&mesh, Weighting::Area, None).normals;
     // Hits spread over every triangle, at a fixed interior point of each.
-    let hits: Vec<(usize, [f32; 3], glam::Vec3)> = (0..mesh.triangles.len())
+    let hits: Vec<(Hit, glam::Vec3)> = (0..mesh.triangles.len())
         .map(|t| {
-            let [a, b, c] = mesh.corners(t);
-            let bary = [0.2, 0.3, 0.5];
-            (t, bary, a * bary[0] + b * bary[1] + c * bary[2])
+            let hit = Hit {
+                triangle: t as u32,
+                t: 1.0,
+                barycentric: [0.2, 0.3, 0.5],
+            };
+            (hit, hit_position(mesh.corners(t), &hit))
         })
         .collect();
+    let smooth = |i| ShadingNormals::smooth(&mesh, Weighting::Area, None, i);
     let mut group = c.benchmark_group("shading_normal");
     group.throughput(criterion::Throughput::Elements(hits.len() as u64));
-    for (name, method) in [
-        ("flat", Normals::Flat),
-        ("barycentric", Normals::Interpolated(&corners)),
-        ("article_uv", Normals::ArticleUv(&corners)),
+    for (name, normals) in [
+        ("flat", ShadingNormals::Flat),
+        ("barycentric", smooth(Interpolation::Barycentric)),
+        ("article_uv", smooth(Interpolation::Article)),
     ] {
         group.bench_function(name, |bench| {
             bench.iter(|| {
                 let mut sum = glam::Vec3::ZERO;
-                for &(t, bary, p) in &hits {
-                    sum += shading_normal(&mesh, t, bary, p, black_box(method));
+                for (hit, p) in &hits {
+                    sum += normals_at(&mesh, hit, *p, black_box(&normals))[1];
                 }
                 black_box(sum)
             })

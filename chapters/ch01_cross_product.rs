@@ -11,7 +11,7 @@
 
 use clap::Parser;
 use smoothray::chapters::ch01_cross_product;
-use smoothray::cli::{self, CommonArgs};
+use smoothray::io::cli::{self, CommonArgs};
 
 /// Face normals by the cross product, the mesh's figures, and the normals as colours.
 #[derive(Parser)]

@@ -9,7 +9,7 @@
 
 use clap::Parser;
 use smoothray::chapters::ch02_flat_shading;
-use smoothray::cli::{self, CommonArgs};
+use smoothray::io::cli::{self, CommonArgs};
 
 /// The teapot with one normal per triangle, Phong-lit, hard shadows.
 #[derive(Parser)]

@@ -11,7 +11,7 @@
 
 use clap::Parser;
 use smoothray::chapters::ch03_vertex_normals::{run, DEFAULT_CREASE_DEG};
-use smoothray::cli::{self, CommonArgs};
+use smoothray::io::cli::{self, CommonArgs};
 
 /// Vertex normals by four weightings, measured against exact normals; the cube's crease.
 #[derive(Parser)]

@@ -11,7 +11,7 @@
 
 use clap::Parser;
 use smoothray::chapters::ch04_uv_vs_barycentric::run;
-use smoothray::cli::{self, CommonArgs};
+use smoothray::io::cli::{self, CommonArgs};
 
 /// Where and by how much the tutorial's u/v method differs from true barycentrics.
 #[derive(Parser)]

@@ -10,9 +10,9 @@
 
 use clap::Parser;
 use smoothray::chapters::ch05_smooth_shading::run;
-use smoothray::cli::{self, CommonArgs};
-use smoothray::normals::Weighting;
-use smoothray::scene::Interpolation;
+use smoothray::geometry::normals::Weighting;
+use smoothray::io::cli::{self, CommonArgs};
+use smoothray::render::surface_point::Interpolation;
 
 /// The teapot smooth-shaded, beside the flat one, with accuracy against the true surface.
 #[derive(Parser)]

@@ -11,7 +11,7 @@
 
 use clap::Parser;
 use smoothray::chapters::ch07_speed_vs_accuracy::{run, DEFAULT_REPS};
-use smoothray::cli::{self, CommonArgs};
+use smoothray::io::cli::{self, CommonArgs};
 
 /// Speed against accuracy for every shading method and tessellation, with the Pareto front.
 #[derive(Parser)]

@@ -11,7 +11,7 @@
 
 use clap::Parser;
 use smoothray::chapters::ch08_acceleration::run;
-use smoothray::cli::{self, CommonArgs};
+use smoothray::io::cli::{self, CommonArgs};
 
 /// Brute force against a BVH; primary-ray throughput for comparison with Embree.
 #[derive(Parser)]

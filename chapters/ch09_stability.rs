@@ -8,7 +8,7 @@
 
 use clap::Parser;
 use smoothray::chapters::ch09_stability::run;
-use smoothray::cli::{self, CommonArgs};
+use smoothray::io::cli::{self, CommonArgs};
 
 /// The leak table: intersection method × mesh × transform → rays that slip through.
 #[derive(Parser)]

@@ -6,10 +6,10 @@
 //! Run: `cargo run --release --bin compare -- --chapters ch02 ch05`
 
 use clap::Parser;
-use smoothray::cli;
-use smoothray::compare::{compare_images, default_dir, render_chapter};
-use smoothray::golden::CHANGED_LEVELS;
-use smoothray::output::read_png;
+use smoothray::io::cli;
+use smoothray::io::files::read_png;
+use smoothray::measure::image_diff::CHANGED_LEVELS;
+use smoothray::tools::compare::{compare_images, default_dir, render_chapter};
 use std::path::PathBuf;
 
 /// Side-by-side, heatmap, FLIP map and metrics for two images or two chapters.

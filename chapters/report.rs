@@ -7,10 +7,10 @@
 //! blank (used by `.ci/check_report`).
 
 use clap::Parser;
-use smoothray::cli;
 use smoothray::error::Error;
-use smoothray::output::read_png;
-use smoothray::report::{distinct_colors, write_report};
+use smoothray::io::cli;
+use smoothray::io::files::read_png;
+use smoothray::tools::report::{distinct_colors, write_report};
 use std::path::PathBuf;
 
 /// Write the HTML report of every chapter, or check a screenshot of it.

@@ -5,10 +5,10 @@
 
 use clap::Parser;
 use smoothray::chapters::CHAPTERS;
-use smoothray::cli::{self, CommonArgs};
-use smoothray::output::write_atomic;
-use smoothray::progress::Progress;
-use smoothray::report::write_report;
+use smoothray::io::cli::{self, CommonArgs};
+use smoothray::io::files::write_atomic;
+use smoothray::io::progress::Progress;
+use smoothray::tools::report::write_report;
 use std::time::Instant;
 
 /// Runs every chapter in order with the same flags and prints a summary.

@@ -5,10 +5,10 @@
 //! Run: `cargo run --release --bin update_goldens`, then `cargo insta review`
 
 use clap::Parser;
-use smoothray::chapters::{render_golden, GOLDEN_NAMES};
-use smoothray::cli;
-use smoothray::golden::{apply_updates, golden_dir, plan_updates, Change};
-use smoothray::progress::Progress;
+use smoothray::chapters::goldens;
+use smoothray::io::cli;
+use smoothray::io::progress::Progress;
+use smoothray::tools::golden::{apply_updates, golden_dir, plan_updates, Change};
 
 /// Re-render every golden image, show what changed, then write the changed ones.
 #[derive(Parser)]
@@ -26,9 +26,10 @@ fn main() {
     let args: Args = cli::parse();
     cli::run(|| {
         let dir = golden_dir();
-        let progress = Progress::new(GOLDEN_NAMES.len() as u64, "goldens");
-        let updates = plan_updates(GOLDEN_NAMES, &dir, |name| {
-            let image = render_golden(name);
+        let all = goldens::all();
+        let progress = Progress::new(all.len() as u64, "goldens");
+        let updates = plan_updates(&all, &dir, |golden| {
+            let image = golden.render();
             progress.inc();
             image
         })?;

@@ -1,34 +1,26 @@
 //! smoothray: a step-by-step CPU ray tracer that shows how triangle meshes go from faceted to
-//! smooth, and measures every step. Modules follow the chapters; see README.md for the tour.
+//! smooth, and measures every step. The folders are the layers, each using only those above it
+//! in this list (README.md draws the same map and follows a camera ray through it):
+//!
+//! - [`geometry`]: what the surfaces are: meshes, the teapot's patches, shapes, OBJ files,
+//!   face and vertex normals, and the exact surface behind each mesh.
+//! - [`trace`]: rays meeting geometry: the triangle tests, the hierarchy, and the world that
+//!   owns a mesh and its hierarchy together.
+//! - [`render`]: from a camera ray to a pixel's colour: camera, scene, integrator, surface
+//!   points and their normals, materials, props.
+//! - [`measure`]: the figures: angle statistics, per-pixel normal errors, image metrics, cost.
+//! - [`io`]: what goes in and out: flags, figures as tables or JSON, images, charts, CSV.
+//! - [`chapters`]: the chapters, each a module with its scenes, figures and goldens.
+//! - [`tools`]: the reader's tools over every chapter: golden checks, compare, the report.
+//! - [`error`]: errors as values, one line that names the input.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
-pub mod barycentric;
-pub mod bezier;
-pub mod bvh;
-pub mod camera;
 pub mod chapters;
-pub mod chart;
-pub mod cli;
-pub mod compare;
 pub mod error;
-pub mod figures;
-pub mod golden;
-pub mod material;
-pub mod mesh;
-pub mod normals;
-pub mod obj;
-pub mod output;
-pub mod picture;
-pub mod progress;
-pub mod ray;
+pub mod geometry;
+pub mod io;
+pub mod measure;
 pub mod render;
-pub mod report;
-pub mod scene;
-pub mod secondary;
-pub mod shading;
-pub mod shapes;
-pub mod stats;
-pub mod surface;
-pub mod teapot;
-pub mod triangle;
+pub mod tools;
+pub mod trace;

@@ -1,17 +1,18 @@
 //! Chapter 1 — the cross product: face normals, the mesh's figures, normals as colours.
 
-use super::{limit_bounds, limit_surface_area, load, render_and_write, DEFAULT_MESH};
-use crate::bvh::Bvh;
-use crate::cli::CommonArgs;
+use super::goldens::{golden_render, golden_teapot, Golden, TOLERANCE};
+use super::{load, render_and_write, DEFAULT_MESH};
 use crate::error::Result;
-use crate::figures::Figures;
-use crate::mesh::Mesh;
-use crate::normals::{face_normal, face_normal_written_out, inward_faces};
-use crate::scene::{Scene, Shader};
+use crate::geometry::normals::{face_normal, face_normal_written_out};
+use crate::io::cli::CommonArgs;
+use crate::io::figures::Figures;
+use crate::render::scene::{Scene, Shader};
+use crate::trace::world::{inward_faces, World};
 
 /// Chapter 1's figures: the mesh's size, area, bounds and orientation, and a check that the
 /// written-out cross product is glam's.
-pub fn figures(mesh: &Mesh, bvh: &Bvh) -> Figures {
+pub fn figures(world: &World) -> Figures {
+    let mesh = world.mesh();
     let mut f = Figures::new("ch01_cross_product");
     let max_difference = (0..mesh.triangles.len())
         .map(|i| {
@@ -22,9 +23,9 @@ pub fn figures(mesh: &Mesh, bvh: &Bvh) -> Figures {
         })
         .fold(0.0f32, f32::max);
     let area = mesh.surface_area();
-    let limit = limit_surface_area(mesh);
+    let limit = mesh.surface.exact_area();
     let bounds = mesh.bounds();
-    let (inward, check) = inward_faces(mesh, bvh);
+    let (inward, check) = inward_faces(world);
     f.set("mesh", &mesh.name)
         .set("triangles", mesh.triangles.len())
         .set("vertices", mesh.positions.len())
@@ -37,7 +38,7 @@ pub fn figures(mesh: &Mesh, bvh: &Bvh) -> Figures {
         .set("extent", bounds.extent().to_array())
         .set(
             "limit_extent",
-            limit_bounds(mesh).map(|b| b.extent().to_array()),
+            mesh.surface.exact_bounds().map(|b| b.extent().to_array()),
         )
         .set("inward_faces", inward)
         .set("orientation_check", check)
@@ -46,16 +47,25 @@ pub fn figures(mesh: &Mesh, bvh: &Bvh) -> Figures {
 }
 
 /// Chapter 1's image: each triangle coloured by its face normal, unlit.
-pub fn scene(mesh: Mesh) -> Scene {
-    let mut scene = Scene::standard(mesh);
-    scene.shader = Shader::FaceNormalColor;
-    scene
+pub fn scene(mesh: crate::geometry::mesh::Mesh) -> Scene {
+    Scene {
+        shader: Shader::FaceNormalColor,
+        ..Scene::standard(mesh)
+    }
 }
+
+/// The teapot's face normals as colours.
+pub const GOLDEN: Golden = Golden {
+    name: "ch01_cross_product",
+    scene: || Ok(scene(golden_teapot()?)),
+    picture: golden_render,
+    tolerance: TOLERANCE,
+};
 
 /// Runs chapter 1: figures of the mesh, and its image.
 pub fn run(args: &CommonArgs) -> Result<Figures> {
     let scene = scene(load(args, DEFAULT_MESH)?);
-    let mut f = figures(&scene.mesh, &scene.bvh);
+    let mut f = figures(&scene.world);
     f.set("tessellation", args.tessellation_or(DEFAULT_MESH.1));
     render_and_write(&scene, args, "ch01_cross_product", &mut f)?;
     Ok(f)

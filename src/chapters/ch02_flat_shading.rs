@@ -1,11 +1,13 @@
 //! Chapter 2 — flat shading: one normal per triangle, Phong lighting, hard shadows.
 
-use super::{load, render_and_write, DEFAULT_MESH};
-use crate::cli::CommonArgs;
+use super::goldens::{golden_render, golden_teapot, Golden, TOLERANCE};
+use super::{load, note_color, render_and_write, DEFAULT_MESH};
 use crate::error::Result;
-use crate::figures::Figures;
-use crate::mesh::Mesh;
-use crate::scene::Scene;
+use crate::geometry::mesh::Mesh;
+use crate::io::cli::CommonArgs;
+use crate::io::figures::Figures;
+use crate::measure::cost::elapsed_ms;
+use crate::render::scene::Scene;
 use std::time::Instant;
 
 /// Chapter 2's image: one normal per triangle, Phong lighting, hard shadows.
@@ -13,18 +15,27 @@ pub fn scene(mesh: Mesh) -> Scene {
     Scene::standard(mesh)
 }
 
+/// The flat-shaded teapot.
+pub const GOLDEN: Golden = Golden {
+    name: "ch02_flat_shading",
+    scene: || Ok(scene(golden_teapot()?)),
+    picture: golden_render,
+    tolerance: TOLERANCE,
+};
+
 /// Runs chapter 2: the flat-shaded image and its figures.
 pub fn run(args: &CommonArgs) -> Result<Figures> {
     let mesh = load(args, DEFAULT_MESH)?;
     let start = Instant::now();
     let scene = scene(mesh);
-    let build_ms = start.elapsed().as_secs_f64() * 1e3;
+    let build_ms = elapsed_ms(start);
     let mut f = Figures::new("ch02_flat_shading");
-    f.set("mesh", &scene.mesh.name)
+    f.set("mesh", &scene.mesh().name)
         .set("tessellation", args.tessellation_or(DEFAULT_MESH.1))
-        .set("triangles", scene.mesh.triangles.len())
+        .set("triangles", scene.mesh().triangles.len())
         .set("shading", "flat")
         .set("bvh_build_ms", build_ms);
+    note_color(&mut f, &scene);
     render_and_write(&scene, args, "ch02_flat_shading", &mut f)?;
     Ok(f)
 }

@@ -1,16 +1,19 @@
 //! Chapter 3 — vertex normals by accumulation: four weightings measured against exact normals,
 //! the fallback where face normals cancel, and the crease angle that keeps a cube's edges.
 
-use crate::cli::{load_mesh, CommonArgs};
+use super::goldens::{golden_render, Golden, TOLERANCE};
+use super::load_named;
 use crate::error::Result;
-use crate::figures::Figures;
-use crate::mesh::Mesh;
-use crate::normals::{face_normals, vertex_normals, Weighting};
-use crate::picture::side_by_side;
-use crate::render::render;
-use crate::scene::{Interpolation, Scene};
-use crate::shapes;
-use crate::stats::{angle_deg, AngleStats};
+use crate::geometry::mesh::Mesh;
+use crate::geometry::normals::{face_normals, vertex_normals, Weighting};
+use crate::geometry::shapes;
+use crate::io::cli::CommonArgs;
+use crate::io::figures::Figures;
+use crate::io::picture::side_by_side;
+use crate::measure::stats::{angle_deg, AngleStats};
+use crate::render::camera::render;
+use crate::render::scene::Scene;
+use crate::render::surface_point::Interpolation;
 use glam::Vec3;
 
 /// One line of the accuracy table.
@@ -75,7 +78,7 @@ pub fn accuracy_table() -> Result<Vec<Row>> {
     let mut rows = Vec::new();
     for &(surface, tessellations) in SWEEP {
         for &n in tessellations {
-            let mesh = load_mesh(surface, n)?.mesh;
+            let mesh = load_named(surface, n)?;
             for w in Weighting::ALL {
                 if let Some((error, interior, fallbacks)) = vertex_errors(&mesh, w) {
                     let triangles = mesh.triangles.len();
@@ -118,11 +121,27 @@ pub fn cube_scene(crease_deg: Option<f32>) -> Result<Scene> {
     ))
 }
 
+/// The cube smooth-shaded without a crease: one blob.
+pub const CUBE_NO_CREASE: Golden = Golden {
+    name: "ch03_cube_no_crease",
+    scene: || cube_scene(None),
+    picture: golden_render,
+    tolerance: TOLERANCE,
+};
+
+/// The cube with the default crease angle: sharp edges, smooth nowhere.
+pub const CUBE_CREASE: Golden = Golden {
+    name: "ch03_cube_crease",
+    scene: || cube_scene(Some(DEFAULT_CREASE_DEG)),
+    picture: golden_render,
+    tolerance: TOLERANCE,
+};
+
 /// The largest angle between a corner's normal and its own face's normal, in degrees: 0 for a
 /// cube kept sharp by the crease, 54.7° (the corner's diagonal) without it.
 pub fn max_corner_deviation(scene: &Scene) -> f64 {
-    let faces = face_normals(&scene.mesh);
-    let corners = scene.corner_normals.as_deref().unwrap_or_default();
+    let faces = face_normals(scene.mesh());
+    let corners = scene.normals.corners().unwrap_or_default();
     corners
         .iter()
         .zip(&faces)
@@ -156,12 +175,12 @@ pub fn run(args: &CommonArgs, crease_deg: f32) -> Result<Figures> {
         &render(&sharp, w, h, args.samples).to_rgb8(),
     ]);
     let path = args.out_path("ch03_vertex_normals");
-    crate::output::write_png(&path, &pair)?;
+    crate::io::files::write_image(&path, &pair)?;
     f.set("image", path.display().to_string());
 
     // The chosen mesh, when it is not the default sweep's: its own errors.
     if let Some(name) = &args.mesh {
-        let mesh = load_mesh(name, args.tessellation_or(8))?.mesh;
+        let mesh = load_named(name, args.tessellation_or(8))?;
         let own: Vec<_> = Weighting::ALL
             .iter()
             .filter_map(|&w| vertex_errors(&mesh, w).map(|(e, i, fb)| (w, e, i, fb)))

@@ -1,21 +1,23 @@
 //! Chapter 4 — the tutorial's u/v projection against true barycentrics: where and by how much
 //! the tutorial's method is wrong.
 
+use super::goldens::{golden_teapot, Golden, GOLDEN_SIZE, HEATMAP_TOLERANCE};
 use super::{load, DEFAULT_MESH};
-use crate::barycentric::{article_uv, barycentric};
-use crate::cli::CommonArgs;
 use crate::error::Result;
-use crate::figures::Figures;
-use crate::mesh::Mesh;
-use crate::normals::Weighting;
-use crate::output::write_png;
-use crate::picture::heatmap;
-use crate::render::par_pixels;
-use crate::scene::{Interpolation, Scene};
-use crate::shading::{shading_normal, Normals};
-use crate::shapes;
-use crate::stats::{angle_deg, AngleStats};
+use crate::geometry::barycentric::{article_blend, article_uv, barycentric, ArticleUv};
+use crate::geometry::mesh::Mesh;
+use crate::geometry::normals::Weighting;
+use crate::geometry::shapes;
+use crate::io::cli::CommonArgs;
+use crate::io::figures::Figures;
+use crate::io::files::write_image;
+use crate::io::picture::heatmap;
+use crate::measure::normal_error::{per_hit_pixel, shading_normal_at};
+use crate::measure::stats::{angle_deg, AngleStats};
+use crate::render::scene::Scene;
+use crate::render::surface_point::{hit_corners, Interpolation};
 use glam::Vec3;
+use image::RgbImage;
 
 /// The heatmap's full scale, in degrees: the teapot's p95 difference at tessellation 8 is
 /// well inside it, so the scale shows structure rather than saturating.
@@ -46,21 +48,19 @@ pub fn smooth(mesh: Mesh) -> Scene {
 /// Per pixel (one ray through each centre): the angle between the two interpolated normals, or
 /// `None` where the ray misses the mesh; and the summary.
 pub fn difference_map(scene: &Scene, width: u32, height: u32) -> (Vec<Option<f32>>, Disagreement) {
-    let corners = scene.corner_normals.as_deref().expect("a smooth scene");
-    let per_pixel = par_pixels(width, height, "u/v vs bary", |x, y| {
-        let hit = scene.primary_hit(x, y, width, height)?;
-        let (tri, bary, p) = (hit.triangle, hit.barycentric, hit.position);
-        let [a, b, c] = scene.mesh.corners(tri);
-        let true_uv = shading_normal(&scene.mesh, tri, bary, p, Normals::Interpolated(corners));
-        let tutorial = shading_normal(&scene.mesh, tri, bary, p, Normals::ArticleUv(corners));
-        Some((angle_deg(true_uv, tutorial) as f32, article_uv(p, a, b, c)))
+    let barycentric = scene.normals.blended_by(Interpolation::Barycentric);
+    let tutorial = scene.normals.blended_by(Interpolation::Article);
+    let per_pixel = per_hit_pixel(scene, width, height, "u/v vs bary", |hit, p| {
+        let [a, b, c] = hit_corners(scene.mesh(), hit);
+        let true_uv = shading_normal_at(scene, hit, p, &barycentric);
+        let article = shading_normal_at(scene, hit, p, &tutorial);
+        Some((angle_deg(true_uv, article) as f32, article_uv(p, a, b, c)))
     });
     let errors: Vec<f64> = per_pixel.iter().flatten().map(|(e, _)| *e as f64).collect();
-    let count = |f: fn(&crate::barycentric::ArticleUv) -> bool| {
-        per_pixel.iter().flatten().filter(|(_, uv)| f(uv)).count()
-    };
+    let count =
+        |f: fn(&ArticleUv) -> bool| per_pixel.iter().flatten().filter(|(_, uv)| f(uv)).count();
     let summary = Disagreement {
-        surface: scene.mesh.name.clone(),
+        surface: scene.mesh().name.clone(),
         difference: AngleStats::of(&errors),
         clamped: count(|uv| uv.clamped),
         outside: count(|uv| uv.outside),
@@ -71,6 +71,20 @@ pub fn difference_map(scene: &Scene, width: u32, height: u32) -> (Vec<Option<f32
         summary,
     )
 }
+
+/// Chapter 4's picture of a smooth scene: the heatmap of the two normals' difference.
+pub fn heatmap_picture(scene: &Scene, width: u32, height: u32) -> RgbImage {
+    let (map, _) = difference_map(scene, width, height);
+    heatmap(&map, width, height, HEATMAP_MAX_DEG)
+}
+
+/// The teapot's heatmap at the golden size.
+pub const GOLDEN: Golden = Golden {
+    name: "ch04_uv_vs_barycentric",
+    scene: || Ok(smooth(golden_teapot()?)),
+    picture: |scene| heatmap_picture(scene, GOLDEN_SIZE.0, GOLDEN_SIZE.1),
+    tolerance: HEATMAP_TOLERANCE,
+};
 
 /// One row of the error-against-angle table.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -114,7 +128,7 @@ pub fn angle_table() -> Vec<AngleRow> {
                     let uv = article_uv(p, va, vb, vc);
                     uv_errors.push(((uv.u - truth[0]).abs().max((uv.v - truth[2]).abs())) as f64);
                     let blend_true = na * truth[0] + nb * truth[1] + nc * truth[2];
-                    let blend_article = crate::barycentric::article_blend(&uv, na, nb, nc);
+                    let blend_article = article_blend(&uv, na, nb, nc);
                     normal_max = normal_max.max(angle_deg(blend_true, blend_article));
                     outside += uv.outside as usize;
                     clamped += uv.clamped as usize;
@@ -160,7 +174,7 @@ pub fn run(args: &CommonArgs) -> Result<Figures> {
     let scene = smooth(load(args, DEFAULT_MESH)?);
     let (map, teapot) = difference_map(&scene, args.width, args.height);
     let path = args.out_path("ch04_uv_vs_barycentric");
-    write_png(
+    write_image(
         &path,
         &heatmap(&map, args.width, args.height, HEATMAP_MAX_DEG),
     )?;

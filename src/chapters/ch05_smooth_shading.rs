@@ -1,19 +1,21 @@
 //! Chapter 5 — smooth shading: interpolated vertex normals, compared with flat shading and
 //! measured against the exact surface normal at every hit.
 
-use super::{load, DEFAULT_MESH};
-use crate::cli::CommonArgs;
+use super::goldens::{golden_render, golden_teapot, Golden, TOLERANCE};
+use super::{load, note_color, DEFAULT_MESH};
 use crate::error::Result;
-use crate::figures::Figures;
-use crate::golden::{compare, difference_heatmap};
-use crate::mesh::Mesh;
-use crate::normals::Weighting;
-use crate::output::{beside, write_png};
-use crate::picture::side_by_side;
-use crate::render::{par_pixels, render};
-use crate::scene::{Interpolation, Scene};
-use crate::shading::{shading_normal, Normals};
-use crate::stats::{angle_deg, AngleStats};
+use crate::geometry::mesh::Mesh;
+use crate::geometry::normals::Weighting;
+use crate::io::cli::CommonArgs;
+use crate::io::figures::Figures;
+use crate::io::files::{beside, write_image};
+use crate::io::picture::{difference_heatmap, side_by_side};
+use crate::measure::image_diff::compare;
+use crate::measure::normal_error::normal_errors;
+use crate::measure::stats::AngleStats;
+use crate::render::camera::render;
+use crate::render::scene::Scene;
+use crate::render::surface_point::{Interpolation, ShadingNormals};
 
 /// The smooth scene: corner normals by `weighting`, blended by `interpolation`.
 pub fn scene(mesh: Mesh, weighting: Weighting, interpolation: Interpolation) -> Scene {
@@ -32,21 +34,26 @@ pub struct Accuracy {
 
 /// For every pixel centre that hits the mesh, the angle between each method's shading normal
 /// and the exact surface normal there (for the teapot: the patch at the blended (u, v)).
-/// `None` when the mesh has no known surface.
+/// `None` when the scene is not smooth or the mesh has no known surface.
 pub fn accuracy(scene: &Scene, width: u32, height: u32) -> Option<Vec<Accuracy>> {
-    let corners = scene.corner_normals.as_deref()?;
+    scene.normals.corners()?;
     let methods = [
-        ("flat", Normals::Flat),
-        ("smooth_article_uv", Normals::ArticleUv(corners)),
-        ("smooth_barycentric", Normals::Interpolated(corners)),
+        ("flat", ShadingNormals::Flat),
+        (
+            "smooth_article_uv",
+            scene.normals.blended_by(Interpolation::Article),
+        ),
+        (
+            "smooth_barycentric",
+            scene.normals.blended_by(Interpolation::Barycentric),
+        ),
     ];
-    let per_pixel = par_pixels(width, height, "accuracy", |x, y| {
-        let hit = scene.primary_hit(x, y, width, height)?;
-        let (tri, bary, p) = (hit.triangle, hit.barycentric, hit.position);
-        let truth = scene.mesh.surface.normal_at(tri, bary, p)?;
-        Some(methods.map(|(_, m)| angle_deg(shading_normal(&scene.mesh, tri, bary, p, m), truth)))
-    });
-    let hits: Vec<[f64; 3]> = per_pixel.into_iter().flatten().collect();
+    let hits = normal_errors(
+        scene,
+        width,
+        height,
+        [&methods[0].1, &methods[1].1, &methods[2].1],
+    );
     if hits.is_empty() {
         return None;
     }
@@ -62,6 +69,34 @@ pub fn accuracy(scene: &Scene, width: u32, height: u32) -> Option<Vec<Accuracy>>
     )
 }
 
+/// The smooth teapot: area-weighted vertex normals, true barycentrics.
+pub const SMOOTH: Golden = Golden {
+    name: "ch05_smooth_shading",
+    scene: || {
+        Ok(scene(
+            golden_teapot()?,
+            Weighting::Area,
+            Interpolation::Barycentric,
+        ))
+    },
+    picture: golden_render,
+    tolerance: TOLERANCE,
+};
+
+/// The same normals blended by the tutorial's u/v.
+pub const ARTICLE_UV: Golden = Golden {
+    name: "ch05_smooth_article_uv",
+    scene: || {
+        Ok(scene(
+            golden_teapot()?,
+            Weighting::Area,
+            Interpolation::Article,
+        ))
+    },
+    picture: golden_render,
+    tolerance: TOLERANCE,
+};
+
 /// Runs chapter 5: the smooth image beside the flat one and their difference, the image
 /// metrics, and each method's error against the true surface.
 pub fn run(
@@ -74,17 +109,17 @@ pub fn run(
     let smooth = scene(mesh, weighting, interpolation);
     // The flat scene is the same scene (and hierarchy) without the corner normals: chapter 2's.
     let flat = Scene {
-        corner_normals: None,
+        normals: ShadingNormals::Flat,
         ..smooth.clone()
     };
     let (w, h) = (args.width, args.height);
     let flat_image = render(&flat, w, h, args.samples).to_rgb8();
     let smooth_image = render(&smooth, w, h, args.samples).to_rgb8();
     let path = args.out_path("ch05_smooth_shading");
-    write_png(&path, &smooth_image)?;
+    write_image(&path, &smooth_image)?;
     let comparison_path = beside(&path, "vs_flat", "png");
     let diff = difference_heatmap(&flat_image, &smooth_image);
-    write_png(
+    write_image(
         &comparison_path,
         &side_by_side(&[&flat_image, &smooth_image, &diff]),
     )?;
@@ -103,7 +138,8 @@ pub fn run(
             "smooth_barycentric"
         }),
     );
-    f.set("mesh", &smooth.mesh.name)
+    note_color(&mut f, &smooth);
+    f.set("mesh", &smooth.mesh().name)
         .set("tessellation", args.tessellation_or(DEFAULT_MESH.1))
         .set("weighting", weighting)
         .set("interpolation", interpolation)

@@ -3,25 +3,32 @@
 //! counted and fixed: acne (rays that hit the triangle they leave), reflections that point
 //! into the surface, and the shadow terminator of coarse smooth meshes.
 
+use super::goldens::{golden_render, golden_teapot, Golden, TOLERANCE};
 use super::{load, DEFAULT_MESH};
-use crate::cli::CommonArgs;
 use crate::error::Result;
-use crate::figures::Figures;
-use crate::golden::difference_heatmap;
-use crate::material::Phong;
-use crate::mesh::{Bounds, Mesh};
-use crate::normals::Weighting;
-use crate::output::{beside, write_png};
-use crate::picture::side_by_side;
-use crate::ray::Ray;
-use crate::render::{encode_srgb, par_pixels, render};
-use crate::scene::{
-    framing_camera, Interpolation, Light, PathLog, Prim, Scene, Sphere, Terminator, DEFAULT_DEPTH,
+use crate::geometry::mesh::{Bounds, Mesh};
+use crate::geometry::normals::Weighting;
+use crate::geometry::teapot::teapot;
+use crate::io::cli::CommonArgs;
+use crate::io::figures::Figures;
+use crate::io::files::{beside, write_image};
+use crate::io::picture::{difference_heatmap, side_by_side};
+use crate::render::camera::{encode_srgb, par_pixels, render};
+use crate::render::integrator::{
+    bend_above, reflect, PathLog, RayOffset, Terminator, DEFAULT_DEPTH, NAIVE_EPSILON,
 };
-use crate::secondary::RayOffset;
-use crate::shading::surface_point;
+use crate::render::material::Phong;
+use crate::render::props::Sphere;
+use crate::render::scene::{framing_camera, Light, Scene};
+use crate::render::surface_point::{surface_point, Interpolation};
 use glam::Vec3;
 use image::RgbImage;
+
+pub mod acne;
+pub mod terminator;
+
+pub use acne::{acne_row, acne_table, acne_text, AcneRow};
+pub use terminator::{terminator_row, terminator_table, terminator_text, TerminatorRow};
 
 /// The chapter's mirror: chrome, reflectance 0.8.
 pub const DEFAULT_REFLECTANCE: f32 = Phong::CHROME.reflectance;
@@ -47,10 +54,10 @@ pub fn scene(mesh: Mesh, smooth: bool, reflectance: f32, depth: u32) -> Scene {
         reflectance,
         ..Phong::CHROME
     };
-    scene.max_depth = depth;
-    scene.spheres = props(scene.mesh.bounds());
-    let mut framed = scene.mesh.bounds();
-    for s in &scene.spheres {
+    scene.integrator.max_depth = depth;
+    scene.props.spheres = props(scene.mesh().bounds());
+    let mut framed = scene.mesh().bounds();
+    for s in &scene.props.spheres {
         framed.min = framed.min.min(s.center - s.radius);
         framed.max = framed.max.max(s.center + s.radius);
     }
@@ -86,15 +93,83 @@ pub fn props(bounds: Bounds) -> Vec<Sphere> {
 /// shadow terminator runs down the middle of the body as the camera sees it.
 pub fn terminator_scene(mesh: Mesh, terminator: Terminator) -> Scene {
     let mut scene = Scene::smooth(mesh, Weighting::Area, None, Interpolation::Barycentric);
-    let bounds = scene.mesh.bounds();
+    let bounds = scene.mesh().bounds();
     let radius = bounds.extent().length() * 0.5;
     scene.lights = vec![Light {
         position: bounds.center() + Vec3::new(-4.0, 1.5, 1.0) * radius,
         intensity: Vec3::splat(1.0),
     }];
-    scene.terminator = terminator;
+    scene.integrator.terminator = terminator;
     scene
 }
+
+/// The flat chrome teapot among its props.
+pub const FLAT: Golden = Golden {
+    name: "ch06_reflective_flat",
+    scene: || {
+        Ok(scene(
+            golden_teapot()?,
+            false,
+            DEFAULT_REFLECTANCE,
+            DEFAULT_DEPTH,
+        ))
+    },
+    picture: golden_render,
+    tolerance: TOLERANCE,
+};
+
+/// The smooth chrome teapot among its props.
+pub const SMOOTH: Golden = Golden {
+    name: "ch06_reflective_smooth",
+    scene: || {
+        Ok(scene(
+            golden_teapot()?,
+            true,
+            DEFAULT_REFLECTANCE,
+            DEFAULT_DEPTH,
+        ))
+    },
+    picture: golden_render,
+    tolerance: TOLERANCE,
+};
+
+/// The smooth mirror with reflections left pointing into the surface.
+pub const BELOW_SURFACE_UNBENT: Golden = Golden {
+    name: "ch06_below_surface_unbent",
+    scene: || {
+        let mut s = scene(golden_teapot()?, true, DEFAULT_REFLECTANCE, DEFAULT_DEPTH);
+        s.integrator.bend_reflections = false;
+        Ok(s)
+    },
+    picture: golden_render,
+    tolerance: TOLERANCE,
+};
+
+/// The coarse teapot's jagged shadow terminator, shadow rays from the flat hit.
+pub const TERMINATOR_FLAT: Golden = Golden {
+    name: "ch06_terminator_flat",
+    scene: || {
+        Ok(terminator_scene(
+            teapot(TERMINATOR_IMAGE_TESSELLATION)?,
+            Terminator::Flat,
+        ))
+    },
+    picture: golden_render,
+    tolerance: TOLERANCE,
+};
+
+/// The same with shadow rays from Hanika's lifted point.
+pub const TERMINATOR_HANIKA: Golden = Golden {
+    name: "ch06_terminator_hanika",
+    scene: || {
+        Ok(terminator_scene(
+            teapot(TERMINATOR_IMAGE_TESSELLATION)?,
+            Terminator::Hanika,
+        ))
+    },
+    picture: golden_render,
+    tolerance: TOLERANCE,
+};
 
 /// One pass of `scene` at pixel centres: the image and what each pixel's path did.
 pub fn render_logged(scene: &Scene, width: u32, height: u32) -> (RgbImage, Vec<PathLog>) {
@@ -118,87 +193,6 @@ pub fn differing_pixels(a: &RgbImage, b: &RgbImage) -> usize {
     a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count()
 }
 
-/// One line of the acne table.
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct AcneRow {
-    /// naive, waechter_binder or error_bound (pbrt-v4's).
-    pub offset: RayOffset,
-    /// flat or smooth.
-    pub shading: &'static str,
-    /// How far the scene was moved from the origin, along each axis.
-    pub translation: f32,
-    /// Pixels rendered (one ray each).
-    pub pixels: usize,
-    /// Pixels that differ from the oracle render, in which no secondary ray can hit the
-    /// triangle or sphere it leaves: the acne.
-    pub acne_pixels: usize,
-    /// Pixels with a reflection ray whose first hit was the triangle it left.
-    pub self_hit_pixels: usize,
-    /// How far the offset moves a primary hit's origin off the mesh, mean over hit pixels:
-    /// what a safe offset costs (light leaking under contact shadows if it is too large).
-    pub mean_offset: f64,
-}
-
-/// Acne of the mirror scene built from `mesh` moved by `translation`, with `offset`.
-pub fn acne_row(
-    mesh: &Mesh,
-    smooth: bool,
-    offset: RayOffset,
-    translation: f32,
-    size: (u32, u32),
-) -> AcneRow {
-    let moved = mesh.transformed(1.0, Vec3::splat(translation));
-    let mut s = scene(moved, smooth, DEFAULT_REFLECTANCE, DEFAULT_DEPTH);
-    s.offset = offset;
-    let (image, logs) = render_logged(&s, size.0, size.1);
-    s.exclude_own = true;
-    let (oracle, _) = render_logged(&s, size.0, size.1);
-    AcneRow {
-        offset,
-        shading: if smooth { "smooth" } else { "flat" },
-        translation,
-        pixels: logs.len(),
-        acne_pixels: differing_pixels(&image, &oracle),
-        self_hit_pixels: logs.iter().filter(|l| l.self_hits > 0).count(),
-        mean_offset: mean_offset(&s, size),
-    }
-}
-
-/// The mean distance `scene.offset` moves the origins of rays leaving primary mesh hits.
-fn mean_offset(scene: &Scene, size: (u32, u32)) -> f64 {
-    let (w, h) = size;
-    let per_pixel = par_pixels(w, h, "offsets", |x, y| {
-        let ray = scene.camera.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
-        let hit = scene.bvh.intersect(&ray, f32::INFINITY)?;
-        let sp = surface_point(&scene.mesh, &hit, &ray, scene.normals());
-        let moved = scene
-            .offset
-            .apply(sp.position, sp.geometric_normal, sp.position_error);
-        Some((moved - sp.position).length() as f64)
-    });
-    let hits: Vec<f64> = per_pixel.into_iter().flatten().collect();
-    let mean = hits.iter().sum::<f64>() / hits.len().max(1) as f64;
-    // Three significant digits: the figure spans ten orders of magnitude.
-    format!("{mean:.3e}").parse().unwrap_or(mean)
-}
-
-/// The acne table: every offset × flat and smooth × every translation.
-pub fn acne_table(mesh: &Mesh, size: (u32, u32)) -> Vec<AcneRow> {
-    let mut rows = Vec::new();
-    for offset in [
-        RayOffset::Naive,
-        RayOffset::WaechterBinder,
-        RayOffset::ErrorBound,
-    ] {
-        for smooth in [false, true] {
-            for t in TRANSLATIONS {
-                rows.push(acne_row(mesh, smooth, offset, t, size));
-            }
-        }
-    }
-    rows
-}
-
 /// Reflections that point into the surface, before and after bending them back.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct BelowSurface {
@@ -216,21 +210,19 @@ pub struct BelowSurface {
 /// Counts below-surface reflections of `scene` with and without the bend; returns the
 /// counts and the images before and after.
 pub fn below_surface(scene: &Scene, size: (u32, u32)) -> (BelowSurface, RgbImage, RgbImage) {
-    let unbent = Scene {
-        bend_reflections: false,
-        ..scene.clone()
+    let with_bend = |bend_reflections| {
+        let mut s = scene.clone();
+        s.integrator.bend_reflections = bend_reflections;
+        s
     };
-    let bent = Scene {
-        bend_reflections: true,
-        ..scene.clone()
-    };
+    let (unbent, bent) = (with_bend(false), with_bend(true));
     let (before, before_logs) = render_logged(&unbent, size.0, size.1);
     let (after, _) = render_logged(&bent, size.0, size.1);
     // After bending, a reflection is below the surface only if the bend failed: recount
     // the bent directions themselves.
     let after_logs = bent_below_counts(&bent, size);
     let counts = BelowSurface {
-        shading: if scene.corner_normals.is_some() {
+        shading: if scene.normals.corners().is_some() {
             "smooth"
         } else {
             "flat"
@@ -247,81 +239,14 @@ fn bent_below_counts(scene: &Scene, size: (u32, u32)) -> usize {
     let (w, h) = size;
     let below = par_pixels(w, h, "bent reflections", |x, y| {
         let ray = scene.camera.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
-        let Some(hit) = scene.bvh.intersect(&ray, f32::INFINITY) else {
+        let Some(hit) = scene.world.bvh().intersect(&ray, f32::INFINITY) else {
             return false;
         };
-        let sp = surface_point(&scene.mesh, &hit, &ray, scene.normals());
-        let r = crate::secondary::reflect(ray.direction.normalize(), sp.shading_normal);
-        crate::secondary::bend_above(r, sp.geometric_normal).dot(sp.geometric_normal) <= 0.0
+        let sp = surface_point(scene.mesh(), &hit, &ray, &scene.normals);
+        let r = reflect(ray.direction.normalize(), sp.shading_normal);
+        bend_above(r, sp.geometric_normal).dot(sp.geometric_normal) <= 0.0
     });
     below.into_iter().filter(|&b| b).count()
-}
-
-/// One line of the terminator table.
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct TerminatorRow {
-    /// Teapot tessellation.
-    pub tessellation: u32,
-    /// Where shadow rays start: flat or hanika.
-    pub terminator: Terminator,
-    /// (pixel, light) pairs on the lit side of the shading normal.
-    pub lit_samples: usize,
-    /// Of those, the ones whose shadow ray the mesh blocks within two edge lengths of its
-    /// start (or whose flat facet faces away from the light): the terminator's shadow.
-    pub locally_blocked: usize,
-    /// `locally_blocked / lit_samples`, in percent.
-    pub blocked_percent: f64,
-}
-
-/// Measures how often the mesh shadows itself near the shading point in `scene`.
-pub fn terminator_row(scene: &Scene, tessellation: u32, size: (u32, u32)) -> TerminatorRow {
-    let (w, h) = size;
-    let per_pixel = par_pixels(w, h, "terminator", |x, y| {
-        let ray = scene.camera.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
-        let Some(hit) = scene.bvh.intersect(&ray, f32::INFINITY) else {
-            return (0usize, 0usize);
-        };
-        let sp = surface_point(&scene.mesh, &hit, &ray, scene.normals());
-        let [a, b, c] = scene.mesh.corners(hit.triangle as usize);
-        let near = 2.0 * (a - b).length().max((b - c).length()).max((c - a).length());
-        let origin = scene.shadow_origin(&sp, Prim::Triangle(hit.triangle));
-        let (mut lit, mut blocked) = (0, 0);
-        for light in &scene.lights {
-            // Lit side as the shading sees it (from the hit); the shadow ray from `origin`.
-            let l = (light.position - sp.position).normalize();
-            if sp.shading_normal.dot(l) <= 0.0 {
-                continue;
-            }
-            lit += 1;
-            let shadow = Ray::new(origin, (light.position - origin).normalize());
-            if scene.self_shadowed(&sp, l) || scene.bvh.intersect(&shadow, near).is_some() {
-                blocked += 1;
-            }
-        }
-        (lit, blocked)
-    });
-    let lit_samples = per_pixel.iter().map(|p| p.0).sum::<usize>();
-    let locally_blocked = per_pixel.iter().map(|p| p.1).sum::<usize>();
-    TerminatorRow {
-        tessellation,
-        terminator: scene.terminator,
-        lit_samples,
-        locally_blocked,
-        blocked_percent: (100.0 * locally_blocked as f64 / lit_samples.max(1) as f64 * 1e3).round()
-            / 1e3,
-    }
-}
-
-/// The terminator table: flat and Hanika origins over `TERMINATOR_TESSELLATIONS`.
-pub fn terminator_table(size: (u32, u32)) -> Result<Vec<TerminatorRow>> {
-    let mut rows = Vec::new();
-    for n in TERMINATOR_TESSELLATIONS {
-        for t in [Terminator::Flat, Terminator::Hanika] {
-            let s = terminator_scene(crate::teapot::teapot(n)?, t);
-            rows.push(terminator_row(&s, n, size));
-        }
-    }
-    Ok(rows)
 }
 
 /// Runs chapter 6: the smooth and flat mirror images, and the acne, below-surface and
@@ -334,9 +259,9 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
 
     let smooth = scene(mesh.clone(), true, reflectance, depth);
     let flat = scene(mesh.clone(), false, reflectance, depth);
-    write_png(&path, &render(&smooth, w, h, args.samples).to_rgb8())?;
+    write_image(&path, &render(&smooth, w, h, args.samples).to_rgb8())?;
     let flat_path = beside(&path, "flat", "png");
-    write_png(&flat_path, &render(&flat, w, h, args.samples).to_rgb8())?;
+    write_image(&flat_path, &render(&flat, w, h, args.samples).to_rgb8())?;
 
     eprintln!("acne: 3 offsets x 2 shadings x 3 translations, each against its oracle");
     let acne = acne_table(&mesh, (w, h));
@@ -350,10 +275,10 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
     let far = mesh.transformed(1.0, Vec3::splat(TRANSLATIONS[2]));
     let mut far_scene = scene(far, true, reflectance, depth);
     let (robust_far, _) = render_logged(&far_scene, w, h);
-    far_scene.offset = RayOffset::Naive;
+    far_scene.integrator.offset = RayOffset::Naive;
     let (naive_far, _) = render_logged(&far_scene, w, h);
     let acne_path = beside(&path, "acne_1e5", "png");
-    write_png(
+    write_image(
         &acne_path,
         &side_by_side(&[
             &robust_far,
@@ -365,13 +290,13 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
     let (below_smooth, before, after) = below_surface(&smooth, (w, h));
     let (below_flat, _, _) = below_surface(&flat, (w, h));
     let below_path = beside(&path, "below_surface", "png");
-    write_png(
+    write_image(
         &below_path,
         &side_by_side(&[&before, &after, &difference_heatmap(&before, &after)]),
     )?;
 
     let terminator = terminator_table((w, h))?;
-    let coarse = || crate::teapot::teapot(TERMINATOR_IMAGE_TESSELLATION);
+    let coarse = || teapot(TERMINATOR_IMAGE_TESSELLATION);
     let jagged = render(
         &terminator_scene(coarse()?, Terminator::Flat),
         w,
@@ -386,7 +311,7 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
     );
     let (jagged, lifted) = (jagged.to_rgb8(), lifted.to_rgb8());
     let terminator_path = beside(&path, "terminator", "png");
-    write_png(
+    write_image(
         &terminator_path,
         &side_by_side(&[&jagged, &lifted, &difference_heatmap(&jagged, &lifted)]),
     )?;
@@ -397,7 +322,7 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
         .set("tessellation", args.tessellation_or(DEFAULT_MESH.1))
         .set("reflectance", reflectance)
         .set("depth", depth)
-        .set("naive_epsilon", crate::secondary::NAIVE_EPSILON)
+        .set("naive_epsilon", NAIVE_EPSILON)
         .set_with_table("acne", &acne, acne_text(&acne))
         .set_with_table(
             "below_surface",
@@ -413,27 +338,6 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
     Ok(f)
 }
 
-/// The acne table for people.
-fn acne_text(rows: &[AcneRow]) -> String {
-    let mut out = format!(
-        "  {:<15} {:<7} {:>11} {:>12} {:>16} {:>11}\n",
-        "offset", "shading", "translation", "acne_pixels", "self_hit_pixels", "mean_offset"
-    );
-    for r in rows {
-        let offset = serde_json::to_value(r.offset).unwrap_or_default();
-        out += &format!(
-            "  {:<15} {:<7} {:>11} {:>12} {:>16} {:>11.2e}\n",
-            offset.as_str().unwrap_or(""),
-            r.shading,
-            r.translation,
-            r.acne_pixels,
-            r.self_hit_pixels,
-            r.mean_offset
-        );
-    }
-    out
-}
-
 /// The below-surface counts for people.
 fn below_text(rows: &[&BelowSurface]) -> String {
     let mut out = format!(
@@ -444,26 +348,6 @@ fn below_text(rows: &[&BelowSurface]) -> String {
         out += &format!(
             "  {:<7} {:>13} {:>12} {:>14}\n",
             r.shading, r.before_pixels, r.after_pixels, r.changed_pixels
-        );
-    }
-    out
-}
-
-/// The terminator table for people.
-fn terminator_text(rows: &[TerminatorRow]) -> String {
-    let mut out = format!(
-        "  {:>12} {:<10} {:>11} {:>15} {:>9}\n",
-        "tessellation", "terminator", "lit_samples", "locally_blocked", "percent"
-    );
-    for r in rows {
-        let t = serde_json::to_value(r.terminator).unwrap_or_default();
-        out += &format!(
-            "  {:>12} {:<10} {:>11} {:>15} {:>9.3}\n",
-            r.tessellation,
-            t.as_str().unwrap_or(""),
-            r.lit_samples,
-            r.locally_blocked,
-            r.blocked_percent
         );
     }
     out

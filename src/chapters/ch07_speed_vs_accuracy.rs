@@ -2,22 +2,26 @@
 //! its cost (render time, ns per normal) against its error (angle to the exact normal, image
 //! distance from a reference), the Pareto front, and the cheapest point that meets a budget.
 
-use crate::chart::{write_chart, Chart, Series, SeriesLabelPosition};
-use crate::cli::{load_mesh, CommonArgs};
+use super::load_named;
 use crate::error::{Error, Result};
-use crate::figures::Figures;
-use crate::golden::compare;
-use crate::mesh::Mesh;
-use crate::normals::{corner_normals, Weighting};
-use crate::output::{beside, write_atomic, write_png};
-use crate::progress::Progress;
-use crate::render::{par_pixels, render};
-use crate::scene::{Interpolation, Scene};
-use crate::shading::{shading_normal, Normals};
-use crate::stats::{angle_deg, AngleStats};
+use crate::geometry::mesh::Mesh;
+use crate::geometry::normals::Weighting;
+use crate::io::cli::CommonArgs;
+use crate::io::figures::Figures;
+use crate::io::files::{beside, write_csv, write_image};
+use crate::io::progress::Progress;
+use crate::measure::cost::{median, median_time};
+use crate::measure::image_diff::compare;
+use crate::measure::normal_error::normal_error;
+use crate::render::camera::render;
+use crate::render::scene::Scene;
+use crate::render::surface_point::{hit_position, normals_at, Interpolation, ShadingNormals};
+use crate::trace::triangle::Hit;
 use std::hint::black_box;
-use std::path::Path;
 use std::time::Instant;
+
+pub mod charts;
+pub use charts::{chart, criterion_ns_per_normal, points_text, ErrorAxis};
 
 /// Teapot (and sphere) tessellations swept.
 pub const TESSELLATIONS: [u32; 7] = [1, 2, 4, 8, 16, 32, 64];
@@ -31,26 +35,26 @@ pub const REFERENCE_TESSELLATION: u32 = 64;
 /// Renders timed per point; the median is reported.
 pub const DEFAULT_REPS: usize = 3;
 
-/// A way to get the shading normal: flat, or corner normals by a weighting blended by an
-/// interpolation.
+/// A recipe for a scene's shading normals: flat, or corner normals by a weighting blended by
+/// an interpolation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Method {
+pub struct ShadingMethod {
     /// How corner normals are summed; `None` is flat shading.
     pub weighting: Option<Weighting>,
     /// How they are blended across a triangle.
     pub interpolation: Interpolation,
 }
 
-impl Method {
+impl ShadingMethod {
     /// Every method the chapter sweeps: flat, the tutorial's u/v (area weights, as the
     /// tutorial), and true barycentrics with each of chapter 3's weightings.
-    pub fn all() -> Vec<Method> {
+    pub fn all() -> Vec<ShadingMethod> {
         let mut methods = vec![
-            Method {
+            ShadingMethod {
                 weighting: None,
                 interpolation: Interpolation::Barycentric,
             },
-            Method {
+            ShadingMethod {
                 weighting: Some(Weighting::Area),
                 interpolation: Interpolation::Article,
             },
@@ -61,7 +65,7 @@ impl Method {
             Weighting::Angle,
             Weighting::Max,
         ] {
-            methods.push(Method {
+            methods.push(ShadingMethod {
                 weighting: Some(w),
                 interpolation: Interpolation::Barycentric,
             });
@@ -81,7 +85,14 @@ impl Method {
         match self.interpolation {
             Interpolation::Article => format!("article_uv_{w}"),
             Interpolation::Barycentric => format!("barycentric_{w}"),
-            Interpolation::Exact => "exact".into(),
+        }
+    }
+
+    /// The shading normals this recipe gives `mesh`.
+    pub fn normals(&self, mesh: &Mesh) -> ShadingNormals {
+        match self.weighting {
+            None => ShadingNormals::Flat,
+            Some(w) => ShadingNormals::smooth(mesh, w, None, self.interpolation),
         }
     }
 }
@@ -91,7 +102,7 @@ impl Method {
 pub struct Point {
     /// teapot or sphere.
     pub surface: String,
-    /// The method's name (see `Method::name`).
+    /// The method's name (see `ShadingMethod::name`).
     pub method: String,
     /// Mesh tessellation.
     pub tessellation: u32,
@@ -117,67 +128,41 @@ pub struct Point {
     pub pareto: bool,
 }
 
-/// The scene of `mesh` shaded by `method` (sharing `base`'s hierarchy, camera and lights).
-fn method_scene(base: &Scene, method: Method) -> Scene {
-    let mut scene = base.clone();
-    scene.corner_normals = method
-        .weighting
-        .map(|w| corner_normals(&base.mesh, w, None).normals);
-    scene.interpolation = method.interpolation;
-    scene
+/// `base` shaded by `method` (sharing its hierarchy, camera and lights).
+fn method_scene(base: &Scene, method: ShadingMethod) -> Scene {
+    Scene {
+        normals: method.normals(base.mesh()),
+        ..base.clone()
+    }
 }
 
-/// The angle between the scene's shading normal and the exact one at each hit pixel.
-pub fn angle_errors(scene: &Scene, width: u32, height: u32) -> AngleStats {
-    let normals = scene.normals();
-    let per_pixel = par_pixels(width, height, "accuracy", |x, y| {
-        let hit = scene.primary_hit(x, y, width, height)?;
-        let (tri, bary, p) = (hit.triangle, hit.barycentric, hit.position);
-        let truth = scene.mesh.surface.normal_at(tri, bary, p)?;
-        Some(angle_deg(
-            shading_normal(&scene.mesh, tri, bary, p, normals),
-            truth,
-        ))
-    });
-    AngleStats::of(&per_pixel.into_iter().flatten().collect::<Vec<_>>())
-}
-
-/// Median of `reps` timings of `f`, in milliseconds.
-fn median_ms(reps: usize, mut f: impl FnMut()) -> f64 {
-    let mut times: Vec<f64> = (0..reps.max(1))
-        .map(|_| {
-            let start = Instant::now();
-            f();
-            start.elapsed().as_secs_f64() * 1e3
-        })
-        .collect();
-    times.sort_by(f64::total_cmp);
-    times[times.len() / 2]
-}
-
-/// Median ns per shading-normal evaluation over a fixed interior point of up to 4096
-/// triangles, as the criterion bench `normals` measures it (one thread, 5 batches).
-pub fn ns_per_normal(mesh: &Mesh, normals: Normals) -> f64 {
+/// Median ns per evaluation of a hit's normals (the face's and the shading normal) over a
+/// fixed interior point of up to 4096 triangles, as the criterion bench `normals` measures it
+/// (one thread, 5 batches).
+pub fn ns_per_normal(mesh: &Mesh, normals: &ShadingNormals) -> f64 {
     let step = (mesh.triangles.len() / 4096).max(1);
-    let hits: Vec<(usize, [f32; 3], glam::Vec3)> = (0..mesh.triangles.len())
+    let hits: Vec<(Hit, glam::Vec3)> = (0..mesh.triangles.len())
         .step_by(step)
         .map(|t| {
-            let [a, b, c] = mesh.corners(t);
-            let bary = [0.2, 0.3, 0.5];
-            (t, bary, a * bary[0] + b * bary[1] + c * bary[2])
+            let hit = Hit {
+                triangle: t as u32,
+                t: 1.0,
+                barycentric: [0.2, 0.3, 0.5],
+            };
+            (hit, hit_position(mesh.corners(t), &hit))
         })
         .collect();
     let rounds = (200_000 / hits.len()).max(1);
-    let per_batch = median_ms(5, || {
+    let (per_batch, _) = median_time(5, || {
         for _ in 0..rounds {
             let mut sum = glam::Vec3::ZERO;
-            for &(t, bary, p) in &hits {
-                sum += shading_normal(mesh, t, bary, p, black_box(normals));
+            for (hit, p) in &hits {
+                sum += normals_at(mesh, hit, *p, black_box(normals))[1];
             }
             black_box(sum);
         }
     });
-    per_batch * 1e6 / (rounds * hits.len()) as f64
+    per_batch * 1e9 / (rounds * hits.len()) as f64
 }
 
 /// What the sweep renders and how often.
@@ -198,22 +183,26 @@ pub struct SweepConfig {
 /// The reference scene for `surface`: the finest tessellation, exact normals. Its camera,
 /// lights and ground frame every render of that surface (see `frame_like`).
 pub fn reference_scene(surface: &str) -> Result<Scene> {
-    let mut scene = Scene::standard(load_mesh(surface, REFERENCE_TESSELLATION)?.mesh);
-    scene.interpolation = Interpolation::Exact;
-    Ok(scene)
+    Ok(Scene {
+        normals: ShadingNormals::Exact,
+        ..Scene::standard(load_named(surface, REFERENCE_TESSELLATION)?)
+    })
 }
 
 /// Gives `scene` the camera, lights and ground of `reference`, so images of one surface at
 /// any tessellation are comparable pixel for pixel.
 fn frame_like(scene: &mut Scene, reference: &Scene) {
-    (scene.camera, scene.lights, scene.ground) =
-        (reference.camera, reference.lights.clone(), reference.ground);
+    (scene.camera, scene.lights, scene.props.ground) = (
+        reference.camera,
+        reference.lights.clone(),
+        reference.props.ground,
+    );
 }
 
 /// Measures every method at every tessellation of every surface, with a progress bar.
 /// Each surface's camera and lights come from its finest mesh, so all images are comparable.
 pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
-    let methods = Method::all();
+    let methods = ShadingMethod::all();
     let total = config.surfaces.len() * config.tessellations.len() * methods.len();
     let progress = Progress::new(total as u64, "sweep");
     let (w, h) = config.size;
@@ -222,7 +211,7 @@ pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
         let reference_scene = reference_scene(surface)?;
         let reference = render(&reference_scene, w, h, config.samples).to_rgb8();
         for &n in &config.tessellations {
-            let mut base = Scene::standard(load_mesh(surface, n)?.mesh);
+            let mut base = Scene::standard(load_named(surface, n)?);
             frame_like(&mut base, &reference_scene);
             let scenes: Vec<Scene> = methods.iter().map(|&m| method_scene(&base, m)).collect();
             // Round-robin over the methods, so that drift in the machine's speed (another
@@ -236,22 +225,21 @@ pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
                     times[k].push(start.elapsed().as_secs_f64() * 1e3);
                 }
             }
-            for ((scene, method), (mut t, image)) in scenes
+            for ((scene, method), (mut times, image)) in scenes
                 .iter()
                 .zip(&methods)
                 .zip(times.into_iter().zip(images))
             {
-                t.sort_by(f64::total_cmp);
                 let image = image.expect("at least one render");
-                let error = angle_errors(scene, w, h);
+                let error = normal_error(scene, w, h, &scene.normals);
                 let metrics = compare(&reference, &image)?;
                 points.push(Point {
                     surface: surface.clone(),
                     method: method.name(),
                     tessellation: n,
-                    triangles: scene.mesh.triangles.len(),
-                    render_ms: t[t.len() / 2],
-                    ns_per_normal: ns_per_normal(&scene.mesh, scene.normals()),
+                    triangles: scene.mesh().triangles.len(),
+                    render_ms: median(&mut times),
+                    ns_per_normal: ns_per_normal(scene.mesh(), &scene.normals),
                     mean_deg: error.mean_deg,
                     p95_deg: error.p95_deg,
                     max_deg: error.max_deg,
@@ -296,111 +284,6 @@ pub fn cheapest_within<'a>(points: &'a [Point], surface: &str, max_deg: f64) -> 
         .min_by(|a, b| a.render_ms.total_cmp(&b.render_ms))
 }
 
-/// Writes the table as CSV.
-pub fn write_csv(points: &[Point], path: &Path) -> Result<()> {
-    let mut csv = String::from(
-        "surface,method,tessellation,triangles,render_ms,ns_per_normal,mean_deg,p95_deg,max_deg,image_rms,image_ssim,image_flip,pareto\n",
-    );
-    for p in points {
-        csv += &format!(
-            "{},{},{},{},{:.3},{:.2},{:.4},{:.4},{:.4},{:.5},{:.5},{:.5},{}\n",
-            p.surface,
-            p.method,
-            p.tessellation,
-            p.triangles,
-            p.render_ms,
-            p.ns_per_normal,
-            p.mean_deg,
-            p.p95_deg,
-            p.max_deg,
-            p.image_rms,
-            p.image_ssim,
-            p.image_flip,
-            p.pareto
-        );
-    }
-    write_atomic(path, csv.as_bytes())
-}
-
-/// Which error a chart puts on its y axis.
-#[derive(Debug, Clone, Copy)]
-pub enum ErrorAxis {
-    /// Mean angle to the exact normal.
-    AngleDeg,
-    /// RMS distance from the reference image.
-    ImageRms,
-}
-
-/// The cost–error chart of one surface: a series per method (tessellation grows along it),
-/// the Pareto front (by the chart's own error) ringed and joined.
-pub fn chart(points: &[Point], surface: &str, axis: ErrorAxis) -> Chart {
-    let y = |p: &Point| match axis {
-        ErrorAxis::AngleDeg => p.mean_deg.max(1e-4),
-        ErrorAxis::ImageRms => p.image_rms.max(1e-5),
-    };
-    let of_surface: Vec<&Point> = points.iter().filter(|p| p.surface == surface).collect();
-    let series = Method::all()
-        .iter()
-        .map(|m| Series {
-            name: m.name(),
-            points: of_surface
-                .iter()
-                .filter(|p| p.method == m.name())
-                .map(|p| (p.render_ms, y(p)))
-                .collect(),
-            line: true,
-        })
-        .collect();
-    // The front for this axis: walk by cost, keep each point better than all cheaper ones.
-    let mut by_cost: Vec<(f64, f64)> = of_surface.iter().map(|p| (p.render_ms, y(p))).collect();
-    by_cost.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    let mut front = Vec::new();
-    for (x, e) in by_cost {
-        if front.last().is_none_or(|&(_, best): &(f64, f64)| e < best) {
-            front.push((x, e));
-        }
-    }
-    let (what, unit) = match axis {
-        ErrorAxis::AngleDeg => ("normal error", "mean angle to the exact normal, degrees"),
-        ErrorAxis::ImageRms => ("image error", "RMS distance from the reference (0-1)"),
-    };
-    Chart {
-        title: format!("{surface}: render time against {what}"),
-        x_label: "median render time, ms".into(),
-        y_label: unit.into(),
-        series,
-        highlight: Some(Series {
-            name: "Pareto front".into(),
-            points: front,
-            line: true,
-        }),
-        legend: SeriesLabelPosition::UpperRight,
-    }
-}
-
-/// Criterion's own median ns per normal, if `cargo bench --bench normals` has run here.
-fn criterion_ns_per_normal() -> serde_json::Value {
-    let mut out = serde_json::Map::new();
-    for name in ["flat", "barycentric", "article_uv"] {
-        let dir = Path::new("target/criterion/shading_normal")
-            .join(name)
-            .join("new");
-        let read = |f: &str| -> Option<serde_json::Value> {
-            serde_json::from_slice(&std::fs::read(dir.join(f)).ok()?).ok()
-        };
-        let (Some(estimates), Some(bench)) = (read("estimates.json"), read("benchmark.json"))
-        else {
-            continue;
-        };
-        let median = estimates["median"]["point_estimate"].as_f64();
-        let elements = bench["throughput"]["Elements"].as_f64();
-        if let (Some(m), Some(e)) = (median, elements) {
-            out.insert(name.into(), ((m / e * 100.0).round() / 100.0).into());
-        }
-    }
-    serde_json::Value::Object(out)
-}
-
 /// Runs chapter 7: the sweep, its CSV and four charts, the table, and with `max_error_deg`
 /// the cheapest point within budget, rendered at the chapter's size.
 pub fn run(args: &CommonArgs, max_error_deg: Option<f64>, reps: usize) -> Result<Figures> {
@@ -428,7 +311,7 @@ pub fn run(args: &CommonArgs, max_error_deg: Option<f64>, reps: usize) -> Result
     let points = sweep(&config)?;
     let path = args.out_path("ch07_speed_vs_accuracy");
     let csv = beside(&path, "sweep", "csv");
-    write_csv(&points, &csv)?;
+    write_csv(&csv, &points)?;
     let mut charts = Vec::new();
     for s in SURFACES {
         for (axis, name) in [
@@ -436,7 +319,7 @@ pub fn run(args: &CommonArgs, max_error_deg: Option<f64>, reps: usize) -> Result
             (ErrorAxis::ImageRms, "image"),
         ] {
             let png = beside(&path, &format!("{s}_{name}"), "png");
-            write_chart(&chart(&points, s, axis), &png)?;
+            crate::io::chart::write_chart(&chart(&points, s, axis), &png)?;
             charts.push(png.display().to_string());
         }
     }
@@ -467,14 +350,14 @@ pub fn run(args: &CommonArgs, max_error_deg: Option<f64>, reps: usize) -> Result
             .cloned()
             .expect("the sweep measured this surface")
     });
-    let method = Method::all()
+    let method = ShadingMethod::all()
         .into_iter()
         .find(|m| m.name() == shown.method)
         .expect("points name swept methods");
-    let mesh = load_mesh(surface, shown.tessellation)?.mesh;
+    let mesh = load_named(surface, shown.tessellation)?;
     let mut scene = method_scene(&Scene::standard(mesh), method);
     frame_like(&mut scene, &reference_scene(surface)?);
-    write_png(
+    write_image(
         &path,
         &render(&scene, args.width, args.height, args.samples).to_rgb8(),
     )?;
@@ -512,28 +395,4 @@ pub fn run(args: &CommonArgs, max_error_deg: Option<f64>, reps: usize) -> Result
         );
     }
     Ok(f)
-}
-
-/// The sweep for people: one line per point, the front starred.
-fn points_text(points: &[Point]) -> String {
-    let mut out = format!(
-        "  {:<7} {:<19} {:>4} {:>8} {:>9} {:>7} {:>8} {:>8} {:>9}\n",
-        "surface", "method", "n", "tris", "ms", "ns/nrm", "mean°", "p95°", "img_rms"
-    );
-    for p in points {
-        out += &format!(
-            "  {:<7} {:<19} {:>4} {:>8} {:>9.2} {:>7.1} {:>8.3} {:>8.3} {:>9.5}{}\n",
-            p.surface,
-            p.method,
-            p.tessellation,
-            p.triangles,
-            p.render_ms,
-            p.ns_per_normal,
-            p.mean_deg,
-            p.p95_deg,
-            p.image_rms,
-            if p.pareto { " *" } else { "" }
-        );
-    }
-    out
 }

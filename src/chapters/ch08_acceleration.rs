@@ -1,17 +1,27 @@
 //! Chapter 8 — acceleration: the tutorial tests every triangle for every ray; a bounding
 //! volume hierarchy tests a few dozen. Rays per second against triangle count, both ways, and
-//! the figures a comparison with another tracer (Embree, `../shared/anchors`) needs.
+//! the figures a comparison with Embree's primary-ray benchmark needs (same torus, same camera).
 
-use crate::bvh::Bvh;
-use crate::camera::Camera;
 use crate::error::{Error, Result};
-use crate::mesh::Mesh;
-use crate::ray::Ray;
-use crate::scene::{framing_camera, Scene};
-use crate::triangle::{intersect_watertight, WatertightRay};
+use crate::geometry::mesh::Mesh;
+use crate::geometry::registry::{self, MeshName, Resolution};
+use crate::geometry::shapes::bench_torus;
+use crate::geometry::teapot::teapot;
+use crate::io::cli::CommonArgs;
+use crate::io::figures::Figures;
+use crate::io::progress::Progress;
+use crate::measure::cost::{median_time, peak_memory_bytes, with_threads};
+use crate::render::camera::Camera;
+use crate::render::scene::{framing_camera, Scene};
+use crate::trace::bvh::Bvh;
+use crate::trace::ray::Ray;
+use crate::trace::triangle::{intersect_watertight, WatertightRay};
 use glam::Vec3;
 use rayon::prelude::*;
-use std::time::Instant;
+
+pub mod sweep;
+
+pub use sweep::{sweep_point, write_sweep, SweepPoint};
 
 /// Tiles are 16 × 16 pixels: neighbouring rays visit the same nodes, so a tile stays in cache.
 const TILE: u32 = 16;
@@ -100,7 +110,7 @@ pub fn trace_primary(bvh: &Bvh, eye: &Eye, width: u32, height: u32) -> Checksum 
                         {
                             sum.hits += 1;
                             sum.sum_prim += h.triangle as u64;
-                            sum.sum_t += h.hit.t as f64;
+                            sum.sum_t += h.t as f64;
                         }
                     }
                 }
@@ -131,35 +141,13 @@ pub fn trace_primary_brute_force(
             let mut nearest: Option<(u32, f32)> = None;
             for (i, [a, b, c]) in corners.iter().enumerate() {
                 let t_max = nearest.map_or(f32::INFINITY, |n| n.1);
-                if let Some(h) = intersect_watertight(&prepared, *a, *b, *c, t_max) {
+                if let Some(h) = intersect_watertight(&prepared, i as u32, *a, *b, *c, t_max) {
                     nearest = Some((i as u32, h.t));
                 }
             }
             nearest
         })
         .collect()
-}
-
-/// Runs `f` on a pool of `threads` threads (0 = all cores).
-pub fn with_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> Result<T> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| Error::new(format!("cannot start {threads} threads: {e}")))?;
-    Ok(pool.install(f))
-}
-
-/// The median of `reps` timings of `f`, in seconds, with the last result.
-pub fn median_time<T>(reps: usize, mut f: impl FnMut() -> T) -> (f64, T) {
-    let mut times = Vec::with_capacity(reps.max(1));
-    let mut last = None;
-    for _ in 0..reps.max(1) {
-        let start = Instant::now();
-        last = Some(f());
-        times.push(start.elapsed().as_secs_f64());
-    }
-    times.sort_by(f64::total_cmp);
-    (times[times.len() / 2], last.expect("at least one run"))
 }
 
 /// Primary-ray figures for one mesh: what a comparison with Embree's benchmark needs.
@@ -233,91 +221,22 @@ pub fn throughput(
     })
 }
 
-/// The mesh chapter 8 traces for `--mesh NAME --triangles N`: the Embree benchmark's torus and
-/// sphere exactly (`bench-torus`, `bench-sphere`; `torus` and `sphere` mean the same here), or
-/// the teapot at the tessellation nearest N triangles. The second value is the camera to use.
+/// The mesh chapter 8 traces for `--mesh NAME --triangles N` (through the registry: the
+/// Embree benchmark's torus and sphere exactly, or the teapot at the tessellation nearest N),
+/// and the camera to use: the benchmark's for its meshes, the framing camera otherwise.
 pub fn mesh_with_triangles(name: &str, triangles: usize) -> Result<(Mesh, Eye)> {
-    let bench = |mesh: Result<Mesh>| mesh.map(|m| (m, Eye::Bench));
-    match name {
-        "bench-torus" | "torus" => bench(crate::shapes::bench_torus(triangles)),
-        "bench-sphere" | "sphere" => bench(crate::shapes::bench_sphere(triangles)),
-        "teapot" => {
-            // The teapot has 32 patches of 2n² triangles, less 8n at the poles: about 64 n².
-            let n = ((triangles as f64 / 64.0).sqrt().round() as u32).clamp(1, 256);
-            let mesh = crate::teapot::teapot(n)?;
-            let camera = framing_camera(mesh.bounds());
-            Ok((mesh, Eye::Camera(camera)))
-        }
-        other => Err(Error::new(format!(
-            "--triangles works with bench-torus, bench-sphere, torus, sphere or teapot, not '{other}'"
-        ))),
+    let name = MeshName::parse(name)?;
+    let loaded = registry::load(&name, Resolution::Triangles(triangles))?;
+    for w in &loaded.warnings {
+        eprintln!("warning: {w}");
     }
-}
-
-/// The process's peak resident memory in bytes (Linux `VmHWM`), if known.
-pub fn peak_memory_bytes() -> Option<u64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib * 1024)
-}
-
-/// One point of the sweep: a mesh traced by brute force and through the BVH.
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct SweepPoint {
-    /// `bench-torus` or `teapot`.
-    pub mesh: String,
-    /// Triangles in the mesh.
-    pub triangles: usize,
-    /// Median BVH build time, all threads.
-    pub build_ms: f64,
-    /// Primary rays per second through the BVH, all threads, millions.
-    pub bvh_mrays_per_s: f64,
-    /// Primary rays per second testing every triangle, all threads, millions.
-    pub brute_force_mrays_per_s: f64,
-    /// Rays the brute-force figure traced (every k-th pixel, so huge meshes finish).
-    pub brute_force_rays: u64,
-    /// Of those rays, how many the BVH and brute force disagree on (hit or miss, or distance).
-    pub disagreements: u64,
-}
-
-/// Brute force is timed on at most this many triangle tests per point.
-const BRUTE_FORCE_BUDGET: usize = 200_000_000;
-
-/// Measures one mesh both ways at `width × height`.
-pub fn sweep_point(mesh: &Mesh, eye: &Eye, width: u32, height: u32, reps: usize) -> SweepPoint {
-    let (build_s, bvh) = median_time(reps, || Bvh::build(&mesh.positions, &mesh.triangles));
-    let (trace_s, sum) = median_time(reps, || trace_primary(&bvh, eye, width, height));
-    let pixels = (width * height) as usize;
-    let stride = (pixels * mesh.triangles.len())
-        .div_ceil(BRUTE_FORCE_BUDGET)
-        .max(1);
-    let start = Instant::now();
-    let brute = trace_primary_brute_force(mesh, eye, width, height, stride);
-    let brute_s = start.elapsed().as_secs_f64();
-    // The same rays through the BVH: both must find the same nearest distance.
-    let disagreements = (0..width * height)
-        .step_by(stride)
-        .zip(&brute)
-        .filter(|&(p, slow)| {
-            let ray = eye.ray(p % width, p / width, width, height);
-            let fast = bvh.intersect(&ray, f32::INFINITY).map(|h| h.hit.t);
-            match (fast, slow.map(|s| s.1)) {
-                (Some(a), Some(b)) => a != b,
-                (None, None) => false,
-                _ => true,
-            }
-        })
-        .count() as u64;
-    SweepPoint {
-        mesh: mesh.name.clone(),
-        triangles: mesh.triangles.len(),
-        build_ms: build_s * 1e3,
-        bvh_mrays_per_s: sum.rays as f64 / trace_s / 1e6,
-        brute_force_mrays_per_s: brute.len() as f64 / brute_s / 1e6,
-        brute_force_rays: brute.len() as u64,
-        disagreements,
-    }
+    let mesh = loaded.mesh;
+    // `torus` and `sphere` at a triangle count are the benchmark's meshes.
+    let eye = match name {
+        MeshName::Teapot => Eye::Camera(framing_camera(mesh.bounds())),
+        _ => Eye::Bench,
+    };
+    Ok((mesh, eye))
 }
 
 /// The sweep's meshes: the bench torus at 10² … 10⁶ triangles and the teapot at tessellations
@@ -326,89 +245,16 @@ pub const TORUS_TRIANGLES: [usize; 5] = [100, 1_000, 10_000, 100_000, 1_000_000]
 /// Teapot tessellations in the sweep.
 pub const TEAPOT_TESSELLATIONS: [u32; 8] = [1, 2, 4, 8, 16, 32, 64, 128];
 
-/// Writes the sweep's CSV and its two charts (throughput, build time) next to `image`.
-pub fn write_sweep(
-    points: &[SweepPoint],
-    image: &std::path::Path,
-) -> Result<[std::path::PathBuf; 3]> {
-    use crate::chart::{write_chart, Chart, Series, SeriesLabelPosition};
-    let stem = image.with_extension("");
-    let stem = stem.display();
-    let (csv, speed, build) = (
-        std::path::PathBuf::from(format!("{stem}.csv")),
-        std::path::PathBuf::from(format!("{stem}_throughput.png")),
-        std::path::PathBuf::from(format!("{stem}_build.png")),
-    );
-    let mut text = String::from("mesh,triangles,build_ms,bvh_mrays_per_s,brute_force_mrays_per_s,brute_force_rays,disagreements\n");
-    for p in points {
-        text.push_str(&format!(
-            "{},{},{:.3},{:.4},{:.6},{},{}\n",
-            p.mesh,
-            p.triangles,
-            p.build_ms,
-            p.bvh_mrays_per_s,
-            p.brute_force_mrays_per_s,
-            p.brute_force_rays,
-            p.disagreements
-        ));
-    }
-    crate::output::write_atomic(&csv, text.as_bytes())?;
-    let series = |mesh: &str, label: &str, y: fn(&SweepPoint) -> f64| Series {
-        name: format!("{label}, {mesh}"),
-        points: points
-            .iter()
-            .filter(|p| p.mesh == mesh)
-            .map(|p| (p.triangles as f64, y(p)))
-            .collect(),
-        line: true,
-    };
-    let meshes = ["bench-torus", "teapot"];
-    write_chart(
-        &Chart {
-            title: "Primary rays per second: BVH vs testing every triangle".into(),
-            x_label: "triangles".into(),
-            y_label: "million rays per second (all threads)".into(),
-            series: meshes
-                .iter()
-                .flat_map(|m| {
-                    [
-                        series(m, "BVH", |p| p.bvh_mrays_per_s),
-                        series(m, "brute force", |p| p.brute_force_mrays_per_s),
-                    ]
-                })
-                .collect(),
-            highlight: None,
-            legend: SeriesLabelPosition::LowerLeft,
-        },
-        &speed,
-    )?;
-    write_chart(
-        &Chart {
-            title: "BVH build time".into(),
-            x_label: "triangles".into(),
-            y_label: "build time (ms, all threads)".into(),
-            series: meshes
-                .iter()
-                .map(|m| series(m, "build", |p| p.build_ms))
-                .collect(),
-            highlight: None,
-            legend: SeriesLabelPosition::UpperLeft,
-        },
-        &build,
-    )?;
-    Ok([csv, speed, build])
-}
-
 /// Runs chapter 8. With `primary_only`, times primary rays through the BVH on one mesh of
 /// `triangles` (default 10⁶): the figures to set beside Embree's. Otherwise sweeps both meshes
 /// up to `triangles` (default: all of the sweep), charts it, and renders the largest teapot.
 pub fn run(
-    args: &crate::cli::CommonArgs,
+    args: &CommonArgs,
     triangles: Option<usize>,
     primary_only: bool,
     reps: usize,
-) -> Result<crate::figures::Figures> {
-    let mut f = crate::figures::Figures::new("ch08_acceleration");
+) -> Result<Figures> {
+    let mut f = Figures::new("ch08_acceleration");
     let (w, h) = (args.width, args.height);
     if primary_only {
         let (mesh, eye) =
@@ -435,11 +281,11 @@ pub fn run(
     let cap = triangles.unwrap_or(usize::MAX);
     let mut meshes: Vec<(Mesh, Eye)> = Vec::new();
     for &n in TORUS_TRIANGLES.iter().filter(|&&n| n <= cap) {
-        meshes.push((crate::shapes::bench_torus(n)?, Eye::Bench));
+        meshes.push((bench_torus(n)?, Eye::Bench));
     }
     let mut teapot_n = 1;
     for &n in &TEAPOT_TESSELLATIONS {
-        let mesh = crate::teapot::teapot(n)?;
+        let mesh = teapot(n)?;
         if mesh.triangles.len() > cap && n > 1 {
             break;
         }
@@ -447,7 +293,7 @@ pub fn run(
         let camera = framing_camera(mesh.bounds());
         meshes.push((mesh, Eye::Camera(camera)));
     }
-    let progress = crate::progress::Progress::new(meshes.len() as u64, "sweep");
+    let progress = Progress::new(meshes.len() as u64, "sweep");
     let points: Vec<SweepPoint> = meshes
         .iter()
         .map(|(mesh, eye)| {
@@ -459,7 +305,7 @@ pub fn run(
     progress.finish();
     drop(meshes);
     // The chapter's picture: the finest teapot of the sweep, shaded, at the requested size.
-    let scene = Scene::standard(crate::teapot::teapot(teapot_n)?);
+    let scene = Scene::standard(teapot(teapot_n)?);
     let mut table = format!(
         "  {:<12} {:>9} {:>10} {:>12} {:>14} {:>6}\n",
         "mesh", "triangles", "build ms", "BVH Mrays/s", "brute Mrays/s", "diff"
@@ -490,7 +336,7 @@ pub fn run(
         .map(|p| p.bvh_mrays_per_s / p.brute_force_mrays_per_s);
     f.set("largest_teapot_bvh_speedup", speedup)
         .set("teapot_tessellation", teapot_n)
-        .set("triangles", scene.mesh.triangles.len());
+        .set("triangles", scene.mesh().triangles.len());
     super::render_and_write(&scene, args, "ch08_acceleration", &mut f)?;
     let [csv, speed, build] = write_sweep(&points, &args.out_path("ch08_acceleration"))?;
     let peak = peak_memory_bytes();

@@ -3,15 +3,19 @@
 //! between two triangles sharing an edge "leaks": the watertight test (Woop, Benthin & Wald
 //! 2013) never leaks; Möller–Trumbore, the classic test, does.
 
-use crate::bvh::{Bvh, Method};
+use super::goldens::{golden_teapot, Golden, GOLDEN_SIZE, TOLERANCE};
 use crate::error::Result;
-use crate::figures::Figures;
-use crate::mesh::Mesh;
-use crate::normals::face_normal;
-use crate::ray::Ray;
-use crate::scene::Scene;
-use crate::triangle::{intersect_moller_trumbore, intersect_watertight, WatertightRay};
+use crate::geometry::mesh::Mesh;
+use crate::geometry::normals::face_normal;
+use crate::io::figures::Figures;
+use crate::render::scene::Scene;
+use crate::trace::bvh::Bvh;
+use crate::trace::ray::Ray;
+use crate::trace::triangle::{TriangleTest, WatertightRay};
 use glam::Vec3;
+
+pub mod picture;
+pub use picture::leak_picture;
 use std::collections::HashMap;
 
 /// A transform of the test meshes: scaled about the origin, then moved.
@@ -175,7 +179,7 @@ const TILTS: [[f32; 2]; 4] = [[0.0, 0.0], [0.6, 0.1], [-0.3, 0.5], [0.2, -0.7]];
 /// coordinate axes (exact through a vertex: the other two coordinates do not round) and in
 /// four tilted directions; a ray is shot only where the point's triangles all face it, so
 /// that it must cross the surface there.
-pub fn leak_row(mesh: &Mesh, transform: &Transform, method: Method) -> LeakRow {
+pub fn leak_row(mesh: &Mesh, transform: &Transform, method: TriangleTest) -> LeakRow {
     let mesh = mesh.transformed(transform.scale, Vec3::from(transform.offset));
     let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
     let size = mesh.bounds().extent().length();
@@ -230,15 +234,7 @@ pub fn leak_row(mesh: &Mesh, transform: &Transform, method: Method) -> LeakRow {
                 .triangles
                 .iter()
                 .filter_map(|&t| {
-                    let [p0, p1, p2] = mesh.corners(t as usize);
-                    match method {
-                        Method::Watertight => {
-                            intersect_watertight(&prepared, p0, p1, p2, f32::INFINITY)
-                        }
-                        Method::MollerTrumbore => {
-                            intersect_moller_trumbore(&ray, p0, p1, p2, f32::INFINITY)
-                        }
-                    }
+                    method.intersect(&ray, &prepared, t, mesh.corners(t as usize), f32::INFINITY)
                 })
                 .map(|h| h.t)
                 .reduce(f32::min);
@@ -249,7 +245,7 @@ pub fn leak_row(mesh: &Mesh, transform: &Transform, method: Method) -> LeakRow {
                 }
                 Some(t) => {
                     let found = bvh.intersect_with(&ray, f32::INFINITY, method);
-                    if found.is_none_or(|h| h.hit.t > t) {
+                    if found.is_none_or(|h| h.t > t) {
                         losses += 1;
                     }
                 }
@@ -257,10 +253,7 @@ pub fn leak_row(mesh: &Mesh, transform: &Transform, method: Method) -> LeakRow {
         }
     }
     LeakRow {
-        method: match method {
-            Method::Watertight => "watertight",
-            Method::MollerTrumbore => "moller_trumbore",
-        },
+        method: method.name(),
         mesh: mesh.name.clone(),
         transform: transform.name,
         rays: rays[0],
@@ -272,93 +265,54 @@ pub fn leak_row(mesh: &Mesh, transform: &Transform, method: Method) -> LeakRow {
     }
 }
 
-/// Radius of a leak's mark, in pixels.
-const DOT_RADIUS: f32 = 1.2;
-
-/// Chapter 9's picture: `scene`'s mesh with the points where rays slipped through marked in
-/// red (a soft dot where the point is visible), the watertight test on the left and
-/// Möller–Trumbore on the right.
-pub fn leak_picture(scene: &Scene, width: u32, height: u32) -> image::RgbImage {
-    let base = crate::render::render(scene, width, height, 2).to_rgb8();
-    let size = scene.mesh.bounds().extent().length();
-    let marked = |method: Method| {
-        let row = leak_row(&scene.mesh, &TRANSFORMS[0], method);
-        let mut img = base.clone();
-        for p in &row.leaked_at {
-            let Some((x, y)) = scene.camera.project(*p, width, height) else {
-                continue;
-            };
-            let (px, py) = (x.floor() as i64, y.floor() as i64);
-            if px < 0 || py < 0 || px >= width as i64 || py >= height as i64 {
-                continue;
-            }
-            // Only points the camera sees: nothing in front of them along the pixel's ray (a
-            // grazing ray that misses the mesh there still sees the point's edge).
-            let ray = scene.camera.ray(x, y, width, height);
-            let distance = (*p - scene.camera.eye).length();
-            let seen = scene
-                .bvh
-                .intersect(&ray, f32::INFINITY)
-                .is_none_or(|h| h.hit.t > distance - 0.01 * size);
-            if !seen {
-                continue;
-            }
-            // A soft dot, its coverage falling off with distance from the point: a tiny
-            // shift of the camera changes it a little, not by whole pixels.
-            for qy in (py - 2).max(0)..(py + 3).min(height as i64) {
-                for qx in (px - 2).max(0)..(px + 3).min(width as i64) {
-                    let d = ((qx as f32 + 0.5 - x).powi(2) + (qy as f32 + 0.5 - y).powi(2)).sqrt();
-                    let cover = (DOT_RADIUS + 0.5 - d).clamp(0.0, 1.0);
-                    if cover > 0.0 {
-                        let q = img.get_pixel_mut(qx as u32, qy as u32);
-                        for (c, red) in q.0.iter_mut().zip([230.0, 20.0, 20.0]) {
-                            *c = (*c as f32 + (red - *c as f32) * cover).round() as u8;
-                        }
-                    }
-                }
-            }
-        }
-        img
-    };
-    crate::picture::side_by_side(&[&marked(Method::Watertight), &marked(Method::MollerTrumbore)])
-}
-
 /// The scene of chapter 9's picture: the teapot at the origin, flat, in matte grey, so the
 /// red marks stand out.
 pub fn picture_scene(mesh: Mesh) -> Scene {
-    let mut scene = Scene::standard(mesh);
-    scene.material = crate::material::Phong::matte(Vec3::splat(0.7));
-    scene
+    Scene {
+        material: crate::render::material::Phong::matte(Vec3::splat(0.7)),
+        ..Scene::standard(mesh)
+    }
 }
+
+/// The teapot's leaks at the golden size, watertight beside Möller–Trumbore.
+pub const GOLDEN: Golden = Golden {
+    name: "ch09_leaks",
+    scene: || Ok(picture_scene(golden_teapot()?)),
+    picture: |scene| leak_picture(scene, GOLDEN_SIZE.0, GOLDEN_SIZE.1),
+    tolerance: TOLERANCE,
+};
 
 /// The closed meshes of the leak table: the welded teapot body is open at the lid, so its
 /// own shared edges are tested; the icosphere and the cube are closed.
 pub fn leak_meshes(tessellation: u32) -> Result<Vec<Mesh>> {
     Ok(vec![
-        crate::teapot::teapot(tessellation)?,
-        crate::shapes::icosphere(crate::cli::icosphere_level(tessellation))?,
-        crate::shapes::cube(tessellation)?,
+        crate::geometry::teapot::teapot(tessellation)?,
+        crate::geometry::shapes::icosphere(crate::geometry::registry::icosphere_level(
+            tessellation,
+        ))?,
+        crate::geometry::shapes::cube(tessellation)?,
     ])
 }
 
 /// The whole table: method × mesh × transform.
 pub fn leak_table(meshes: &[Mesh]) -> Vec<LeakRow> {
     use rayon::prelude::*;
-    let jobs: Vec<(Method, usize, Transform)> = [Method::Watertight, Method::MollerTrumbore]
-        .into_iter()
-        .flat_map(|m| (0..meshes.len()).flat_map(move |i| TRANSFORMS.map(|t| (m, i, t))))
-        .collect();
+    let jobs: Vec<(TriangleTest, usize, Transform)> =
+        [TriangleTest::Watertight, TriangleTest::MollerTrumbore]
+            .into_iter()
+            .flat_map(|m| (0..meshes.len()).flat_map(move |i| TRANSFORMS.map(|t| (m, i, t))))
+            .collect();
     jobs.par_iter()
         .map(|(m, i, t)| leak_row(&meshes[*i], t, *m))
         .collect()
 }
 
 /// Runs chapter 9: the leak table.
-pub fn run(args: &crate::cli::CommonArgs) -> Result<Figures> {
+pub fn run(args: &crate::io::cli::CommonArgs) -> Result<Figures> {
     let mut f = Figures::new("ch09_stability");
     let n = args.tessellation_or(8);
     let meshes = match args.mesh.as_deref() {
-        Some(name) => vec![crate::cli::load_mesh(name, n)?.mesh],
+        Some(name) => vec![super::load_named(name, n)?],
         None => leak_meshes(n)?,
     };
     let rows = leak_table(&meshes);
@@ -385,12 +339,12 @@ pub fn run(args: &crate::cli::CommonArgs) -> Result<Figures> {
             .sum::<usize>()
     };
     let image = leak_picture(
-        &picture_scene(crate::teapot::teapot(n)?),
+        &picture_scene(crate::geometry::teapot::teapot(n)?),
         args.width,
         args.height,
     );
     let path = args.out_path("ch09_stability");
-    crate::output::write_png(&path, &image)?;
+    crate::io::files::write_image(&path, &image)?;
     f.set("tessellation", n)
         .set("image", path.display().to_string())
         .set_with_table("leaks", &rows, table)

@@ -1,0 +1,114 @@
+//! Acne: secondary rays that hit the surface they leave. Each render is compared with an
+//! oracle in which no secondary ray can hit the triangle or sphere it leaves.
+
+use super::{differing_pixels, render_logged, scene, DEFAULT_REFLECTANCE, TRANSLATIONS};
+use crate::geometry::mesh::Mesh;
+use crate::render::camera::par_pixels;
+use crate::render::integrator::{RayOffset, DEFAULT_DEPTH};
+use crate::render::scene::Scene;
+use crate::render::surface_point::surface_point;
+use glam::Vec3;
+
+/// One line of the acne table.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct AcneRow {
+    /// naive, waechter_binder or error_bound (pbrt-v4's).
+    pub offset: RayOffset,
+    /// flat or smooth.
+    pub shading: &'static str,
+    /// How far the scene was moved from the origin, along each axis.
+    pub translation: f32,
+    /// Pixels rendered (one ray each).
+    pub pixels: usize,
+    /// Pixels that differ from the oracle render, in which no secondary ray can hit the
+    /// triangle or sphere it leaves: the acne.
+    pub acne_pixels: usize,
+    /// Pixels with a reflection ray whose first hit was the triangle it left.
+    pub self_hit_pixels: usize,
+    /// How far the offset moves a primary hit's origin off the mesh, mean over hit pixels:
+    /// what a safe offset costs (light leaking under contact shadows if it is too large).
+    pub mean_offset: f64,
+}
+
+/// Acne of the mirror scene built from `mesh` moved by `translation`, with `offset`.
+pub fn acne_row(
+    mesh: &Mesh,
+    smooth: bool,
+    offset: RayOffset,
+    translation: f32,
+    size: (u32, u32),
+) -> AcneRow {
+    let moved = mesh.transformed(1.0, Vec3::splat(translation));
+    let mut s = scene(moved, smooth, DEFAULT_REFLECTANCE, DEFAULT_DEPTH);
+    s.integrator.offset = offset;
+    let (image, logs) = render_logged(&s, size.0, size.1);
+    s.integrator.exclude_own = true;
+    let (oracle, _) = render_logged(&s, size.0, size.1);
+    AcneRow {
+        offset,
+        shading: if smooth { "smooth" } else { "flat" },
+        translation,
+        pixels: logs.len(),
+        acne_pixels: differing_pixels(&image, &oracle),
+        self_hit_pixels: logs.iter().filter(|l| l.self_hits > 0).count(),
+        mean_offset: mean_offset(&s, size),
+    }
+}
+
+/// The mean distance `scene.offset` moves the origins of rays leaving primary mesh hits.
+fn mean_offset(scene: &Scene, size: (u32, u32)) -> f64 {
+    let (w, h) = size;
+    let per_pixel = par_pixels(w, h, "offsets", |x, y| {
+        let ray = scene.camera.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
+        let hit = scene.world.bvh().intersect(&ray, f32::INFINITY)?;
+        let sp = surface_point(scene.mesh(), &hit, &ray, &scene.normals);
+        let moved =
+            scene
+                .integrator
+                .offset
+                .apply(sp.position, sp.geometric_normal, sp.position_error);
+        Some((moved - sp.position).length() as f64)
+    });
+    let hits: Vec<f64> = per_pixel.into_iter().flatten().collect();
+    let mean = hits.iter().sum::<f64>() / hits.len().max(1) as f64;
+    // Three significant digits: the figure spans ten orders of magnitude.
+    format!("{mean:.3e}").parse().unwrap_or(mean)
+}
+
+/// The acne table: every offset × flat and smooth × every translation.
+pub fn acne_table(mesh: &Mesh, size: (u32, u32)) -> Vec<AcneRow> {
+    let mut rows = Vec::new();
+    for offset in [
+        RayOffset::Naive,
+        RayOffset::WaechterBinder,
+        RayOffset::ErrorBound,
+    ] {
+        for smooth in [false, true] {
+            for t in TRANSLATIONS {
+                rows.push(acne_row(mesh, smooth, offset, t, size));
+            }
+        }
+    }
+    rows
+}
+
+/// The acne table for people.
+pub fn acne_text(rows: &[AcneRow]) -> String {
+    let mut out = format!(
+        "  {:<15} {:<7} {:>11} {:>12} {:>16} {:>11}\n",
+        "offset", "shading", "translation", "acne_pixels", "self_hit_pixels", "mean_offset"
+    );
+    for r in rows {
+        let offset = serde_json::to_value(r.offset).unwrap_or_default();
+        out += &format!(
+            "  {:<15} {:<7} {:>11} {:>12} {:>16} {:>11.2e}\n",
+            offset.as_str().unwrap_or(""),
+            r.shading,
+            r.translation,
+            r.acne_pixels,
+            r.self_hit_pixels,
+            r.mean_offset
+        );
+    }
+    out
+}

@@ -1,0 +1,109 @@
+//! What chapter 7 shows people: cost against error for one surface, a series per method and
+//! the Pareto front ringed; the table of every point; criterion's own figures beside ours.
+
+use super::{Point, ShadingMethod};
+use crate::io::chart::{Chart, Series, SeriesLabelPosition};
+use std::path::Path;
+
+/// Which error a chart puts on its y axis.
+#[derive(Debug, Clone, Copy)]
+pub enum ErrorAxis {
+    /// Mean angle to the exact normal.
+    AngleDeg,
+    /// RMS distance from the reference image.
+    ImageRms,
+}
+
+/// The cost–error chart of one surface: a series per method (tessellation grows along it),
+/// the Pareto front (by the chart's own error) ringed and joined.
+pub fn chart(points: &[Point], surface: &str, axis: ErrorAxis) -> Chart {
+    let y = |p: &Point| match axis {
+        ErrorAxis::AngleDeg => p.mean_deg.max(1e-4),
+        ErrorAxis::ImageRms => p.image_rms.max(1e-5),
+    };
+    let of_surface: Vec<&Point> = points.iter().filter(|p| p.surface == surface).collect();
+    let series = ShadingMethod::all()
+        .iter()
+        .map(|m| Series {
+            name: m.name(),
+            points: of_surface
+                .iter()
+                .filter(|p| p.method == m.name())
+                .map(|p| (p.render_ms, y(p)))
+                .collect(),
+            line: true,
+        })
+        .collect();
+    // The front for this axis: walk by cost, keep each point better than all cheaper ones.
+    let mut by_cost: Vec<(f64, f64)> = of_surface.iter().map(|p| (p.render_ms, y(p))).collect();
+    by_cost.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut front = Vec::new();
+    for (x, e) in by_cost {
+        if front.last().is_none_or(|&(_, best): &(f64, f64)| e < best) {
+            front.push((x, e));
+        }
+    }
+    let (what, unit) = match axis {
+        ErrorAxis::AngleDeg => ("normal error", "mean angle to the exact normal, degrees"),
+        ErrorAxis::ImageRms => ("image error", "RMS distance from the reference (0-1)"),
+    };
+    Chart {
+        title: format!("{surface}: render time against {what}"),
+        x_label: "median render time, ms".into(),
+        y_label: unit.into(),
+        series,
+        highlight: Some(Series {
+            name: "Pareto front".into(),
+            points: front,
+            line: true,
+        }),
+        legend: SeriesLabelPosition::UpperRight,
+    }
+}
+
+/// Criterion's own median ns per normal, if `cargo bench --bench normals` has run here.
+pub fn criterion_ns_per_normal() -> serde_json::Value {
+    let mut out = serde_json::Map::new();
+    for name in ["flat", "barycentric", "article_uv"] {
+        let dir = Path::new("target/criterion/shading_normal")
+            .join(name)
+            .join("new");
+        let read = |f: &str| -> Option<serde_json::Value> {
+            serde_json::from_slice(&std::fs::read(dir.join(f)).ok()?).ok()
+        };
+        let (Some(estimates), Some(bench)) = (read("estimates.json"), read("benchmark.json"))
+        else {
+            continue;
+        };
+        let median = estimates["median"]["point_estimate"].as_f64();
+        let elements = bench["throughput"]["Elements"].as_f64();
+        if let (Some(m), Some(e)) = (median, elements) {
+            out.insert(name.into(), ((m / e * 100.0).round() / 100.0).into());
+        }
+    }
+    serde_json::Value::Object(out)
+}
+
+/// The sweep for people: one line per point, the front starred.
+pub fn points_text(points: &[Point]) -> String {
+    let mut out = format!(
+        "  {:<7} {:<19} {:>4} {:>8} {:>9} {:>7} {:>8} {:>8} {:>9}\n",
+        "surface", "method", "n", "tris", "ms", "ns/nrm", "mean°", "p95°", "img_rms"
+    );
+    for p in points {
+        out += &format!(
+            "  {:<7} {:<19} {:>4} {:>8} {:>9.2} {:>7.1} {:>8.3} {:>8.3} {:>9.5}{}\n",
+            p.surface,
+            p.method,
+            p.tessellation,
+            p.triangles,
+            p.render_ms,
+            p.ns_per_normal,
+            p.mean_deg,
+            p.p95_deg,
+            p.image_rms,
+            if p.pareto { " *" } else { "" }
+        );
+    }
+    out
+}

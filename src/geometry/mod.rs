@@ -1,0 +1,21 @@
+//! What the surfaces are: meshes and the exact surfaces they approximate.
+//!
+//! - [`mesh`]: indexed triangle meshes, their bounds, and the welder that shares seam vertices.
+//! - [`registry`]: every `--mesh` name (and OBJ paths) resolved in one place, with warnings.
+//! - [`teapot`]: Newell's 32 Bézier patches, tessellated on demand.
+//! - [`bezier`]: one bicubic Bézier patch: position, partial derivatives, normal, area.
+//! - [`shapes`]: spheres, the torus, the cube and the Embree benchmark's meshes.
+//! - [`obj`]: Wavefront OBJ files, every error naming its line.
+//! - [`surface`]: the exact surface behind a mesh, for exact normals at any hit.
+//! - [`normals`]: face normals by the cross product, vertex normals by four weightings.
+//! - [`barycentric`]: true barycentrics and the tutorial's u/v projection.
+
+pub mod barycentric;
+pub mod bezier;
+pub mod mesh;
+pub mod normals;
+pub mod obj;
+pub mod registry;
+pub mod shapes;
+pub mod surface;
+pub mod teapot;

@@ -1,0 +1,152 @@
+//! Newell's Utah teapot: the original 32 bicubic Bézier patches, tessellated on demand.
+//!
+//! The data (`teapot.bpt`, 306 control points) is z-up; the world here is y-up, so every point
+//! is turned by −90° about x on loading: (x, y, z) → (x, z, −y). Extents keep their values.
+
+use crate::error::{Error, Result};
+use crate::geometry::bezier::BicubicPatch;
+use crate::geometry::mesh::{Mesh, Welder};
+use crate::geometry::surface::Surface;
+use glam::{DVec3, Vec2};
+use std::sync::{Arc, OnceLock};
+
+/// The patch file shipped with the crate.
+const TEAPOT_BPT: &str = include_str!("teapot.bpt");
+
+/// Points closer than this are welded into one vertex (the data's unit; the teapot is ~6 wide).
+const WELD_TOLERANCE: f64 = 1e-6;
+
+/// The teapot's separate surfaces, by patch: rim, body and bottom are one (their seams are
+/// smooth); handle, spout and lid are others. The handle touches the body at one control point
+/// (its normals there differ by 114°), so vertices are welded only within a part.
+pub fn part_of_patch(patch: usize) -> u8 {
+    match patch {
+        0..=11 | 28..=31 => 0,
+        12..=15 => 1,
+        16..=19 => 2,
+        _ => 3,
+    }
+}
+
+/// The 32 patches in world coordinates, parsed once.
+pub fn teapot_patches() -> Arc<Vec<BicubicPatch>> {
+    static PATCHES: OnceLock<Arc<Vec<BicubicPatch>>> = OnceLock::new();
+    PATCHES
+        .get_or_init(|| Arc::new(parse_bpt(TEAPOT_BPT).expect("teapot.bpt ships with the crate")))
+        .clone()
+}
+
+/// Parses Newell's text format: a patch count, one line of 16 one-based indices per patch,
+/// a point count, one `x,y,z` per point. Lines starting with `#` are comments.
+pub fn parse_bpt(text: &str) -> Result<Vec<BicubicPatch>> {
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let mut next = |what: &str| {
+        lines
+            .next()
+            .ok_or_else(|| Error::new(format!("teapot.bpt: ended before {what}")))
+    };
+    let numbers = |(n, line): (usize, &str)| -> Result<Vec<f64>> {
+        line.split(',')
+            .map(|s| {
+                s.trim().parse::<f64>().map_err(|_| {
+                    Error::new(format!(
+                        "teapot.bpt: line {}: '{}' is not a number",
+                        n + 1,
+                        s
+                    ))
+                })
+            })
+            .collect()
+    };
+    let patch_count = numbers(next("the patch count")?)?[0] as usize;
+    let mut indices = Vec::with_capacity(patch_count);
+    for _ in 0..patch_count {
+        let (n, line) = next("all patches")?;
+        let row = numbers((n, line))?;
+        if row.len() != 16 {
+            return Err(Error::new(format!(
+                "teapot.bpt: line {}: a patch needs 16 indices, found {}",
+                n + 1,
+                row.len()
+            )));
+        }
+        indices.push(row);
+    }
+    let point_count = numbers(next("the point count")?)?[0] as usize;
+    let mut points = Vec::with_capacity(point_count);
+    for _ in 0..point_count {
+        let p = numbers(next("all points")?)?;
+        // z-up data to the y-up world.
+        points.push(DVec3::new(p[0], p[2], -p[1]));
+    }
+    indices
+        .iter()
+        .map(|row| {
+            let mut cp = [[DVec3::ZERO; 4]; 4];
+            for (k, &i) in row.iter().enumerate() {
+                let i = i as usize;
+                if i == 0 || i > points.len() {
+                    return Err(Error::new(format!(
+                        "teapot.bpt: point index {i} out of range"
+                    )));
+                }
+                cp[k / 4][k % 4] = points[i - 1];
+            }
+            Ok(BicubicPatch { points: cp })
+        })
+        .collect()
+}
+
+/// The teapot as triangles: each patch cut into `n × n` quads, two triangles each, vertices
+/// welded across patch seams within each part, zero-area triangles (at the lid's top and the
+/// bottom's centre, where a patch edge is a single point; at n = 1 also the flattened spout lip)
+/// dropped and counted. Each vertex keeps its exact normal
+/// and each triangle its patch and corner (u, v).
+pub fn teapot(n: u32) -> Result<Mesh> {
+    if n == 0 {
+        return Err(Error::new("teapot: tessellation must be at least 1"));
+    }
+    let patches = teapot_patches();
+    let n = n as usize;
+    let mut welder = Welder::new(WELD_TOLERANCE);
+    let mut triangles = Vec::with_capacity(patches.len() * n * n * 2);
+    let mut triangle_patch = Vec::with_capacity(triangles.capacity());
+    let mut corner_uv = Vec::with_capacity(triangles.capacity());
+    for (pi, patch) in patches.iter().enumerate() {
+        // Sample the (n+1)² grid and weld it into the shared vertex list.
+        let mut grid = Vec::with_capacity((n + 1) * (n + 1));
+        for i in 0..=n {
+            for j in 0..=n {
+                let (u, v) = (i as f64 / n as f64, j as f64 / n as f64);
+                let (p, _, _) = patch.evaluate(u, v);
+                let id = welder.vertex_in(part_of_patch(pi), p, patch.normal(u, v).as_vec3());
+                grid.push((id, Vec2::new(u as f32, v as f32)));
+            }
+        }
+        // Two triangles per quad, wound so that the face normal is ∂S/∂v × ∂S/∂u (outward).
+        for i in 0..n {
+            for j in 0..n {
+                let at = |di: usize, dj: usize| grid[(i + di) * (n + 1) + j + dj];
+                let (a, b, c, d) = (at(0, 0), at(1, 0), at(1, 1), at(0, 1));
+                for tri in [[a, c, b], [a, d, c]] {
+                    triangles.push(tri.map(|(id, _)| id));
+                    corner_uv.push(tri.map(|(_, uv)| uv));
+                    triangle_patch.push(pi as u16);
+                }
+            }
+        }
+    }
+    let mut mesh = Mesh::new("teapot", welder.positions, Vec::new())?;
+    mesh.triangles = triangles;
+    mesh.true_normals = Some(welder.normals);
+    mesh.surface = Surface::Patches {
+        patches,
+        triangle_patch,
+        corner_uv,
+    };
+    mesh.drop_degenerate();
+    Ok(mesh)
+}

@@ -1,0 +1,81 @@
+//! The flags every chapter shares, and how a binary reports errors.
+
+use crate::error::Result;
+use crate::io::files::image_format;
+use clap::Parser;
+use std::path::PathBuf;
+
+/// `--width --height --out --mesh --tessellation --json --samples`, shared by every chapter.
+#[derive(clap::Args, Debug, Clone)]
+pub struct CommonArgs {
+    /// Image width in pixels (1 to 16384).
+    #[arg(long, default_value_t = 640, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    pub width: u32,
+    /// Image height in pixels (1 to 16384).
+    #[arg(long, default_value_t = 480, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    pub height: u32,
+    /// Where to write the image, as .png, .jpg or .jpeg [default: out/<chapter>.png].
+    #[arg(long, value_parser = image_path)]
+    pub out: Option<PathBuf>,
+    /// teapot, sphere, icosphere, torus, cube, bench-torus, bench-sphere, or the path of an
+    /// OBJ file [default: the chapter's own, usually teapot].
+    #[arg(long)]
+    pub mesh: Option<String>,
+    /// Mesh resolution: teapot n×n quads per patch; sphere 4n×2n; torus 4n×2n; cube n×n per
+    /// face; icosphere about as fine as the sphere (1 to 256) [default: the chapter's, usually 8].
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=256))]
+    pub tessellation: Option<u32>,
+    /// Print exactly one JSON object on stdout instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Rays per pixel along each axis (1 = pixel centres; 2 = 4 rays).
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=16))]
+    pub samples: u32,
+}
+
+impl CommonArgs {
+    /// `--mesh`, or the chapter's default.
+    pub fn mesh_or<'a>(&'a self, default: &'a str) -> &'a str {
+        self.mesh.as_deref().unwrap_or(default)
+    }
+
+    /// `--tessellation`, or the chapter's default.
+    pub fn tessellation_or(&self, default: u32) -> u32 {
+        self.tessellation.unwrap_or(default)
+    }
+
+    /// The image path: `--out`, or `out/<chapter>.png`.
+    pub fn out_path(&self, chapter: &str) -> PathBuf {
+        self.out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("out").join(format!("{chapter}.png")))
+    }
+}
+
+/// `--out`: a path whose extension names a format smoothray writes.
+fn image_path(s: &str) -> std::result::Result<PathBuf, String> {
+    let path = PathBuf::from(s);
+    image_format(&path).map(|_| path).map_err(|e| e.to_string())
+}
+
+/// Parses a binary's flags; a bad flag prints clap's one-line message and exits 1.
+pub fn parse<T: Parser>() -> T {
+    match T::try_parse() {
+        Ok(args) => args,
+        Err(e) if !e.use_stderr() => e.exit(), // --help, --version
+        Err(e) => {
+            let text = e.render().to_string();
+            let line = text.lines().next().unwrap_or("error: bad arguments");
+            eprintln!("{line} (see --help)");
+            std::process::exit(1);
+        }
+    }
+}
+
+/// Runs a chapter's body: an error prints one line to stderr and exits 1.
+pub fn run(body: impl FnOnce() -> Result<()>) {
+    if let Err(e) = body() {
+        eprintln!("error: {e}");
+        std::process::exit(1);
+    }
+}

@@ -1,0 +1,129 @@
+//! Pictures of figures: heatmaps with a legend, and images side by side.
+
+use image::{Rgb, RgbImage};
+
+/// Height of the legend strip under a heatmap, in pixels.
+pub const LEGEND_HEIGHT: u32 = 14;
+
+/// A heatmap of per-pixel values from 0 to `max` (black = 0, then blue, yellow, red = `max`;
+/// `None` is a dark grey background), with a legend strip marked at 0, ¼, ½, ¾ and all of `max`.
+pub fn heatmap(values: &[Option<f32>], width: u32, height: u32, max: f32) -> RgbImage {
+    let mut out = RgbImage::from_pixel(width, height + LEGEND_HEIGHT, Rgb([0, 0, 0]));
+    for (i, v) in values.iter().enumerate().take((width * height) as usize) {
+        let (x, y) = (i as u32 % width, i as u32 / width);
+        let color = v.map_or(Rgb([40, 40, 40]), |v| heat(v / max));
+        out.put_pixel(x, y, color);
+    }
+    for x in 0..width {
+        let t = x as f32 / width.saturating_sub(1).max(1) as f32;
+        for y in height..height + 6 {
+            out.put_pixel(x, y, heat(t));
+        }
+    }
+    for quarter in 0..=4u32 {
+        let x = quarter * width.saturating_sub(1) / 4;
+        let value = max * quarter as f32 / 4.0;
+        let label = if value.fract() == 0.0 {
+            format!("{value}")
+        } else {
+            format!("{value:.1}")
+        };
+        let label_width = label.len() as u32 * 4;
+        let left = x
+            .saturating_sub(label_width / 2)
+            .min(width.saturating_sub(label_width));
+        draw_text(&mut out, left, height + 8, &label);
+    }
+    out
+}
+
+/// The heatmap's colour ramp over `t` in [0, 1]: exactly 0 is black; small values already show.
+pub fn heat(t: f32) -> Rgb<u8> {
+    if t.is_nan() || t <= 0.0 {
+        return Rgb([0, 0, 0]);
+    }
+    let t = t.min(1.0).sqrt();
+    let stops = [
+        (0.0, [20.0, 30.0, 160.0]),
+        (0.5, [250.0, 220.0, 40.0]),
+        (1.0, [230.0, 30.0, 20.0]),
+    ];
+    let k = if t < 0.5 { 0 } else { 1 };
+    let ((t0, c0), (t1, c1)) = (stops[k], stops[k + 1]);
+    let f = (t - t0) / (t1 - t0);
+    Rgb(std::array::from_fn(|i| (c0[i] + (c1[i] - c0[i]) * f) as u8))
+}
+
+/// Draws digits and '.' in a 3×5 pixel font, white, at (x, y); other characters are skipped.
+pub fn draw_text(img: &mut RgbImage, x: u32, y: u32, text: &str) {
+    const DIGITS: [u16; 10] = [
+        0b111_101_101_101_111,
+        0b010_110_010_010_111,
+        0b111_001_111_100_111,
+        0b111_001_111_001_111,
+        0b101_101_111_001_001,
+        0b111_100_111_001_111,
+        0b111_100_111_101_111,
+        0b111_001_001_001_001,
+        0b111_101_111_101_111,
+        0b111_101_111_001_111,
+    ];
+    const DOT: u16 = 0b000_000_000_000_010;
+    for (k, ch) in text.chars().enumerate() {
+        let glyph = match ch {
+            '.' => DOT,
+            c => match c.to_digit(10) {
+                Some(d) => DIGITS[d as usize],
+                None => continue,
+            },
+        };
+        for row in 0..5 {
+            for col in 0..3 {
+                if glyph >> (14 - (row * 3 + col)) & 1 == 1 {
+                    let (px, py) = (x + k as u32 * 4 + col, y + row);
+                    if px < img.width() && py < img.height() {
+                        img.put_pixel(px, py, Rgb([255, 255, 255]));
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Images placed left to right with a 4-pixel gap, top-aligned on black.
+pub fn side_by_side(images: &[&RgbImage]) -> RgbImage {
+    const GAP: u32 = 4;
+    let width =
+        images.iter().map(|i| i.width()).sum::<u32>() + GAP * images.len().saturating_sub(1) as u32;
+    let height = images.iter().map(|i| i.height()).max().unwrap_or(0);
+    let mut out = RgbImage::new(width, height);
+    let mut left = 0;
+    for img in images {
+        image::imageops::replace(&mut out, *img, left as i64, 0);
+        left += img.width() + GAP;
+    }
+    out
+}
+
+/// A heatmap of the per-pixel largest channel difference, 0 to 255 levels, with its legend.
+pub fn difference_heatmap(a: &RgbImage, b: &RgbImage) -> RgbImage {
+    let values: Vec<Option<f32>> = a
+        .enumerate_pixels()
+        .map(|(x, y, pa)| {
+            Some(
+                b.get_pixel_checked(x, y)
+                    .map_or(255, |pb| crate::measure::image_diff::channel_diff(pa, pb))
+                    as f32,
+            )
+        })
+        .collect();
+    heatmap(&values, a.width(), a.height(), 255.0)
+}
+
+/// FLIP's error map in its magma colours, as FLIP's own tool shows it.
+pub fn flip_image(expected: &RgbImage, actual: &RgbImage) -> RgbImage {
+    let (w, h) = expected.dimensions();
+    let colored = crate::measure::image_diff::flip_map(expected, actual)
+        .apply_color_lut(&nv_flip::magma_lut());
+    RgbImage::from_raw(w, h, colored.to_vec()).unwrap_or_else(|| RgbImage::new(w, h))
+}

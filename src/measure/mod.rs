@@ -1,0 +1,11 @@
+//! The figures the chapters report.
+//!
+//! - [`stats`]: angle statistics (mean, p95, max) and the angle between two directions.
+//! - [`normal_error`]: per hit pixel, a shading normal against the exact one.
+//! - [`image_diff`]: how two images differ: SSIM, RMS, changed pixels, FLIP.
+//! - [`cost`]: median timings, thread pools of a given size, peak memory.
+
+pub mod cost;
+pub mod image_diff;
+pub mod normal_error;
+pub mod stats;

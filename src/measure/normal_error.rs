@@ -1,0 +1,70 @@
+//! Per hit pixel, a shading normal against the exact surface's: the measurement chapters 4, 5
+//! and 7 make, written once. One ray through each pixel centre; props and ground are ignored.
+
+use crate::measure::stats::{angle_deg, AngleStats};
+use crate::render::camera::par_pixels;
+use crate::render::scene::Scene;
+use crate::render::surface_point::{hit_corners, hit_position, normals_at, ShadingNormals};
+use crate::trace::triangle::Hit;
+use glam::Vec3;
+
+/// For every pixel centre whose ray meets the mesh, `f(hit, position)` with the hit point
+/// rebuilt from the barycentrics; `None` where the ray misses. In parallel, one writer per pixel.
+pub fn per_hit_pixel<T: Send + Clone>(
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    label: &str,
+    f: impl Fn(&Hit, Vec3) -> Option<T> + Sync,
+) -> Vec<Option<T>> {
+    let mesh = scene.mesh();
+    par_pixels(width, height, label, |x, y| {
+        let ray = scene
+            .camera
+            .ray(x as f32 + 0.5, y as f32 + 0.5, width, height);
+        let hit = scene.world.bvh().intersect(&ray, f32::INFINITY)?;
+        f(&hit, hit_position(hit_corners(mesh, &hit), &hit))
+    })
+}
+
+/// The unit shading normal `normals` give at a hit (on the face normal's side).
+pub fn shading_normal_at(
+    scene: &Scene,
+    hit: &Hit,
+    position: Vec3,
+    normals: &ShadingNormals,
+) -> Vec3 {
+    normals_at(scene.mesh(), hit, position, normals)[1]
+}
+
+/// The angle, in degrees, between each shading normal in `normals` and the exact normal at
+/// every hit pixel where the surface is known.
+pub fn normal_errors<const N: usize>(
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    normals: [&ShadingNormals; N],
+) -> Vec<[f64; N]> {
+    let mesh = scene.mesh();
+    let per_pixel = per_hit_pixel(scene, width, height, "accuracy", |hit, p| {
+        let truth = mesh
+            .surface
+            .normal_at(hit.triangle as usize, hit.barycentric, p)?;
+        Some(normals.map(|n| angle_deg(shading_normal_at(scene, hit, p, n), truth)))
+    });
+    per_pixel.into_iter().flatten().collect()
+}
+
+/// The statistics of `normal_errors` for one kind of normals.
+pub fn normal_error(
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    normals: &ShadingNormals,
+) -> AngleStats {
+    let errors: Vec<f64> = normal_errors(scene, width, height, [normals])
+        .into_iter()
+        .map(|[e]| e)
+        .collect();
+    AngleStats::of(&errors)
+}

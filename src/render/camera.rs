@@ -1,0 +1,161 @@
+//! The camera and its film: one ray through each sample of each pixel, averaged into a
+//! linear-RGB framebuffer. Rows run as jobs on rayon's pool with one writer per pixel, so the
+//! bytes are the same for one thread or many. A camera ray's path starts and ends here.
+
+use crate::io::progress::Progress;
+use crate::render::scene::Scene;
+use crate::trace::ray::Ray;
+use glam::Vec3;
+use image::RgbImage;
+use rayon::prelude::*;
+
+/// A perspective camera looking from `eye` towards a target.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    /// The centre of projection.
+    pub eye: Vec3,
+    forward: Vec3,
+    right: Vec3,
+    up: Vec3,
+    /// tan(vertical field of view / 2).
+    tan_half_fov: f32,
+}
+
+impl Camera {
+    /// A camera at `eye` looking at `target`, with `up` roughly up and a vertical field of view
+    /// in degrees.
+    pub fn look_at(eye: Vec3, target: Vec3, up: Vec3, vertical_fov_deg: f32) -> Self {
+        let forward = (target - eye).normalize();
+        let right = forward.cross(up).normalize();
+        let up = right.cross(forward);
+        Camera {
+            eye,
+            forward,
+            right,
+            up,
+            tan_half_fov: (vertical_fov_deg.to_radians() * 0.5).tan(),
+        }
+    }
+
+    /// The camera with its eye moved by `offset`, still aimed at the point `pivot` ahead of
+    /// the old eye: a small perturbation for tolerance tests.
+    pub fn nudged(&self, offset: Vec3, pivot: f32) -> Self {
+        let eye = self.eye + offset;
+        let forward = (self.eye + self.forward * pivot - eye).normalize();
+        let right = forward.cross(Vec3::Y).normalize();
+        Camera {
+            eye,
+            forward,
+            right,
+            up: right.cross(forward),
+            tan_half_fov: self.tan_half_fov,
+        }
+    }
+
+    /// Where `p` appears in the image (pixels, `y = 0` at the top), if it is in front of the
+    /// camera: the inverse of `ray`.
+    pub fn project(&self, p: Vec3, width: u32, height: u32) -> Option<(f32, f32)> {
+        let d = p - self.eye;
+        let z = d.dot(self.forward);
+        if z <= 0.0 {
+            return None;
+        }
+        let aspect = width as f32 / height as f32;
+        let px = d.dot(self.right) / z / (aspect * self.tan_half_fov);
+        let py = d.dot(self.up) / z / self.tan_half_fov;
+        Some((
+            (px + 1.0) * 0.5 * width as f32,
+            (1.0 - py) * 0.5 * height as f32,
+        ))
+    }
+
+    /// The ray through image position (`x`, `y`) in pixels, `y = 0` at the top; pixel centres
+    /// sit at half-integers. The direction is unit length.
+    pub fn ray(&self, x: f32, y: f32, width: u32, height: u32) -> Ray {
+        let aspect = width as f32 / height as f32;
+        let px = (x / width as f32 * 2.0 - 1.0) * aspect * self.tan_half_fov;
+        let py = (1.0 - y / height as f32 * 2.0) * self.tan_half_fov;
+        let direction = (self.forward + px * self.right + py * self.up).normalize();
+        Ray::new(self.eye, direction)
+    }
+}
+
+/// A linear-RGB image.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Framebuffer {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Row-major pixels, top row first.
+    pub pixels: Vec<Vec3>,
+}
+
+impl Framebuffer {
+    /// 8-bit sRGB. Anything non-finite becomes black, so no NaN reaches a pixel.
+    pub fn to_rgb8(&self) -> RgbImage {
+        let mut img = RgbImage::new(self.width, self.height);
+        for (dst, src) in img.pixels_mut().zip(&self.pixels) {
+            dst.0 = src.to_array().map(encode_srgb);
+        }
+        img
+    }
+}
+
+/// Linear [0, 1] to an sRGB byte (clamped; NaN to 0).
+pub fn encode_srgb(linear: f32) -> u8 {
+    let x = if linear.is_finite() {
+        linear.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let s = if x <= 0.003_130_8 {
+        12.92 * x
+    } else {
+        1.055 * x.powf(1.0 / 2.4) - 0.055
+    };
+    (s * 255.0 + 0.5) as u8
+}
+
+/// Evaluates `f(x, y)` for every pixel in parallel over rows, with a progress bar on long runs.
+pub fn par_pixels<T: Send + Clone + Default>(
+    width: u32,
+    height: u32,
+    label: &str,
+    f: impl Fn(u32, u32) -> T + Sync,
+) -> Vec<T> {
+    let mut out = vec![T::default(); width as usize * height as usize];
+    let progress = Progress::new(height as u64, label);
+    out.par_chunks_mut(width.max(1) as usize)
+        .enumerate()
+        .for_each(|(y, row)| {
+            for (x, px) in row.iter_mut().enumerate() {
+                *px = f(x as u32, y as u32);
+            }
+            progress.inc();
+        });
+    progress.finish();
+    out
+}
+
+/// Renders `scene` with `samples × samples` stratified rays per pixel (1 = pixel centres).
+pub fn render(scene: &Scene, width: u32, height: u32, samples: u32) -> Framebuffer {
+    let samples = samples.max(1);
+    let weight = 1.0 / (samples * samples) as f32;
+    let pixels = par_pixels(width, height, "render", |x, y| {
+        let mut sum = Vec3::ZERO;
+        for i in 0..samples {
+            for j in 0..samples {
+                let sx = x as f32 + (j as f32 + 0.5) / samples as f32;
+                let sy = y as f32 + (i as f32 + 0.5) / samples as f32;
+                sum += scene.trace(&scene.camera.ray(sx, sy, width, height));
+            }
+        }
+        sum * weight
+    });
+    Framebuffer {
+        width,
+        height,
+        pixels,
+    }
+}

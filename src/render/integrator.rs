@@ -1,0 +1,344 @@
+//! The integrator: the radiance arriving along a ray (`Scene::trace`). A camera ray meets the
+//! nearest of the mesh, the props and the ground; the hit becomes a surface point, lit by each
+//! light its shadow ray reaches, blended with a mirror reflection traced the same way. Here too
+//! is where those secondary rays leave the surface (chapter 6): far enough off that they do not
+//! hit it again, and bent so that interpolated normals do not send them into it.
+
+use crate::render::material::Phong;
+use crate::render::props::sky;
+use crate::render::scene::{Scene, Shader};
+use crate::render::surface_point::{gamma, surface_point, Prim, SurfacePoint};
+use crate::trace::ray::{offset_ray_origin, Ray};
+use glam::Vec3;
+
+/// The most reflections a path follows unless told otherwise.
+pub const DEFAULT_DEPTH: u32 = 4;
+
+/// How paths are followed: the integrator's settings, apart from the scene's contents.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Integrator {
+    /// The most reflections a path follows (`--depth`).
+    pub max_depth: u32,
+    /// How secondary rays leave a surface.
+    pub offset: RayOffset,
+    /// Bend reflections that point below the geometric surface back above it.
+    pub bend_reflections: bool,
+    /// Where shadow rays from mesh hits start.
+    pub terminator: Terminator,
+    /// Never let a secondary ray hit what it leaves: the oracle chapter 6's acne count
+    /// compares against (a flat triangle or a convex sphere cannot truly be met again).
+    pub exclude_own: bool,
+}
+
+impl Default for Integrator {
+    fn default() -> Self {
+        Integrator {
+            max_depth: DEFAULT_DEPTH,
+            offset: RayOffset::ErrorBound,
+            bend_reflections: true,
+            terminator: Terminator::Flat,
+            exclude_own: false,
+        }
+    }
+}
+
+/// What a path's secondary rays did: chapter 6 counts pixels by these.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PathLog {
+    /// Reflections whose mirror direction pointed below the geometric surface.
+    pub below_surface: u32,
+    /// Reflection rays whose first hit was the triangle they left.
+    pub self_hits: u32,
+}
+
+/// The first thing a ray meets, and where.
+#[derive(Clone, Copy)]
+enum Nearest {
+    Mesh(crate::trace::triangle::Hit),
+    Sphere(usize, f32),
+    Ground(f32),
+}
+
+impl Scene {
+    /// The radiance (linear RGB) arriving along `ray`.
+    pub fn trace(&self, ray: &Ray) -> Vec3 {
+        self.trace_logged(ray, &mut PathLog::default())
+    }
+
+    /// `trace`, recording what its secondary rays did in `log`.
+    pub fn trace_logged(&self, ray: &Ray, log: &mut PathLog) -> Vec3 {
+        self.radiance(ray, 0, None, log)
+    }
+
+    /// The radiance along `ray`, which leaves `leaving` (`None`: the camera) after `depth`
+    /// reflections.
+    fn radiance(&self, ray: &Ray, depth: u32, leaving: Option<Prim>, log: &mut PathLog) -> Vec3 {
+        let Some(nearest) = self.nearest(ray, leaving, log) else {
+            return sky(ray.direction);
+        };
+        // Make the hit a surface point, and find its material.
+        let (sp, material) = match nearest {
+            Nearest::Mesh(hit) => {
+                let sp = surface_point(self.mesh(), &hit, ray, &self.normals);
+                if self.shader == Shader::FaceNormalColor {
+                    // The raw face normal, unflipped: inward faces show their true colour.
+                    let n = if sp.front_face {
+                        sp.geometric_normal
+                    } else {
+                        -sp.geometric_normal
+                    };
+                    return (n + Vec3::ONE) * 0.5;
+                }
+                (sp, self.material)
+            }
+            Nearest::Sphere(i, t) => {
+                let s = &self.props.spheres[i];
+                (s.surface_point(ray, t, i), s.material)
+            }
+            Nearest::Ground(t) => {
+                let g = self
+                    .props
+                    .ground
+                    .expect("a ground distance comes from a ground");
+                g.surface_point(ray, t)
+            }
+        };
+        let local = self.shade(&sp, ray, &material);
+        if material.reflectance <= 0.0 {
+            return local;
+        }
+        // Past the depth limit the mirror shows nothing: black, not a guess.
+        let mut reflected = Vec3::ZERO;
+        if depth < self.integrator.max_depth {
+            let r = reflect(ray.direction.normalize(), sp.shading_normal);
+            if r.dot(sp.geometric_normal) <= 0.0 {
+                log.below_surface += 1;
+            }
+            let r = if self.integrator.bend_reflections {
+                bend_above(r, sp.geometric_normal)
+            } else {
+                r
+            };
+            // An unbent ray that points into the surface leaves from its other side.
+            let side = if r.dot(sp.geometric_normal) >= 0.0 {
+                sp.geometric_normal
+            } else {
+                -sp.geometric_normal
+            };
+            let origin = self
+                .integrator
+                .offset
+                .apply(sp.position, side, sp.position_error);
+            reflected = self.radiance(&Ray::new(origin, r), depth + 1, Some(sp.prim), log);
+        }
+        local.lerp(reflected, material.reflectance)
+    }
+
+    /// The first thing `ray` meets. With `exclude_own`, never `leaving` itself (the acne oracle).
+    fn nearest(&self, ray: &Ray, leaving: Option<Prim>, log: &mut PathLog) -> Option<Nearest> {
+        let bvh = self.world.bvh();
+        let own_triangle = leaving.and_then(|p| p.triangle());
+        let mesh_hit = match own_triangle {
+            Some(t) if self.integrator.exclude_own => {
+                bvh.intersect_excluding(ray, f32::INFINITY, t)
+            }
+            _ => bvh.intersect(ray, f32::INFINITY),
+        };
+        if mesh_hit.is_some_and(|h| Some(h.triangle) == own_triangle) {
+            log.self_hits += 1;
+        }
+        let mut best = mesh_hit.map(|h| (h.t, Nearest::Mesh(h)));
+        if self.shader != Shader::Phong {
+            return best.map(|(_, n)| n);
+        }
+        for (i, sphere) in self.props.spheres.iter().enumerate() {
+            if self.integrator.exclude_own && leaving == Some(Prim::Sphere(i)) {
+                continue;
+            }
+            if let Some(t) = sphere.intersect(ray, best.map_or(f32::INFINITY, |b| b.0)) {
+                best = Some((t, Nearest::Sphere(i, t)));
+            }
+        }
+        if let Some(t) = self.props.ground.and_then(|g| g.distance(ray)) {
+            // The mesh wins a tie: the teapot stands on the ground.
+            if best.is_none_or(|b| t < b.0) {
+                best = Some((t, Nearest::Ground(t)));
+            }
+        }
+        best.map(|(_, n)| n)
+    }
+
+    /// Phong lighting at a surface point: ambient plus each light it can see.
+    fn shade(&self, sp: &SurfacePoint, ray: &Ray, m: &Phong) -> Vec3 {
+        let to_eye = -ray.direction.normalize();
+        let mut color = m.ambient * m.color;
+        let origin = self.shadow_origin(sp);
+        for light in &self.lights {
+            // Lit as seen from the hit itself; only the shadow ray leaves from `origin`.
+            let l = (light.position - sp.position).normalize();
+            if sp.shading_normal.dot(l) <= 0.0 || self.self_shadowed(sp, l) {
+                continue;
+            }
+            let to_light = light.position - origin;
+            let distance = to_light.length();
+            if self.occluded(&Ray::new(origin, to_light / distance), distance, sp.prim) {
+                continue;
+            }
+            color += m.direct(sp.shading_normal, l, to_eye) * light.intensity;
+        }
+        color
+    }
+
+    /// Whether the flat facet itself faces away from the light `l`: then a shadow ray from
+    /// the facet cannot reach it. Hanika's lifted point is above the facet, so it is traced.
+    pub fn self_shadowed(&self, sp: &SurfacePoint, l: Vec3) -> bool {
+        self.integrator.terminator == Terminator::Flat && sp.geometric_normal.dot(l) <= 0.0
+    }
+
+    /// Where shadow rays from `sp` start: just above the geometric surface (never the shading
+    /// one), at the flat hit or, with `Terminator::Hanika`, at the point lifted towards the
+    /// smooth surface.
+    pub fn shadow_origin(&self, sp: &SurfacePoint) -> Vec3 {
+        let p = match (self.integrator.terminator, self.normals.corners(), sp.prim) {
+            (Terminator::Hanika, Some(corners), Prim::Triangle { index, barycentric }) => {
+                let side = if sp.front_face { 1.0 } else { -1.0 };
+                let normals = corners[index as usize].map(|n| n * side);
+                let mesh = self.mesh();
+                let triangle = mesh.triangles[index as usize].map(|v| mesh.positions[v as usize]);
+                terminator_point(sp.position, barycentric, triangle, normals)
+            }
+            _ => sp.position,
+        };
+        // Hanika's point is a blend of exact-ish terms; bound it like the hit itself.
+        self.integrator.offset.apply(
+            p,
+            sp.geometric_normal,
+            sp.position_error + gamma(3) * (p - sp.position).abs(),
+        )
+    }
+
+    /// Whether the mesh, a sphere or the ground blocks `ray` (leaving `leaving`) before
+    /// `distance`. With `exclude_own`, `leaving` itself never does.
+    pub fn occluded(&self, ray: &Ray, distance: f32, leaving: Prim) -> bool {
+        let exclude_own = self.integrator.exclude_own;
+        let ground = self.props.ground.is_some_and(|g| {
+            ray.origin.y > g.height && g.distance(ray).is_some_and(|t| t < distance)
+        });
+        let sphere = self.props.spheres.iter().enumerate().any(|(i, s)| {
+            !(exclude_own && leaving == Prim::Sphere(i)) && s.intersect(ray, distance).is_some()
+        });
+        let bvh = self.world.bvh();
+        ground
+            || sphere
+            || match leaving.triangle() {
+                Some(t) if exclude_own => bvh.occluded_excluding(ray, distance, t),
+                _ => bvh.occluded(ray, distance),
+            }
+    }
+}
+
+/// Where shadow rays from a mesh hit start.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum Terminator {
+    /// At the flat hit: coarse smooth meshes get a jagged shadow terminator.
+    #[default]
+    Flat,
+    /// At Hanika's point, lifted towards the smooth surface (Ray Tracing Gems II, 2021).
+    Hanika,
+}
+
+/// The naive comparison's fixed offset, in scene units: right at the origin, far too small at 1e5.
+pub const NAIVE_EPSILON: f32 = 1e-4;
+
+/// How far a secondary ray's origin is moved off the surface it leaves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum RayOffset {
+    /// pbrt-v4's offset (Pharr, Jakob & Humphreys, §6.8.6): just past a bound on the hit
+    /// point's rounding error, projected on the normal. Robust, and the tightest here.
+    #[default]
+    ErrorBound,
+    /// Wächter & Binder's offset, a fixed 256 ulps of the point: robust, but 20 to 30 times
+    /// further off the surface than it needs to be (2 units at 1e5).
+    WaechterBinder,
+    /// A fixed `NAIVE_EPSILON` along the normal, as most first ray tracers (and the tutorial) do.
+    Naive,
+}
+
+impl RayOffset {
+    /// Moves `p` off its surface to the side of the unit geometric normal `n`; `error`
+    /// bounds the rounding error of each coordinate of `p` (used by `ErrorBound`).
+    pub fn apply(self, p: Vec3, n: Vec3, error: Vec3) -> Vec3 {
+        match self {
+            RayOffset::WaechterBinder => offset_ray_origin(p, n),
+            RayOffset::ErrorBound => offset_past_error(p, n, error),
+            RayOffset::Naive => p + NAIVE_EPSILON * n,
+        }
+    }
+}
+
+/// pbrt-v4's `OffsetRayOrigin`: move `p` along `n` by the error box's extent in that
+/// direction, then one more float away on each axis so the rounding of the sum cannot undo it.
+pub fn offset_past_error(p: Vec3, n: Vec3, error: Vec3) -> Vec3 {
+    let offset = n * n.abs().dot(error);
+    let moved = p + offset;
+    let away = |x: f32, o: f32| -> f32 {
+        if o > 0.0 {
+            next_float_up(x)
+        } else if o < 0.0 {
+            -next_float_up(-x)
+        } else {
+            x
+        }
+    };
+    Vec3::new(
+        away(moved.x, offset.x),
+        away(moved.y, offset.y),
+        away(moved.z, offset.z),
+    )
+}
+
+/// The smallest f32 greater than `x` (finite `x`).
+fn next_float_up(x: f32) -> f32 {
+    if x == 0.0 {
+        return f32::from_bits(1);
+    }
+    let bits = x.to_bits();
+    f32::from_bits(if x > 0.0 { bits + 1 } else { bits - 1 })
+}
+
+/// The mirror direction of `d` about the unit normal `n` (`d` need not be unit).
+pub fn reflect(d: Vec3, n: Vec3) -> Vec3 {
+    d - 2.0 * d.dot(n) * n
+}
+
+/// The smallest cosine a bent reflection keeps with the geometric surface: just above it.
+pub const BENT_MIN_COS: f32 = 1e-3;
+
+/// A reflected unit direction `r` that points below the geometric surface (unit normal `n_g`,
+/// on the side the ray came from), bent back to graze just above it; others unchanged.
+/// Bending rather than mirroring keeps the reflection continuous with neighbouring pixels
+/// (the adaptation Iray makes; Keller et al., "The Iray Light Transport Simulation and
+/// Rendering System", 2017).
+pub fn bend_above(r: Vec3, n_g: Vec3) -> Vec3 {
+    let cos = r.dot(n_g);
+    if cos >= BENT_MIN_COS {
+        return r;
+    }
+    (r + (BENT_MIN_COS - cos) * n_g)
+        .try_normalize()
+        .unwrap_or(n_g)
+}
+
+/// Hanika's shading point for shadow rays ("Hacking the Shadow Terminator", Ray Tracing Gems
+/// II, 2021): the flat hit `p` (barycentrics `bary` of corners `corners`) lifted towards the
+/// smooth surface the corner normals describe. Each corner's tangent plane lifts `p` if `p`
+/// lies below it; the lifts are blended by the barycentrics. Convex regions move outwards, so
+/// shadow rays leave from above the neighbouring facets instead of through them.
+pub fn terminator_point(p: Vec3, bary: [f32; 3], corners: [Vec3; 3], normals: [Vec3; 3]) -> Vec3 {
+    (0..3).fold(p, |lifted, k| {
+        let below = (p - corners[k]).dot(normals[k]).min(0.0);
+        lifted - bary[k] * below * normals[k]
+    })
+}

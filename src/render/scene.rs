@@ -1,0 +1,134 @@
+//! A scene: the world (one mesh and its hierarchy) on a ground plane among props, under point
+//! lights, seen by a camera; its material, its shading normals, and the integrator's settings.
+//! How a ray's radiance is found is the integrator's (`render::integrator`).
+
+use crate::geometry::mesh::{Bounds, Mesh};
+use crate::geometry::normals::Weighting;
+use crate::render::camera::Camera;
+use crate::render::integrator::Integrator;
+use crate::render::material::Phong;
+use crate::render::props::{Ground, Props};
+use crate::render::surface_point::{Interpolation, ShadingNormals};
+use crate::trace::world::World;
+use glam::Vec3;
+
+/// A point light (no falloff, as in the tutorial).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Light {
+    /// Where it is.
+    pub position: Vec3,
+    /// Its colour and strength (linear RGB).
+    pub intensity: Vec3,
+}
+
+/// How a mesh hit becomes a colour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Shader {
+    /// Chapter 1: the face normal as a colour, `(n + 1) / 2`, unlit.
+    FaceNormalColor,
+    /// Phong lighting with hard shadows.
+    #[default]
+    Phong,
+}
+
+/// Everything a render needs.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    /// The mesh and its hierarchy.
+    pub world: World,
+    /// Where the mesh's shading normals come from.
+    pub normals: ShadingNormals,
+    /// The mesh's material.
+    pub material: Phong,
+    /// How mesh hits are coloured.
+    pub shader: Shader,
+    /// The camera.
+    pub camera: Camera,
+    /// Lights (each casts hard shadows).
+    pub lights: Vec<Light>,
+    /// Spheres and the ground.
+    pub props: Props,
+    /// How paths are followed: depth, offsets, the terminator fix.
+    pub integrator: Integrator,
+}
+
+/// Vertical field of view of the standard camera, in degrees.
+const FOV_DEG: f32 = 35.0;
+
+impl Scene {
+    /// The chapters' standard scene: the mesh, flat-shaded in its own colour (the teapot's
+    /// glazed red unless its file gave one), on a checkered ground, framed by a camera in
+    /// front, slightly right and above, a key light up-left and a dimmer fill light right.
+    pub fn standard(mesh: Mesh) -> Scene {
+        let bounds = mesh.bounds();
+        let (center, radius) = (bounds.center(), (bounds.extent().length() * 0.5).max(1e-6));
+        let material = Phong {
+            color: mesh.color.unwrap_or(Phong::GLAZED.color),
+            ..Phong::GLAZED
+        };
+        Scene {
+            camera: framing_camera(bounds),
+            lights: vec![
+                Light {
+                    position: center + Vec3::new(-2.5, 4.0, 3.0) * radius,
+                    intensity: Vec3::splat(0.9),
+                },
+                Light {
+                    position: center + Vec3::new(3.0, 1.5, 2.0) * radius,
+                    intensity: Vec3::splat(0.3),
+                },
+            ],
+            props: Props {
+                spheres: Vec::new(),
+                ground: Some(Ground {
+                    height: bounds.min.y,
+                    square: radius * 0.5,
+                    colors: [Vec3::splat(0.75), Vec3::splat(0.55)],
+                }),
+            },
+            material,
+            shader: Shader::Phong,
+            integrator: Integrator::default(),
+            normals: ShadingNormals::Flat,
+            world: World::new(mesh),
+        }
+    }
+
+    /// The standard scene smooth-shaded: corner normals summed by `weighting` (kept apart at
+    /// edges sharper than `crease_deg`, if given), blended by `interpolation`.
+    pub fn smooth(
+        mesh: Mesh,
+        weighting: Weighting,
+        crease_deg: Option<f32>,
+        interpolation: Interpolation,
+    ) -> Scene {
+        let normals = ShadingNormals::smooth(&mesh, weighting, crease_deg, interpolation);
+        Scene {
+            normals,
+            ..Scene::standard(mesh)
+        }
+    }
+
+    /// The mesh.
+    pub fn mesh(&self) -> &Mesh {
+        self.world.mesh()
+    }
+
+    /// The same scene around another mesh (its hierarchy built anew), everything else kept.
+    pub fn with_mesh(self, mesh: Mesh) -> Scene {
+        Scene {
+            world: World::new(mesh),
+            ..self
+        }
+    }
+}
+
+/// The standard camera for a mesh with these bounds: in front, slightly right and above.
+pub fn framing_camera(bounds: Bounds) -> Camera {
+    let (center, radius) = (bounds.center(), (bounds.extent().length() * 0.5).max(1e-6));
+    // Back off until the bounding sphere nearly fits the field of view: a box's corners
+    // are never all in view at once, so 0.8 of the sphere's distance still frames it.
+    let distance = radius / (FOV_DEG.to_radians() * 0.5).sin() * 0.8;
+    let eye = center + Vec3::new(0.25, 0.5, 1.0).normalize() * distance;
+    Camera::look_at(eye, center, Vec3::Y, FOV_DEG)
+}

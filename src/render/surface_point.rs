@@ -1,0 +1,223 @@
+//! From a hit to a surface point with two normals: the geometric normal (the face's cross
+//! product) and the shading normal (flat: the same; smooth: blended from the corners; exact:
+//! the true surface's). Which shading normal a scene uses is one value, `ShadingNormals`.
+
+use crate::geometry::barycentric::{article_blend, article_uv};
+use crate::geometry::mesh::Mesh;
+use crate::geometry::normals::{corner_normals, Weighting};
+use crate::trace::ray::Ray;
+use crate::trace::triangle::Hit;
+use glam::Vec3;
+use std::sync::Arc;
+
+/// How corner normals are blended across a triangle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum Interpolation {
+    /// True barycentric coordinates from the intersection.
+    #[default]
+    Barycentric,
+    /// The tutorial's u/v projection (chapter 4).
+    Article,
+}
+
+/// Where the shading normal comes from: the one choice a scene makes about normals.
+#[derive(Debug, Clone, Default)]
+pub enum ShadingNormals {
+    /// One normal per triangle, its face's (chapter 2).
+    #[default]
+    Flat,
+    /// Per-corner normals `corners[triangle][k]` blended across each triangle (chapters 3–5).
+    Smooth {
+        /// The corner normals (shared: scenes that differ only in lights share them).
+        corners: Arc<Vec<[Vec3; 3]>>,
+        /// How they are blended.
+        interpolation: Interpolation,
+    },
+    /// The exact surface's normal at the hit, where the mesh knows its surface (the teapot,
+    /// sphere and torus; other meshes fall back to flat): chapter 7's reference.
+    Exact,
+}
+
+impl ShadingNormals {
+    /// Corner normals summed by `weighting` (kept apart at edges sharper than `crease_deg`, if
+    /// given), blended by `interpolation`.
+    pub fn smooth(
+        mesh: &Mesh,
+        weighting: Weighting,
+        crease_deg: Option<f32>,
+        interpolation: Interpolation,
+    ) -> ShadingNormals {
+        ShadingNormals::Smooth {
+            corners: Arc::new(corner_normals(mesh, weighting, crease_deg).normals),
+            interpolation,
+        }
+    }
+
+    /// The corner normals, when smooth.
+    pub fn corners(&self) -> Option<&[[Vec3; 3]]> {
+        match self {
+            ShadingNormals::Smooth { corners, .. } => Some(corners),
+            _ => None,
+        }
+    }
+
+    /// The same corner normals blended by `interpolation` (flat and exact stay as they are).
+    pub fn blended_by(&self, interpolation: Interpolation) -> ShadingNormals {
+        match self {
+            ShadingNormals::Smooth { corners, .. } => ShadingNormals::Smooth {
+                corners: corners.clone(),
+                interpolation,
+            },
+            other => other.clone(),
+        }
+    }
+}
+
+/// The three corners of the triangle `hit` names.
+pub fn hit_corners(mesh: &Mesh, hit: &Hit) -> [Vec3; 3] {
+    mesh.triangles[hit.triangle as usize].map(|v| mesh.positions[v as usize])
+}
+
+/// The hit point rebuilt from the barycentrics: exact on the triangle's plane, unlike
+/// origin + t·d.
+pub fn hit_position(corners: [Vec3; 3], hit: &Hit) -> Vec3 {
+    let b = hit.barycentric;
+    corners[0] * b[0] + corners[1] * b[1] + corners[2] * b[2]
+}
+
+/// The unit geometric normal (chapter 1's face normal, normalised) and the unit shading normal
+/// at `position` on the triangle `hit` names, both on the side the face normal points to.
+/// Cost: one cross product and one normalisation, plus the blend.
+pub fn normals_at(mesh: &Mesh, hit: &Hit, position: Vec3, normals: &ShadingNormals) -> [Vec3; 2] {
+    let [a, b, c] = hit_corners(mesh, hit);
+    // A triangle too small for f32 still gets a direction rather than NaN.
+    let geometric = (b - a).cross(c - a).try_normalize().unwrap_or(Vec3::Y);
+    [
+        geometric,
+        shading_normal(mesh, hit, position, geometric, normals),
+    ]
+}
+
+/// The unit shading normal at `position` on the triangle `hit` names, on the side its unit
+/// face normal `geometric` points to.
+pub fn shading_normal(
+    mesh: &Mesh,
+    hit: &Hit,
+    position: Vec3,
+    geometric: Vec3,
+    normals: &ShadingNormals,
+) -> Vec3 {
+    let (tri, bary) = (hit.triangle as usize, hit.barycentric);
+    let blend = match normals {
+        ShadingNormals::Flat => return geometric,
+        ShadingNormals::Smooth {
+            corners,
+            interpolation: Interpolation::Barycentric,
+        } => {
+            let [na, nb, nc] = corners[tri];
+            na * bary[0] + nb * bary[1] + nc * bary[2]
+        }
+        ShadingNormals::Smooth {
+            corners,
+            interpolation: Interpolation::Article,
+        } => {
+            let [na, nb, nc] = corners[tri];
+            let [a, b, c] = hit_corners(mesh, hit);
+            article_blend(&article_uv(position, a, b, c), na, nb, nc)
+        }
+        ShadingNormals::Exact => mesh
+            .surface
+            .normal_at(tri, bary, position)
+            .unwrap_or(geometric),
+    };
+    // A zero-length blend (opposite corner normals) has no direction: use the face's.
+    blend.try_normalize().unwrap_or(geometric)
+}
+
+/// What a surface point lies on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Prim {
+    /// A mesh triangle, and where on it.
+    Triangle {
+        /// The triangle's index in the mesh.
+        index: u32,
+        /// Weights of its corners 0, 1, 2.
+        barycentric: [f32; 3],
+    },
+    /// One of the scene's spheres, by index.
+    Sphere(usize),
+    /// The ground plane.
+    Ground,
+}
+
+impl Prim {
+    /// The triangle's index, for a triangle.
+    pub fn triangle(&self) -> Option<u32> {
+        match self {
+            Prim::Triangle { index, .. } => Some(*index),
+            _ => None,
+        }
+    }
+}
+
+/// A shaded point of a surface.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfacePoint {
+    /// Where the ray met the surface.
+    pub position: Vec3,
+    /// Unit face normal, turned to the side the ray came from.
+    pub geometric_normal: Vec3,
+    /// Unit normal used for lighting, on the same side as `geometric_normal`.
+    pub shading_normal: Vec3,
+    /// What the point lies on.
+    pub prim: Prim,
+    /// Whether the ray hit the side the face normal points to.
+    pub front_face: bool,
+    /// A bound on the rounding error of each coordinate of `position` (pbrt-v4's, §6.8).
+    pub position_error: Vec3,
+}
+
+impl SurfacePoint {
+    /// A point of an exact shape (sphere, ground), where both normals are `n`.
+    pub fn exact(position: Vec3, n: Vec3, prim: Prim, front_face: bool, error: Vec3) -> Self {
+        SurfacePoint {
+            position,
+            geometric_normal: n,
+            shading_normal: n,
+            prim,
+            front_face,
+            position_error: error,
+        }
+    }
+}
+
+/// Higham's γ(n) = nε / (1 − nε): the relative error bound of n rounded f32 operations.
+pub fn gamma(n: u32) -> f32 {
+    let e = n as f32 * f32::EPSILON * 0.5;
+    e / (1.0 - e)
+}
+
+/// Builds the surface point for `hit` on `mesh`, seen along `ray`.
+pub fn surface_point(mesh: &Mesh, hit: &Hit, ray: &Ray, normals: &ShadingNormals) -> SurfacePoint {
+    let corners = hit_corners(mesh, hit);
+    let position = hit_position(corners, hit);
+    let [geometric, shading] = normals_at(mesh, hit, position, normals);
+    // Two-sided: both normals face the viewer's side of the triangle.
+    let front_face = geometric.dot(ray.direction) < 0.0;
+    let side = if front_face { 1.0 } else { -1.0 };
+    let b = hit.barycentric;
+    SurfacePoint {
+        position,
+        geometric_normal: geometric * side,
+        shading_normal: shading * side,
+        prim: Prim::Triangle {
+            index: hit.triangle,
+            barycentric: b,
+        },
+        front_face,
+        // b0·a + b1·b + b2·c in f32: seven roundings per coordinate.
+        position_error: gamma(7)
+            * ((b[0] * corners[0]).abs() + (b[1] * corners[1]).abs() + (b[2] * corners[2]).abs()),
+    }
+}

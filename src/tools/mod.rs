@@ -1,0 +1,9 @@
+//! The reader's tools over every chapter.
+//!
+//! - [`golden`]: golden images: tolerances, checks that write their evidence, re-blessing.
+//! - [`compare`]: two images or two chapters side by side, with every metric.
+//! - [`report`]: one static HTML page with every chapter's goldens and figures.
+
+pub mod compare;
+pub mod golden;
+pub mod report;

@@ -1,0 +1,338 @@
+//! The binned SAH build (Wald 2007): at each node, triangles are binned by centroid along each
+//! axis and split at the plane of least expected cost. Large subtrees are built on other
+//! threads; min, max and counts do not depend on order, so the tree is the same for any thread
+//! count.
+
+use super::{Aabb, Bvh, Node, Pair, AXIS_SHIFT};
+use glam::{Vec3, Vec4};
+use rayon::prelude::*;
+
+/// A triangle's box during the build, with its mesh index in `bounds.min.w` (bit pattern).
+#[derive(Clone, Copy)]
+struct Primitive {
+    bounds: Aabb,
+}
+
+impl Primitive {
+    fn id(&self) -> u32 {
+        self.bounds.min.w.to_bits()
+    }
+    /// Twice the box centre (the factor cancels in binning); w is meaningless.
+    fn centroid2(&self) -> Vec4 {
+        self.bounds.min + self.bounds.max
+    }
+}
+
+enum BuildNode {
+    /// Primitives `start .. start + count` of the reordered array.
+    Leaf(u32, u32, Aabb),
+    /// Children, bounds, and the axis the split plane is normal to.
+    Interior(Box<BuildNode>, Box<BuildNode>, Aabb, u32),
+}
+
+/// SAH bins per axis; 16 is the usual quality/speed balance for binned builds.
+const BINS: usize = 16;
+/// Leaves never hold more than this many triangles (unless their centroids coincide).
+const MAX_LEAF: usize = 8;
+/// Deeper nodes become leaves, so the traversal stack (64 entries) never overflows.
+pub(super) const MAX_DEPTH: usize = 60;
+/// Cost of visiting a node, relative to one triangle test.
+pub const TRAVERSAL_COST: f32 = 1.0;
+/// Subtrees at least this large are built on another thread.
+const PARALLEL_THRESHOLD: usize = 4096;
+/// Nodes at least this large are binned in parallel chunks of this size.
+const PARALLEL_BINNING: usize = 32 * 1024;
+
+impl Bvh {
+    /// Builds the hierarchy. Triangles are given by vertex positions and index triples.
+    pub fn build(positions: &[Vec3], triangles: &[[u32; 3]]) -> Bvh {
+        let mut prims: Vec<Primitive> = triangles
+            .par_iter()
+            .enumerate()
+            .map(|(i, t)| {
+                let mut bounds = Aabb::EMPTY;
+                for &v in t {
+                    bounds.grow_point(positions[v as usize].extend(0.0));
+                }
+                bounds.min.w = f32::from_bits(i as u32);
+                Primitive { bounds }
+            })
+            .collect();
+        let mut bvh = Bvh {
+            root: Node::new(&Aabb::EMPTY, 0, 0),
+            pairs: Vec::with_capacity(triangles.len() / 2),
+            vertices: Vec::with_capacity(triangles.len()),
+            triangle_ids: Vec::with_capacity(triangles.len()),
+        };
+        if prims.is_empty() {
+            return bvh;
+        }
+        let (bounds, centroids) = bounds_of(&prims);
+        let root = build_node(&mut prims, 0, 0, bounds, centroids);
+        // Flatten depth-first: the layout depends only on the tree, not on thread timing.
+        bvh.root = bvh.flatten(&root);
+        for p in &prims {
+            let t = triangles[p.id() as usize];
+            bvh.vertices.push(t.map(|v| positions[v as usize]));
+            bvh.triangle_ids.push(p.id());
+        }
+        bvh
+    }
+
+    /// The node for `node`, with its descendants' pairs appended.
+    fn flatten(&mut self, node: &BuildNode) -> Node {
+        match node {
+            BuildNode::Leaf(start, count, b) => Node::new(b, *start, *count),
+            BuildNode::Interior(left, right, b, axis) => {
+                let pair = self.pairs.len();
+                self.pairs.push(Pair([self.root; 2]));
+                self.pairs[pair] = Pair([self.flatten(left), self.flatten(right)]);
+                Node::new(b, pair as u32 | axis << AXIS_SHIFT, 0)
+            }
+        }
+    }
+}
+
+/// The bounds of the primitives and of their (doubled) centroids.
+fn bounds_of(prims: &[Primitive]) -> (Aabb, Aabb) {
+    let mut b = Aabb::EMPTY;
+    let mut c = Aabb::EMPTY;
+    for p in prims {
+        b.grow(&p.bounds);
+        c.grow_point(p.centroid2());
+    }
+    (b, c)
+}
+
+/// Builds the subtree over `prims`, which start at slot `offset` of the whole array and have
+/// these bounds and centroid bounds. Reorders `prims` so that every leaf is one run.
+fn build_node(
+    prims: &mut [Primitive],
+    offset: usize,
+    depth: usize,
+    bounds: Aabb,
+    centroids: Aabb,
+) -> BuildNode {
+    let leaf = BuildNode::Leaf(offset as u32, prims.len() as u32, bounds);
+    if prims.len() <= 2 || depth >= MAX_DEPTH {
+        return leaf;
+    }
+    let Some(split) = best_split(prims, &bounds, &centroids) else {
+        // All centroids coincide: no plane separates them; split the list in half.
+        if prims.len() <= MAX_LEAF {
+            return leaf;
+        }
+        return median_split(prims, offset, depth, bounds, centroids);
+    };
+    if split.cost >= prims.len() as f32 && prims.len() <= MAX_LEAF {
+        return leaf;
+    }
+    // Partition by bin, left of the plane first (the same arithmetic as the binning).
+    let binning = Binning::new(&centroids);
+    let (mut lo, mut hi) = (0, prims.len());
+    while lo < hi {
+        if binning.bin(&prims[lo], split.axis) <= split.bin {
+            lo += 1;
+        } else {
+            hi -= 1;
+            prims.swap(lo, hi);
+        }
+    }
+    // Both sides of a SAH plane hold primitives (empty bins are never chosen), so each child
+    // is smaller than its parent and the build ends. A partition that disagrees with the
+    // binning would break that: in tests it fails here at once; elsewhere the node is split
+    // in the middle, which always makes progress.
+    debug_assert!(
+        lo > 0 && lo < prims.len(),
+        "the partition left a side empty ({lo} of {})",
+        prims.len()
+    );
+    if lo == 0 || lo == prims.len() {
+        return median_split(prims, offset, depth, bounds, centroids);
+    }
+    let (l, r) = prims.split_at_mut(lo);
+    let centroid_bounds = |p: &[Primitive]| {
+        p.iter().fold(Aabb::EMPTY, |mut c, p| {
+            c.grow_point(p.centroid2());
+            c
+        })
+    };
+    let (lc, rc) = (centroid_bounds(l), centroid_bounds(r));
+    interior(
+        split.axis as u32,
+        l,
+        r,
+        offset,
+        depth,
+        [(split.left, lc), (split.right, rc)],
+        bounds,
+    )
+}
+
+/// Splits `prims` in the middle of the list, as it stands: each half is smaller, so the build
+/// makes progress whatever the primitives.
+fn median_split(
+    prims: &mut [Primitive],
+    offset: usize,
+    depth: usize,
+    bounds: Aabb,
+    centroids: Aabb,
+) -> BuildNode {
+    let mid = prims.len() / 2;
+    let (l, r) = prims.split_at_mut(mid);
+    let (lb, rb) = (bounds_of(l).0, bounds_of(r).0);
+    interior(
+        0,
+        l,
+        r,
+        offset,
+        depth,
+        [(lb, centroids), (rb, centroids)],
+        bounds,
+    )
+}
+
+fn interior(
+    axis: u32,
+    l: &mut [Primitive],
+    r: &mut [Primitive],
+    offset: usize,
+    depth: usize,
+    [(lb, lc), (rb, rc)]: [(Aabb, Aabb); 2],
+    bounds: Aabb,
+) -> BuildNode {
+    let right_offset = offset + l.len();
+    let (a, b) = if l.len() + r.len() >= PARALLEL_THRESHOLD {
+        rayon::join(
+            || build_node(l, offset, depth + 1, lb, lc),
+            || build_node(r, right_offset, depth + 1, rb, rc),
+        )
+    } else {
+        (
+            build_node(l, offset, depth + 1, lb, lc),
+            build_node(r, right_offset, depth + 1, rb, rc),
+        )
+    };
+    BuildNode::Interior(Box::new(a), Box::new(b), bounds, axis)
+}
+
+/// Maps a primitive's centroid to its bin on each axis.
+struct Binning {
+    lo: Vec4,
+    scale: Vec4,
+}
+
+impl Binning {
+    fn new(centroids: &Aabb) -> Binning {
+        let extent = centroids.max - centroids.min;
+        let scale = Vec4::select(
+            extent.cmpgt(Vec4::ZERO),
+            Vec4::splat(BINS as f32) / extent,
+            Vec4::ZERO,
+        );
+        Binning {
+            lo: centroids.min,
+            scale,
+        }
+    }
+    #[inline]
+    fn bin(&self, p: &Primitive, axis: usize) -> usize {
+        let c = p.bounds.min.to_array()[axis] + p.bounds.max.to_array()[axis];
+        let x = (c - self.lo.to_array()[axis]) * self.scale.to_array()[axis];
+        (x.max(0.0) as usize).min(BINS - 1)
+    }
+    #[inline]
+    fn bins(&self, p: &Primitive) -> [usize; 3] {
+        let b = ((p.centroid2() - self.lo) * self.scale).max(Vec4::ZERO);
+        [b.x, b.y, b.z].map(|x| (x as usize).min(BINS - 1))
+    }
+}
+
+/// Per axis, per bin: the bounds and the number of primitives.
+type Bins = [[(Aabb, u32); BINS]; 3];
+
+fn bin_primitives(prims: &[Primitive], binning: &Binning) -> Bins {
+    let mut bins = [[(Aabb::EMPTY, 0u32); BINS]; 3];
+    for p in prims {
+        for (axis, bin) in binning.bins(p).into_iter().enumerate() {
+            let slot = &mut bins[axis][bin];
+            slot.0.grow(&p.bounds);
+            slot.1 += 1;
+        }
+    }
+    bins
+}
+
+fn merge_bins(mut a: Bins, b: Bins) -> Bins {
+    for (axis, bins) in b.iter().enumerate() {
+        for (bin, (bounds, count)) in bins.iter().enumerate() {
+            a[axis][bin].0.grow(bounds);
+            a[axis][bin].1 += count;
+        }
+    }
+    a
+}
+
+/// A SAH split plane: after bin `bin` on `axis`, with the two sides' bounds.
+struct Split {
+    axis: usize,
+    bin: usize,
+    cost: f32,
+    left: Aabb,
+    right: Aabb,
+}
+
+/// The best binned SAH plane, its cost in triangle tests, and the bounds either side.
+fn best_split(prims: &[Primitive], bounds: &Aabb, centroids: &Aabb) -> Option<Split> {
+    let binning = Binning::new(centroids);
+    // Min, max and counts do not depend on order: parallel binning gives the same bins.
+    let bins = if prims.len() >= PARALLEL_BINNING {
+        prims
+            .par_chunks(PARALLEL_BINNING)
+            .map(|chunk| bin_primitives(chunk, &binning))
+            .reduce(|| [[(Aabb::EMPTY, 0); BINS]; 3], merge_bins)
+    } else {
+        bin_primitives(prims, &binning)
+    };
+    let mut best: Option<Split> = None;
+    for (axis, bins) in bins.iter().enumerate() {
+        if binning.scale[axis] == 0.0 {
+            continue;
+        }
+        // Sweep from the right for the bounds and count right of each plane.
+        let mut right = [(Aabb::EMPTY, 0u32); BINS];
+        for i in (1..BINS).rev() {
+            let next = if i + 1 < BINS {
+                right[i + 1]
+            } else {
+                (Aabb::EMPTY, 0)
+            };
+            right[i] = (next.0.union(&bins[i].0), next.1 + bins[i].1);
+        }
+        let (mut left, mut n) = (Aabb::EMPTY, 0);
+        for i in 0..BINS - 1 {
+            left.grow(&bins[i].0);
+            n += bins[i].1;
+            let (right_bounds, right_count) = right[i + 1];
+            if n == 0 || right_count == 0 {
+                continue;
+            }
+            // The sides' areas times their counts; normalised by the parent's area below.
+            let cost = left.half_area() * n as f32 + right_bounds.half_area() * right_count as f32;
+            if best.as_ref().is_none_or(|b| cost < b.cost) {
+                best = Some(Split {
+                    axis,
+                    bin: i,
+                    cost,
+                    left,
+                    right: right_bounds,
+                });
+            }
+        }
+    }
+    let parent_area = bounds.half_area().max(f32::MIN_POSITIVE);
+    best.map(|b| Split {
+        cost: TRAVERSAL_COST + b.cost / parent_area,
+        ..b
+    })
+}

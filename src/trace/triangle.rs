@@ -1,0 +1,222 @@
+//! Ray–triangle intersection, and nothing else: a ray and three points in, a hit out.
+//!
+//! The default test is watertight (Woop, Benthin & Wald, "Watertight Ray/Triangle Intersection",
+//! JCGT 2013): a ray through a shared edge or vertex hits at least one of the triangles that
+//! share it. Möller–Trumbore, the classic test, is kept beside it for comparison (chapter 9).
+
+use crate::trace::ray::Ray;
+use glam::Vec3;
+
+/// Where a ray meets a triangle: which one, the distance `t` along the ray, and the
+/// barycentric coordinates, so that the hit point is `b[0] * p0 + b[1] * p1 + b[2] * p2`.
+/// The tests below and the hierarchy return this one record.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hit {
+    /// The triangle's index in its mesh.
+    pub triangle: u32,
+    /// Ray parameter of the hit.
+    pub t: f32,
+    /// Weights of the corners `p0`, `p1`, `p2`.
+    pub barycentric: [f32; 3],
+}
+
+/// Which ray–triangle test a traversal calls.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TriangleTest {
+    /// Woop, Benthin & Wald 2013: no ray slips between triangles that share an edge.
+    #[default]
+    Watertight,
+    /// Möller–Trumbore 1997, kept for comparison.
+    MollerTrumbore,
+}
+
+impl TriangleTest {
+    /// The name used in tables and JSON: `watertight`, `moller_trumbore`.
+    pub fn name(self) -> &'static str {
+        match self {
+            TriangleTest::Watertight => "watertight",
+            TriangleTest::MollerTrumbore => "moller_trumbore",
+        }
+    }
+
+    /// Tests triangle number `triangle` with this test (`prepared` is `ray` made ready for the
+    /// watertight test).
+    #[inline]
+    pub fn intersect(
+        self,
+        ray: &Ray,
+        prepared: &WatertightRay,
+        triangle: u32,
+        [p0, p1, p2]: [Vec3; 3],
+        t_max: f32,
+    ) -> Option<Hit> {
+        match self {
+            TriangleTest::Watertight => intersect_watertight(prepared, triangle, p0, p1, p2, t_max),
+            TriangleTest::MollerTrumbore => {
+                intersect_moller_trumbore(ray, triangle, p0, p1, p2, t_max)
+            }
+        }
+    }
+}
+
+/// A ray prepared once for the watertight test: a permutation and shear that map its
+/// direction onto +z, so that each triangle test is a 2D edge-function test.
+#[derive(Debug, Clone, Copy)]
+pub struct WatertightRay {
+    origin: Vec3,
+    kx: usize,
+    ky: usize,
+    sx: f32,
+    sy: f32,
+    sz: f32,
+}
+
+impl WatertightRay {
+    /// Prepares `ray` (its direction must be non-zero).
+    pub fn new(ray: &Ray) -> Self {
+        let d = ray.direction;
+        // The axis where the direction is largest becomes z; swap x and y to keep the winding.
+        let kz = d.abs().max_position();
+        let mut kx = (kz + 1) % 3;
+        let mut ky = (kx + 1) % 3;
+        if d[kz] < 0.0 {
+            std::mem::swap(&mut kx, &mut ky);
+        }
+        WatertightRay {
+            origin: ray.origin,
+            kx,
+            ky,
+            sx: d[kx] / d[kz],
+            sy: d[ky] / d[kz],
+            sz: 1.0 / d[kz],
+        }
+    }
+}
+
+/// The watertight test of triangle number `triangle`: a hit with `0 < t < t_max`, either side.
+/// Cost: three 2D cross products, and one division for a hit.
+#[inline]
+pub fn intersect_watertight(
+    ray: &WatertightRay,
+    triangle: u32,
+    p0: Vec3,
+    p1: Vec3,
+    p2: Vec3,
+    t_max: f32,
+) -> Option<Hit> {
+    // The axis order is fixed per ray; naming it at compile time keeps the vertices in
+    // registers (an indexed Vec3 would go through memory). The branch is always predicted.
+    match (ray.kx, ray.ky) {
+        (0, 1) => sheared::<0, 1, 2>(ray, triangle, p0, p1, p2, t_max),
+        (1, 0) => sheared::<1, 0, 2>(ray, triangle, p0, p1, p2, t_max),
+        (1, 2) => sheared::<1, 2, 0>(ray, triangle, p0, p1, p2, t_max),
+        (2, 1) => sheared::<2, 1, 0>(ray, triangle, p0, p1, p2, t_max),
+        (2, 0) => sheared::<2, 0, 1>(ray, triangle, p0, p1, p2, t_max),
+        _ => sheared::<0, 2, 1>(ray, triangle, p0, p1, p2, t_max),
+    }
+}
+
+/// Woop et al.'s test with the ray's axes `KX, KY, KZ` (the ray runs along `KZ`).
+#[inline(always)]
+fn sheared<const KX: usize, const KY: usize, const KZ: usize>(
+    ray: &WatertightRay,
+    triangle: u32,
+    p0: Vec3,
+    p1: Vec3,
+    p2: Vec3,
+    t_max: f32,
+) -> Option<Hit> {
+    let axis = |v: Vec3, k: usize| match k {
+        0 => v.x,
+        1 => v.y,
+        _ => v.z,
+    };
+    // Vertices relative to the origin, sheared so that the ray runs along +z.
+    let a = p0 - ray.origin;
+    let b = p1 - ray.origin;
+    let c = p2 - ray.origin;
+    let (az, bz, cz) = (axis(a, KZ), axis(b, KZ), axis(c, KZ));
+    let ax = axis(a, KX) - ray.sx * az;
+    let ay = axis(a, KY) - ray.sy * az;
+    let bx = axis(b, KX) - ray.sx * bz;
+    let by = axis(b, KY) - ray.sy * bz;
+    let cx = axis(c, KX) - ray.sx * cz;
+    let cy = axis(c, KY) - ray.sy * cz;
+
+    // Scaled barycentrics: the 2D edge functions of the projected triangle.
+    let mut u = cx * by - cy * bx;
+    let mut v = ax * cy - ay * cx;
+    let mut w = bx * ay - by * ax;
+    // Exactly on an edge in f32: decide it in f64 so that neighbouring triangles agree.
+    if u == 0.0 || v == 0.0 || w == 0.0 {
+        let (ax, ay, bx, by, cx, cy) = (
+            ax as f64, ay as f64, bx as f64, by as f64, cx as f64, cy as f64,
+        );
+        u = (cx * by - cy * bx) as f32;
+        v = (ax * cy - ay * cx) as f32;
+        w = (bx * ay - by * ax) as f32;
+    }
+    if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+        return None;
+    }
+    let det = u + v + w;
+    if det == 0.0 {
+        return None; // The ray lies in the triangle's plane, or the triangle has no area.
+    }
+
+    // Distance along the ray, still scaled by det.
+    let scaled_t = u * ray.sz * az + v * ray.sz * bz + w * ray.sz * cz;
+    let inv_det = 1.0 / det;
+    let t = scaled_t * inv_det;
+    if !(t > 0.0 && t < t_max) {
+        return None;
+    }
+    Some(Hit {
+        triangle,
+        t,
+        barycentric: [u * inv_det, v * inv_det, w * inv_det],
+    })
+}
+
+/// Möller & Trumbore, "Fast, Minimum Storage Ray/Triangle Intersection" (1997): the classic test
+/// of triangle number `triangle`, not watertight (rays through shared edges can slip between triangles).
+#[inline]
+pub fn intersect_moller_trumbore(
+    ray: &Ray,
+    triangle: u32,
+    p0: Vec3,
+    p1: Vec3,
+    p2: Vec3,
+    t_max: f32,
+) -> Option<Hit> {
+    /// Determinants below this are treated as a ray parallel to the triangle.
+    const PARALLEL_EPSILON: f32 = 1e-12;
+    let e1 = p1 - p0;
+    let e2 = p2 - p0;
+    let pvec = ray.direction.cross(e2);
+    let det = e1.dot(pvec);
+    if det.abs() < PARALLEL_EPSILON {
+        return None;
+    }
+    let inv_det = 1.0 / det;
+    let tvec = ray.origin - p0;
+    let b1 = tvec.dot(pvec) * inv_det;
+    if !(0.0..=1.0).contains(&b1) {
+        return None;
+    }
+    let qvec = tvec.cross(e1);
+    let b2 = ray.direction.dot(qvec) * inv_det;
+    if b2 < 0.0 || b1 + b2 > 1.0 {
+        return None;
+    }
+    let t = e2.dot(qvec) * inv_det;
+    if !(t > 0.0 && t < t_max) {
+        return None;
+    }
+    Some(Hit {
+        triangle,
+        t,
+        barycentric: [1.0 - b1 - b2, b1, b2],
+    })
+}

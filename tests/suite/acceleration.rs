@@ -1,0 +1,124 @@
+//! Chapter 8: the benchmark meshes are Embree's, and the BVH finds what brute force finds.
+
+use smoothray::chapters::ch08_acceleration::{
+    mesh_with_triangles, trace_primary, trace_primary_brute_force, Eye,
+};
+use smoothray::geometry::shapes::{bench_sphere, bench_torus};
+use smoothray::measure::cost::with_threads;
+use smoothray::trace::bvh::Bvh;
+
+#[test]
+fn bench_meshes_have_the_anchor_triangle_counts() {
+    // nv = round(sqrt(N / 4)), nu = 2 nv, 2 nu nv triangles: N = 10^6 gives exactly 10^6.
+    assert_eq!(bench_torus(1_000_000).unwrap().triangles.len(), 1_000_000);
+    assert_eq!(bench_torus(100).unwrap().triangles.len(), 100);
+    // stacks 50, slices 100: 2 · 100 · 49.
+    let sphere = bench_sphere(10_000).unwrap();
+    assert_eq!(sphere.triangles.len(), 9_800);
+    assert_eq!(sphere.dropped_degenerate, 0);
+    let b = sphere.bounds();
+    assert!((b.max.y - 1.2).abs() < 1e-6 && (b.min.y + 1.2).abs() < 1e-6);
+}
+
+#[test]
+fn the_bvh_agrees_with_brute_force_on_every_pixel() {
+    for name in ["bench-torus", "bench-sphere", "teapot"] {
+        let (mesh, eye) = mesh_with_triangles(name, 3_000).unwrap();
+        let (w, h) = (48, 36);
+        let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
+        let brute = trace_primary_brute_force(&mesh, &eye, w, h, 1);
+        let mut hits = 0;
+        for (p, slow) in brute.iter().enumerate() {
+            let ray = eye.ray(p as u32 % w, p as u32 / w, w, h);
+            let fast = bvh.intersect(&ray, f32::INFINITY).map(|x| x.t);
+            assert_eq!(fast, slow.map(|s| s.1), "{name}, pixel {p}");
+            hits += fast.is_some() as usize;
+        }
+        assert!(hits > 100 && hits < (w * h) as usize, "{name}: {hits} hits");
+        let sum = trace_primary(&bvh, &eye, w, h);
+        assert_eq!(sum.hits as usize, hits);
+    }
+}
+
+/// The bench camera's rays are the Embree benchmark's, bit for bit: its C code computes the
+/// tangent in double and rounds it to float, then each direction in float as written here.
+#[test]
+fn the_bench_camera_is_the_benchmarks_camera() {
+    // The benchmark's own arithmetic (its PI_D is the f64 nearest π, as std's PI is):
+    // `(float)tan(45.0 * 0.5 * PI_D / 180.0)`, then each ray in float.
+    let tan_half = (45.0f64 * 0.5 * std::f64::consts::PI / 180.0).tan() as f32;
+    for (w, h) in [(64u32, 48u32), (1024, 768), (7, 3)] {
+        let aspect = w as f32 / h as f32;
+        for y in (0..h).step_by((h / 16).max(1) as usize) {
+            for x in (0..w).step_by((w / 16).max(1) as usize) {
+                let px = ((x as f32 + 0.5) / w as f32 * 2.0 - 1.0) * aspect * tan_half;
+                let py = (1.0 - (y as f32 + 0.5) / h as f32 * 2.0) * tan_half;
+                let inv = 1.0 / (px * px + py * py + 1.0).sqrt();
+                let ray = Eye::Bench.ray(x, y, w, h);
+                assert_eq!(ray.origin.to_array(), [0.0, 0.0, 4.0]);
+                assert_eq!(
+                    ray.direction.to_array().map(f32::to_bits),
+                    [px * inv, py * inv, -inv].map(f32::to_bits),
+                    "pixel ({x}, {y}) of {w}x{h}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_checksum_is_the_same_on_one_thread_or_two() {
+    let mesh = bench_torus(20_000).unwrap();
+    let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
+    let one = with_threads(1, || trace_primary(&bvh, &Eye::Bench, 128, 96)).unwrap();
+    let two = with_threads(2, || trace_primary(&bvh, &Eye::Bench, 128, 96)).unwrap();
+    assert_eq!(one, two);
+    // The torus, tilted 30°, covers about a third of the view.
+    assert!(
+        (0.2..0.5).contains(&one.hit_fraction()),
+        "{}",
+        one.hit_fraction()
+    );
+}
+
+/// The build is deterministic: the same tree, node for node and slot for slot, on 1 thread
+/// or 2 (the mesh is large enough for the parallel build and binning to run).
+#[test]
+fn the_bvh_is_the_same_for_any_thread_count() {
+    let mesh = bench_torus(80_000).unwrap();
+    let build = || Bvh::build(&mesh.positions, &mesh.triangles);
+    let one = with_threads(1, build).unwrap();
+    let two = with_threads(2, build).unwrap();
+    assert!(one == two, "the trees built on 1 and 2 threads differ");
+    assert!(one.stats().interior_nodes > 10_000);
+}
+
+/// The tree's quality, measured on fixed meshes: its SAH cost and the nodes a primary ray
+/// visits. A worse build (a cost that counts the wrong side, bins that split badly) still finds
+/// every hit, so only these figures catch it. The bounds are the measured values plus 2%.
+#[test]
+fn the_bvh_is_as_good_as_measured() {
+    // Measured: torus SAH 33.2006, 10.693 nodes per ray; teapot 23.9749, 5.645.
+    let cases = [
+        ("bench-torus", 20_000, 33.2006 * 1.02, 10.693 * 1.02),
+        ("teapot", 8_000, 23.9749 * 1.02, 5.645 * 1.02),
+    ];
+    for (name, triangles, max_sah, max_visits) in cases {
+        let (mesh, eye) = mesh_with_triangles(name, triangles).unwrap();
+        let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
+        let stats = bvh.stats();
+        let (w, h) = (64, 48);
+        let visits: usize = (0..w * h)
+            .map(|p| bvh.nodes_visited(&eye.ray(p % w, p / w, w, h)))
+            .sum();
+        let per_ray = visits as f64 / (w * h) as f64;
+        eprintln!("{name}: {stats:?}, {per_ray:.3} nodes per ray");
+        assert!(
+            stats.sah_cost <= max_sah,
+            "{name}: SAH cost {}",
+            stats.sah_cost
+        );
+        assert!(per_ray <= max_visits, "{name}: {per_ray} nodes per ray");
+        assert!(stats.max_depth < 60, "{name}: depth {}", stats.max_depth);
+    }
+}

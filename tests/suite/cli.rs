@@ -1,0 +1,512 @@
+//! The chapter binaries as a user runs them: JSON on stdout, errors as one line and exit 1.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn run(bin: &str, args: &[&str]) -> Output {
+    Command::new(bin)
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+const CH01: &str = env!("CARGO_BIN_EXE_ch01_cross_product");
+const CH02: &str = env!("CARGO_BIN_EXE_ch02_flat_shading");
+const CH06: &str = env!("CARGO_BIN_EXE_ch06_reflective");
+const CH07: &str = env!("CARGO_BIN_EXE_ch07_speed_vs_accuracy");
+const COMPARE: &str = env!("CARGO_BIN_EXE_compare");
+const UPDATE_GOLDENS: &str = env!("CARGO_BIN_EXE_update_goldens");
+const CH08: &str = env!("CARGO_BIN_EXE_ch08_acceleration");
+const CH09: &str = env!("CARGO_BIN_EXE_ch09_stability");
+
+#[test]
+fn ch01_json_reports_the_teapot_figures() {
+    let out = tmp("ch01.png");
+    let o = run(
+        CH01,
+        &[
+            "--json",
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value =
+        serde_json::from_slice(&o.stdout).expect("stdout is one JSON object");
+    let area = v["surface_area"].as_f64().unwrap();
+    let limit = v["limit_surface_area"].as_f64().unwrap();
+    assert!(
+        ((area - limit) / limit).abs() < 0.01,
+        "area {area} vs limit {limit}"
+    );
+    let mut extent: Vec<f64> = v["limit_extent"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    extent.sort_by(f64::total_cmp);
+    for (got, want) in extent.iter().zip([3.15, 4.0, 6.434]) {
+        assert!((got - want).abs() < 5e-4, "limit extent {extent:?}");
+    }
+    assert_eq!(v["inward_faces"], 0);
+    assert_eq!(v["dropped_degenerate"], 64);
+    assert!(image::open(&out).is_ok());
+}
+
+#[test]
+fn ch02_writes_a_png_of_the_requested_size() {
+    let out = tmp("ch02.png");
+    let o = run(
+        CH02,
+        &[
+            "--width",
+            "80",
+            "--height",
+            "60",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let img = image::open(&out).unwrap();
+    assert_eq!((img.width(), img.height()), (80, 60));
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("shading"),
+        "a human table on stdout"
+    );
+}
+
+fn assert_one_line_error(o: &Output, needle: &str) {
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "exit code; stderr: {stderr}");
+    assert!(!stderr.contains("panicked"), "panic: {stderr}");
+    assert_eq!(stderr.trim().lines().count(), 1, "one line: {stderr}");
+    assert!(stderr.contains(needle), "expected '{needle}' in: {stderr}");
+    assert!(o.stdout.is_empty(), "nothing on stdout");
+}
+
+#[test]
+fn a_malformed_obj_exits_1_with_a_message() {
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/index_out_of_range.obj"
+    );
+    let out = tmp("never.png");
+    let o = run(CH02, &["--mesh", file, "--out", out.to_str().unwrap()]);
+    assert_one_line_error(&o, "index_out_of_range.obj: line 4");
+    assert!(!out.exists(), "no image for a failed run");
+}
+
+#[test]
+fn bad_flags_exit_1_with_a_message() {
+    assert_one_line_error(&run(CH01, &["--width", "0"]), "--width");
+    assert_one_line_error(&run(CH01, &["--width", "100000"]), "--width");
+    assert_one_line_error(&run(CH01, &["--tessellation", "abc"]), "--tessellation");
+    assert_one_line_error(&run(CH01, &["--no-such-flag"]), "--no-such-flag");
+    assert_one_line_error(
+        &run(CH01, &["--mesh", "dodecahedron"]),
+        "unknown mesh 'dodecahedron'",
+    );
+}
+
+#[test]
+fn an_unwritable_output_exits_1_and_leaves_nothing() {
+    let blocker = tmp("a_file");
+    std::fs::write(&blocker, b"x").unwrap();
+    let out = blocker.join("image.png");
+    let o = run(
+        CH02,
+        &[
+            "--width",
+            "8",
+            "--height",
+            "8",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert_one_line_error(&o, "cannot");
+}
+
+#[test]
+fn help_lists_the_shared_flags() {
+    let o = run(CH02, &["--help"]);
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    for flag in [
+        "--width",
+        "--height",
+        "--out",
+        "--mesh",
+        "--tessellation",
+        "--json",
+    ] {
+        assert!(text.contains(flag), "--help lacks {flag}");
+    }
+}
+
+#[test]
+fn ch08_sweeps_charts_and_reports_primary_ray_figures() {
+    let dir = tmp("ch08");
+    let out = dir.join("ch08.png");
+    let o = run(
+        CH08,
+        &[
+            "--triangles",
+            "1100",
+            "--width",
+            "48",
+            "--height",
+            "32",
+            "--reps",
+            "1",
+            "--json",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["disagreements"], 0);
+    let sweep = v["sweep"].as_array().unwrap();
+    // Torus 100 and 1000 (1024 triangles), teapot 1, 2, 4 (52, 240, 992).
+    assert_eq!(sweep.len(), 5, "{sweep:?}");
+    for key in ["csv", "throughput_chart", "build_chart", "image"] {
+        let path = v[key].as_str().unwrap();
+        let min = if key == "csv" { 100 } else { 1000 };
+        assert!(
+            std::fs::metadata(path).unwrap().len() > min,
+            "{key}: {path}"
+        );
+    }
+    let chart = image::open(v["throughput_chart"].as_str().unwrap())
+        .unwrap()
+        .into_rgb8();
+    let coloured = chart
+        .pixels()
+        .filter(|p| p.0[0].abs_diff(p.0[2]) > 60)
+        .count();
+    assert!(
+        coloured > 500,
+        "the chart draws its series ({coloured} coloured pixels)"
+    );
+    let csv = std::fs::read_to_string(v["csv"].as_str().unwrap()).unwrap();
+    assert_eq!(csv.lines().count(), 6);
+
+    let o = run(
+        CH08,
+        &[
+            "--mesh",
+            "bench-torus",
+            "--triangles",
+            "4000",
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "--primary-only",
+            "--reps",
+            "1",
+            "--json",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in [
+        "build_ms",
+        "build_ms_1t",
+        "rays",
+        "mrays_per_s",
+        "mrays_per_s_1t",
+        "hit_fraction",
+        "accel_bytes_per_triangle",
+    ] {
+        assert!(
+            v[key].as_f64().is_some_and(|x| x > 0.0),
+            "{key}: {}",
+            v[key]
+        );
+    }
+    assert_eq!(v["rays"], 64 * 48);
+    // nv = round(sqrt(4000 / 4)) = 32, nu = 64: 4096 triangles, as Embree builds it.
+    assert_eq!(v["triangles"], 4096);
+}
+
+#[test]
+fn ch09_prints_the_leak_table_as_json() {
+    let o = run(CH09, &["--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = v["leaks"].as_array().unwrap();
+    assert_eq!(rows.len(), 30, "2 methods × 3 meshes × 5 transforms");
+    assert_eq!(v["watertight_leaks"], 0);
+    assert!(v["moller_trumbore_near_leaks"].as_u64().unwrap() > 0);
+    for key in [
+        "method",
+        "mesh",
+        "transform",
+        "rays",
+        "leaks",
+        "near_rays",
+        "near_leaks",
+        "bvh_losses",
+    ] {
+        assert!(rows[0].get(key).is_some(), "{key}");
+    }
+}
+
+#[test]
+fn ch06_prints_acne_below_surface_and_terminator_figures() {
+    let dir = tmp("ch06");
+    let out = dir.join("ch06.png");
+    let o = run(
+        CH06,
+        &[
+            "--json",
+            "--width",
+            "96",
+            "--height",
+            "72",
+            "--depth",
+            "2",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["robust_acne_pixels"], 0);
+    assert!(v["naive_acne_pixels"].as_u64().unwrap() > 0);
+    assert_eq!(v["depth"], 2);
+    assert_eq!(v["acne"].as_array().unwrap().len(), 18, "3 offsets × 2 × 3");
+    for row in v["below_surface"].as_array().unwrap() {
+        assert_eq!(row["after_pixels"], 0, "{row}");
+    }
+    assert_eq!(v["terminator"].as_array().unwrap().len(), 8);
+    for key in [
+        "image",
+        "flat_image",
+        "acne_image",
+        "below_surface_image",
+        "terminator_image",
+    ] {
+        let path = v[key].as_str().unwrap();
+        assert!(image::open(path).is_ok(), "{key}: {path}");
+    }
+    assert_one_line_error(&run(CH06, &["--reflectance", "1.5"]), "--reflectance");
+    assert_one_line_error(&run(CH06, &["--depth", "99"]), "--depth");
+}
+
+#[test]
+fn ch07_sweeps_charts_and_picks_the_cheapest_point_within_budget() {
+    let dir = tmp("ch07");
+    let out = dir.join("ch07.png");
+    let o = run(
+        CH07,
+        &[
+            "--json",
+            "--width",
+            "48",
+            "--height",
+            "36",
+            "--samples",
+            "1",
+            "--reps",
+            "1",
+            "--max-error",
+            "2",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(
+        points.len(),
+        2 * 7 * 6,
+        "2 surfaces × 7 tessellations × 6 methods"
+    );
+    let choice = &v["choice"];
+    let (cost, error) = (
+        choice["render_ms"].as_f64().unwrap(),
+        choice["mean_deg"].as_f64().unwrap(),
+    );
+    assert!(error <= 2.0, "{choice}");
+    assert_eq!(choice["pareto"], true);
+    for p in points.iter().filter(|p| p["surface"] == "teapot") {
+        if p["render_ms"].as_f64().unwrap() < cost {
+            assert!(
+                p["mean_deg"].as_f64().unwrap() > 2.0,
+                "cheaper within budget: {p}"
+            );
+        }
+    }
+    let csv = std::fs::read_to_string(v["csv"].as_str().unwrap()).unwrap();
+    assert_eq!(csv.lines().count(), 1 + points.len());
+    for chart in v["charts"].as_array().unwrap() {
+        let png = chart.as_str().unwrap();
+        assert!(image::open(png).is_ok(), "{png}");
+        assert!(std::path::Path::new(png).with_extension("svg").exists());
+    }
+    assert!(image::open(&out).is_ok());
+    assert_one_line_error(
+        &run(
+            CH07,
+            &[
+                "--max-error",
+                "1e-9",
+                "--width",
+                "16",
+                "--height",
+                "12",
+                "--reps",
+                "1",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+        ),
+        "no measured point",
+    );
+    assert_one_line_error(&run(CH07, &["--mesh", "cube"]), "teapot or sphere");
+    assert_one_line_error(&run(CH07, &["--max-error", "-1"]), "--max-error");
+}
+
+#[test]
+fn compare_two_files_writes_its_pictures_and_prints_json() {
+    let dir = tmp("compare");
+    let golden = |n: &str| format!("{}/golden/{n}.png", env!("CARGO_MANIFEST_DIR"));
+    let (a, b) = (golden("ch02_flat_shading"), golden("ch05_smooth_shading"));
+    let out = dir.to_str().unwrap();
+    let o = run(
+        COMPARE,
+        &[&a, &b, "--json", "--out", out, "--threshold", "10"],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in ["side_by_side", "heatmap", "flip_map"] {
+        assert!(image::open(v[key].as_str().unwrap()).is_ok(), "{key}");
+    }
+    let over = v["over_threshold_percent"].as_f64().unwrap();
+    assert!(over > 0.0 && over < 100.0 * v["changed_fraction"].as_f64().unwrap());
+    assert!(v["ssim"].as_f64().unwrap() < 1.0 && v["flip_mean"].as_f64().unwrap() > 0.0);
+    assert_eq!(v["threshold_levels"], 10);
+    let text = run(COMPARE, &["--chapters", "ch02", "ch05", "--out", out]);
+    assert!(text.status.success());
+    let text = String::from_utf8_lossy(&text.stdout);
+    for word in ["ssim", "rms", "flip", "over threshold"] {
+        assert!(text.contains(word), "{word} in {text}");
+    }
+    assert_one_line_error(&run(COMPARE, &["no_such.png", &b]), "no_such.png");
+    let small = dir.join("small.png");
+    image::RgbImage::new(4, 4).save(&small).unwrap();
+    assert_one_line_error(
+        &run(COMPARE, &[&a, small.to_str().unwrap()]),
+        "differ in size",
+    );
+    assert_one_line_error(&run(COMPARE, &["--chapters", "ch02", "ch99"]), "ch99");
+    assert_one_line_error(&run(COMPARE, &[&a]), "B");
+}
+
+#[test]
+fn update_goldens_dry_run_finds_every_golden_unchanged() {
+    let o = run(UPDATE_GOLDENS, &["--dry-run", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["changed"].as_array().unwrap().len(), 0, "{v}");
+    assert_eq!(v["written"], 0);
+    assert_eq!(
+        v["goldens"].as_array().unwrap().len(),
+        smoothray::chapters::goldens::all().len()
+    );
+}
+
+/// `--out` names the format: a .jpg is a JPEG, and a format smoothray does not write is a
+/// one-line error before any work is done.
+#[test]
+fn the_output_extension_names_the_format() {
+    let jpg = tmp("flat.JPG");
+    let o = run(
+        CH02,
+        &[
+            "--width",
+            "40",
+            "--height",
+            "30",
+            "--out",
+            jpg.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let bytes = std::fs::read(&jpg).unwrap();
+    assert_eq!(&bytes[..3], &[0xFF, 0xD8, 0xFF], "a JPEG starts with SOI");
+    assert_eq!(
+        image::guess_format(&bytes).unwrap(),
+        image::ImageFormat::Jpeg
+    );
+    for bad in ["flat.bmp", "flat"] {
+        let path = tmp(bad);
+        let o = run(CH02, &["--out", path.to_str().unwrap()]);
+        assert_one_line_error(&o, ".png, .jpg or .jpeg");
+        assert!(!path.exists(), "{bad} was written");
+    }
+}
+
+/// An OBJ's material colour (`Kd` in its .mtl) is the colour it renders in, and the figures
+/// say where the colour came from.
+#[test]
+fn an_obj_renders_in_its_material_colour() {
+    let obj = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/with_mtl.obj");
+    let render = |mesh: &str, name: &str| {
+        let out = tmp(name);
+        let o = run(
+            CH02,
+            &[
+                "--json",
+                "--mesh",
+                mesh,
+                "--width",
+                "64",
+                "--height",
+                "48",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        (v, image::open(&out).unwrap().into_rgb8())
+    };
+    let (v, image) = render(obj, "green.png");
+    assert_eq!(v["material_color_from"], "material file (Kd)");
+    let kd: Vec<f64> = v["material_color"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert!(
+        (kd[0] - 0.1).abs() < 1e-6 && (kd[1] - 0.8).abs() < 1e-6 && (kd[2] - 0.2).abs() < 1e-6,
+        "{kd:?}"
+    );
+    let green = |img: &image::RgbImage| {
+        img.pixels()
+            .filter(|p| p[1] as i32 > p[0] as i32 + 50 && p[1] as i32 > p[2] as i32 + 30)
+            .count()
+    };
+    assert!(green(&image) > 100, "{} green pixels", green(&image));
+    let (v, teapot) = render("teapot", "red.png");
+    assert_eq!(v["material_color_from"], "default");
+    assert_eq!(green(&teapot), 0);
+}

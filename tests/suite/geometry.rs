@@ -1,0 +1,344 @@
+//! Analytic tests: cross products, intersection, barycentrics, the teapot's patches, welding.
+
+use glam::Vec3;
+use proptest::prelude::*;
+use smoothray::geometry::mesh::Mesh;
+use smoothray::geometry::normals::{face_normal, face_normal_written_out};
+use smoothray::geometry::shapes;
+use smoothray::geometry::teapot::{teapot, teapot_patches};
+use smoothray::trace::bvh::Bvh;
+use smoothray::trace::ray::{offset_ray_origin, Ray};
+use smoothray::trace::triangle::TriangleTest;
+use smoothray::trace::triangle::{intersect_moller_trumbore, intersect_watertight, WatertightRay};
+use smoothray::trace::world::{inward_faces, World};
+use std::collections::HashMap;
+
+#[test]
+fn cross_product_follows_the_winding_and_measures_twice_the_area() {
+    let (a, b, c) = (Vec3::ZERO, Vec3::X, Vec3::Y);
+    assert_eq!(
+        face_normal(a, b, c),
+        Vec3::Z,
+        "counter-clockwise in xy points to +z"
+    );
+    assert_eq!(
+        face_normal(a, c, b),
+        -Vec3::Z,
+        "the other winding points to -z"
+    );
+    let n = face_normal(
+        Vec3::ZERO,
+        Vec3::new(3.0, 0.0, 0.0),
+        Vec3::new(0.0, 4.0, 0.0),
+    );
+    assert_eq!(n.length(), 12.0, "|cross| = 2 x area of the 3-4-5 triangle");
+}
+
+fn finite_point() -> impl Strategy<Value = Vec3> {
+    (-100.0f32..100.0, -100.0f32..100.0, -100.0f32..100.0).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+}
+
+proptest! {
+    #[test]
+    fn written_out_cross_product_is_glams(a in finite_point(), b in finite_point(), c in finite_point()) {
+        prop_assert_eq!(face_normal(a, b, c), face_normal_written_out(a, b, c));
+    }
+
+    /// A ray aimed at a random interior point hits it: barycentrics sum to 1 and rebuild it.
+    #[test]
+    fn barycentrics_rebuild_the_hit_point(
+        a in finite_point(), b in finite_point(), c in finite_point(),
+        w in (0.01f32..1.0, 0.01f32..1.0, 0.01f32..1.0), origin in finite_point(),
+    ) {
+        let area = face_normal(a, b, c).length();
+        let longest = (b - a).length().max((c - a).length()).max((c - b).length());
+        prop_assume!(area > 1e-2 * longest * longest); // not a needle
+        let s = w.0 + w.1 + w.2;
+        let target = (a * w.0 + b * w.1 + c * w.2) / s;
+        let dir = target - origin;
+        prop_assume!(dir.length() > 1.0);
+        let n = face_normal(a, b, c).normalize();
+        prop_assume!(n.dot(dir.normalize()).abs() > 0.05); // not grazing
+        let ray = Ray::new(origin, dir);
+        for hit in [
+            intersect_watertight(&WatertightRay::new(&ray), 0, a, b, c, f32::INFINITY),
+            intersect_moller_trumbore(&ray, 0, a, b, c, f32::INFINITY),
+        ] {
+            let hit = hit.expect("the ray aims inside the triangle");
+            prop_assert!((hit.barycentric[0] + hit.barycentric[1] + hit.barycentric[2] - 1.0).abs() < 1e-4);
+            let p = a * hit.barycentric[0] + b * hit.barycentric[1] + c * hit.barycentric[2];
+            prop_assert!((p - target).length() < 1e-3 * (1.0 + target.length()), "{p} vs {target}");
+            prop_assert!((hit.t - 1.0).abs() < 1e-3, "t = {}", hit.t);
+        }
+    }
+}
+
+#[test]
+fn a_ray_off_the_triangle_misses() {
+    let ray = Ray::new(Vec3::new(2.0, 2.0, 1.0), -Vec3::Z);
+    let (a, b, c) = (Vec3::ZERO, Vec3::X, Vec3::Y);
+    assert!(intersect_watertight(&WatertightRay::new(&ray), 0, a, b, c, f32::INFINITY).is_none());
+    assert!(intersect_moller_trumbore(&ray, 0, a, b, c, f32::INFINITY).is_none());
+    let behind = Ray::new(Vec3::new(0.2, 0.2, -1.0), -Vec3::Z);
+    assert!(
+        intersect_watertight(&WatertightRay::new(&behind), 0, a, b, c, f32::INFINITY).is_none()
+    );
+}
+
+#[test]
+fn the_bvh_finds_what_brute_force_finds() {
+    let mesh = teapot(4).unwrap();
+    let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
+    let mut checked = 0;
+    for i in 0..400 {
+        let u = i as f32 / 400.0;
+        let origin = Vec3::new(
+            8.0 * (u * 37.0).sin(),
+            1.5 + 3.0 * (u * 11.0).cos(),
+            8.0 * (u * 37.0).cos(),
+        );
+        let target = Vec3::new(
+            0.3 * (u * 5.0).sin(),
+            1.5 + (u * 7.0).sin(),
+            0.5 * (u * 3.0).cos(),
+        );
+        let ray = Ray::new(origin, (target - origin).normalize());
+        let prepared = WatertightRay::new(&ray);
+        let brute = (0..mesh.triangles.len())
+            .filter_map(|t| {
+                let [a, b, c] = mesh.corners(t);
+                intersect_watertight(&prepared, 0, a, b, c, f32::INFINITY).map(|h| h.t)
+            })
+            .fold(f32::INFINITY, f32::min);
+        let fast = bvh
+            .intersect_with(&ray, f32::INFINITY, TriangleTest::Watertight)
+            .map_or(f32::INFINITY, |h| h.t);
+        assert_eq!(fast, brute, "ray {i}");
+        checked += brute.is_finite() as usize;
+    }
+    assert!(
+        checked > 100,
+        "only {checked} rays hit: the test aims badly"
+    );
+}
+
+#[test]
+fn the_teapot_has_32_patches_and_converges_to_its_limit_area() {
+    assert_eq!(teapot_patches().len(), 32);
+    let limit = teapot(1).unwrap().surface.exact_area().unwrap();
+    let errors: Vec<f64> = [2, 4, 8, 16]
+        .iter()
+        .map(|&n| ((teapot(n).unwrap().surface_area() - limit) / limit).abs())
+        .collect();
+    assert!(
+        errors[2] < 0.01,
+        "tessellation 8 is {:.3}% off the limit area",
+        errors[2] * 100.0
+    );
+    for k in 1..errors.len() {
+        // Chordal error is second order: halving the step should cut it by about 4.
+        assert!(
+            errors[k] < errors[k - 1] / 3.0,
+            "area error does not converge: {errors:?}"
+        );
+    }
+}
+
+#[test]
+fn the_teapot_has_the_original_extents() {
+    let e = teapot(16).unwrap().bounds().extent();
+    let mut sorted = e.to_array();
+    sorted.sort_by(f32::total_cmp);
+    for (got, want) in sorted.iter().zip([3.15f32, 4.0, 6.434]) {
+        assert!(
+            (got - want).abs() < 2e-3,
+            "extent {e} against 6.434 x 4.0 x 3.15"
+        );
+    }
+}
+
+#[test]
+fn the_teapot_poles_give_defined_normals_and_no_zero_area_triangles() {
+    for n in [1, 2, 8] {
+        let mesh = teapot(n).unwrap();
+        // At n = 1 the spout lip (patches 19, 20) also flattens into a line: 4 more triangles.
+        let flattened_lip = if n == 1 { 4 } else { 0 };
+        let normals = mesh.true_normals.as_ref().unwrap();
+        assert!(normals
+            .iter()
+            .all(|n| n.is_finite() && (n.length() - 1.0).abs() < 1e-4));
+        // Lid top and bottom centre: 4 patches each, one collapsed triangle per quad along the pole.
+        assert_eq!(
+            mesh.dropped_degenerate,
+            8 * n as usize + flattened_lip,
+            "tessellation {n}"
+        );
+        let top = mesh
+            .positions
+            .iter()
+            .position(|p| (*p - Vec3::new(0.0, 3.15, 0.0)).length() < 1e-6)
+            .unwrap();
+        let bottom = mesh
+            .positions
+            .iter()
+            .position(|p| p.length() < 1e-6)
+            .unwrap();
+        assert!(
+            normals[top].dot(Vec3::Y) > 0.9999,
+            "lid top normal {}",
+            normals[top]
+        );
+        assert!(
+            normals[bottom].dot(-Vec3::Y) > 0.9999,
+            "bottom normal {}",
+            normals[bottom]
+        );
+    }
+}
+
+#[test]
+fn teapot_faces_point_outward() {
+    let mesh = teapot(8).unwrap();
+    let mesh = World::new(mesh);
+    assert_eq!(inward_faces(&mesh).0, 0);
+    let mesh = mesh.into_mesh();
+    // Independently of the patch normals: the body's faces (patches 5-12) point away from the axis.
+    let smoothray::geometry::surface::Surface::Patches { triangle_patch, .. } = &mesh.surface
+    else {
+        panic!()
+    };
+    let axis_faces = (0..mesh.triangles.len()).filter(|&i| {
+        let [a, b, c] = mesh.corners(i);
+        let centre = (a + b + c) / 3.0;
+        let radial = Vec3::new(centre.x, 0.0, centre.z);
+        (4..12).contains(&triangle_patch[i]) && face_normal(a, b, c).dot(radial) <= 0.0
+    });
+    assert_eq!(axis_faces.count(), 0, "body faces pointing at the axis");
+}
+
+/// Welding: on a closed mesh every edge is shared by exactly two triangles, in opposite order.
+fn assert_closed_and_consistent(mesh: &Mesh) {
+    let mut edges: HashMap<(u32, u32), i32> = HashMap::new();
+    for t in &mesh.triangles {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            *edges.entry((a.min(b), a.max(b))).or_default() += if a < b { 1 } else { -1 };
+        }
+    }
+    let open = edges.values().filter(|&&v| v != 0).count();
+    assert_eq!(
+        open, 0,
+        "{}: {open} edges not shared by two opposite half-edges",
+        mesh.name
+    );
+}
+
+#[test]
+fn procedural_meshes_are_closed_and_outward() {
+    for mesh in [
+        shapes::uv_sphere(4).unwrap(),
+        shapes::icosphere(2).unwrap(),
+        shapes::torus(4).unwrap(),
+        shapes::cube(3).unwrap(),
+    ] {
+        assert_closed_and_consistent(&mesh);
+        assert_eq!(
+            inward_faces(&World::new(mesh.clone())).0,
+            0,
+            "{}",
+            mesh.name
+        );
+        let reversed = Mesh {
+            triangles: mesh.triangles.iter().map(|t| [t[0], t[2], t[1]]).collect(),
+            ..mesh.clone()
+        };
+        assert_eq!(
+            inward_faces(&World::new(reversed)).0,
+            mesh.triangles.len(),
+            "{} reversed",
+            mesh.name
+        );
+    }
+}
+
+#[test]
+fn the_teapot_body_is_welded_across_patch_seams() {
+    // The body (patches 5-12) is a surface of revolution split in 8 patches: after welding,
+    // its only open edges are its top and bottom circles (4 patches x n edges each).
+    let mesh = teapot(4).unwrap();
+    let smoothray::geometry::surface::Surface::Patches { triangle_patch, .. } = &mesh.surface
+    else {
+        panic!()
+    };
+    let mut edges: HashMap<(u32, u32), usize> = HashMap::new();
+    for (t, &p) in mesh.triangles.iter().zip(triangle_patch) {
+        if (4..12).contains(&p) {
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                *edges.entry((a.min(b), a.max(b))).or_default() += 1;
+            }
+        }
+    }
+    let open = edges.values().filter(|&&c| c == 1).count();
+    assert_eq!(open, 2 * 4 * 4, "open body edges after welding");
+}
+
+#[test]
+fn sphere_true_normals_are_radial() {
+    let mesh = shapes::uv_sphere(6).unwrap();
+    for (p, n) in mesh
+        .positions
+        .iter()
+        .zip(mesh.true_normals.as_ref().unwrap())
+    {
+        assert!((*p - *n).length() < 1e-6);
+    }
+    let at = mesh
+        .surface
+        .normal_at(0, [0.2, 0.3, 0.5], Vec3::new(0.0, 2.0, 0.0))
+        .unwrap();
+    assert_eq!(at, Vec3::Y);
+}
+
+#[test]
+fn teapot_exact_normal_at_a_corner_is_the_vertex_normal() {
+    let mesh = teapot(4).unwrap();
+    let truth = mesh.true_normals.as_ref().unwrap();
+    for t in (0..mesh.triangles.len()).step_by(7) {
+        for k in 0..3 {
+            let mut b = [0.0; 3];
+            b[k] = 1.0;
+            let n = mesh.surface.normal_at(t, b, Vec3::ZERO).unwrap();
+            let v = mesh.triangles[t][k] as usize;
+            assert!(
+                n.dot(truth[v]) > 0.9999,
+                "triangle {t} corner {k}: {n} vs {}",
+                truth[v]
+            );
+        }
+    }
+}
+
+#[test]
+fn offset_origins_leave_the_surface_at_any_magnitude() {
+    // A ray leaving a triangle from its own hit point must not hit the triangle again.
+    for scale in [1e-3f32, 1.0, 1e3, 1e5] {
+        let (a, b, c) = (
+            Vec3::new(1.0, 0.0, 0.3) * scale,
+            Vec3::new(0.0, 1.0, 0.2) * scale,
+            Vec3::new(0.2, 0.1, 1.0) * scale,
+        );
+        let n = face_normal(a, b, c).normalize();
+        for k in 0..50 {
+            let (u, v) = ((k % 7) as f32 / 8.0 + 0.05, (k / 7) as f32 / 9.0 + 0.02);
+            let p = a * (1.0 - u - v).max(0.0) + b * u + c * v;
+            let dir = (n + Vec3::new(0.3, -0.2, 0.1) * (k as f32 / 50.0)).normalize();
+            let ray = Ray::new(offset_ray_origin(p, n), dir);
+            assert!(
+                intersect_watertight(&WatertightRay::new(&ray), 0, a, b, c, f32::INFINITY)
+                    .is_none(),
+                "scale {scale}, sample {k}"
+            );
+        }
+    }
+}

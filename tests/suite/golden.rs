@@ -1,0 +1,269 @@
+//! Golden images: every chapter's image against its reference, the harness's teeth, and
+//! determinism. Update with `cargo run --release --bin update_goldens`, then `cargo insta review`
+//! (`UPDATE_GOLDEN=1 cargo test --test golden` does the same from the tests).
+
+use glam::Vec3;
+use smoothray::chapters::goldens::{self, golden_render, Golden, TOLERANCE};
+use smoothray::chapters::{
+    ch01_cross_product, ch02_flat_shading, ch03_vertex_normals, ch04_uv_vs_barycentric,
+    ch05_smooth_shading, ch06_reflective, ch09_stability, CHAPTERS,
+};
+use smoothray::measure::image_diff::compare;
+use smoothray::tools::golden;
+
+fn check_golden(g: &Golden) {
+    let image = g.render().unwrap();
+    let name = g.name;
+    match golden::check(name, &image, &g.tolerance) {
+        Ok(m) => insta::assert_json_snapshot!(format!("{name}_vs_golden"), m.rounded()),
+        Err(message) => panic!("{message}"),
+    }
+}
+
+#[test]
+fn ch01_cross_product_matches_golden() {
+    check_golden(&ch01_cross_product::GOLDEN);
+}
+
+#[test]
+fn ch02_flat_shading_matches_golden() {
+    check_golden(&ch02_flat_shading::GOLDEN);
+}
+
+#[test]
+fn ch03_cube_no_crease_matches_golden() {
+    check_golden(&ch03_vertex_normals::CUBE_NO_CREASE);
+}
+
+#[test]
+fn ch03_cube_crease_matches_golden() {
+    check_golden(&ch03_vertex_normals::CUBE_CREASE);
+}
+
+#[test]
+fn ch04_uv_vs_barycentric_matches_golden() {
+    check_golden(&ch04_uv_vs_barycentric::GOLDEN);
+}
+
+#[test]
+fn ch05_smooth_shading_matches_golden() {
+    check_golden(&ch05_smooth_shading::SMOOTH);
+}
+
+#[test]
+fn ch05_smooth_article_uv_matches_golden() {
+    check_golden(&ch05_smooth_shading::ARTICLE_UV);
+}
+
+#[test]
+fn ch06_reflective_flat_matches_golden() {
+    check_golden(&ch06_reflective::FLAT);
+}
+
+#[test]
+fn ch06_reflective_smooth_matches_golden() {
+    check_golden(&ch06_reflective::SMOOTH);
+}
+
+#[test]
+fn ch06_below_surface_unbent_matches_golden() {
+    check_golden(&ch06_reflective::BELOW_SURFACE_UNBENT);
+}
+
+#[test]
+fn ch06_terminator_flat_matches_golden() {
+    check_golden(&ch06_reflective::TERMINATOR_FLAT);
+}
+
+#[test]
+fn ch06_terminator_hanika_matches_golden() {
+    check_golden(&ch06_reflective::TERMINATOR_HANIKA);
+}
+
+#[test]
+fn ch09_leaks_matches_golden() {
+    check_golden(&ch09_stability::GOLDEN);
+}
+
+/// The harness can fail: the flat teapot compared with the smooth golden is caught.
+#[test]
+fn flat_shading_fails_the_smooth_golden() {
+    let smooth = ch05_smooth_shading::SMOOTH.render().unwrap();
+    let flat = ch02_flat_shading::GOLDEN.render().unwrap();
+    let m = compare(&smooth, &flat).unwrap();
+    assert!(!m.within(&TOLERANCE), "flat passed as smooth: {m:?}");
+}
+
+/// Each step of the tour changes the image by more than the tolerance, and the change is
+/// recorded so a review sees it quantified. Every golden that is a plain render at the golden
+/// size takes part in a step (chapter 4's heatmap and chapter 9's strip are other kinds of
+/// picture), so a new chapter's golden cannot be left out unnoticed.
+///
+/// One step is smaller than the tolerance: unbent reflections change 0.25% of the smooth
+/// mirror's pixels at 256 × 192 (rounding noise changes up to 0.1%, the tolerance allows 0.3%).
+/// Its step must still change the image by more than twice that noise; chapter 6's counts
+/// (tests/suite/reflective.rs) check the fix itself.
+#[test]
+fn each_chapter_changes_the_image() {
+    use ch03_vertex_normals::{CUBE_CREASE, CUBE_NO_CREASE};
+    use ch06_reflective::{BELOW_SURFACE_UNBENT, FLAT, SMOOTH, TERMINATOR_FLAT, TERMINATOR_HANIKA};
+    /// The most pixels rounding noise changes in any golden (measured: 0.098%).
+    const NOISE_CHANGED: f64 = 0.001;
+    let steps: [(&Golden, &Golden, bool); 8] = [
+        (
+            &ch01_cross_product::GOLDEN,
+            &ch02_flat_shading::GOLDEN,
+            true,
+        ),
+        (&CUBE_NO_CREASE, &CUBE_CREASE, true),
+        (
+            &ch02_flat_shading::GOLDEN,
+            &ch05_smooth_shading::SMOOTH,
+            true,
+        ),
+        (
+            &ch05_smooth_shading::SMOOTH,
+            &ch05_smooth_shading::ARTICLE_UV,
+            true,
+        ),
+        (&ch05_smooth_shading::SMOOTH, &SMOOTH, true),
+        (&FLAT, &SMOOTH, true),
+        (&SMOOTH, &BELOW_SURFACE_UNBENT, false),
+        (&TERMINATOR_FLAT, &TERMINATOR_HANIKA, true),
+    ];
+    let mut recorded = serde_json::Map::new();
+    for (before, after, beyond_tolerance) in steps {
+        let m = compare(&before.render().unwrap(), &after.render().unwrap()).unwrap();
+        let (a, b) = (after.name, before.name);
+        if beyond_tolerance {
+            assert!(!m.within(&after.tolerance), "{a} looks like {b}: {m:?}");
+        } else {
+            assert!(
+                m.changed_fraction > 2.0 * NOISE_CHANGED,
+                "{a} barely differs from {b}: {m:?}"
+            );
+        }
+        recorded.insert(format!("{b} -> {a}"), m.rounded());
+    }
+    let in_a_step = |g: &Golden| {
+        steps
+            .iter()
+            .any(|(a, b, _)| a.name == g.name || b.name == g.name)
+    };
+    for g in goldens::all() {
+        let size = g.render().unwrap().dimensions();
+        let plain = size == goldens::GOLDEN_SIZE && g.tolerance == TOLERANCE;
+        assert!(
+            !plain || in_a_step(g),
+            "golden {} is a plain render but no step compares it with the one before",
+            g.name
+        );
+    }
+    insta::assert_json_snapshot!("chapter_steps", recorded);
+}
+
+/// The harness can fail: the flat teapot with its key light moved is caught.
+#[test]
+fn a_moved_light_fails_the_golden() {
+    let g = &ch02_flat_shading::GOLDEN;
+    let golden = g.render().unwrap();
+    let mut scene = (g.scene)().unwrap();
+    scene.lights[0].position += Vec3::new(2.0, 0.0, 0.0);
+    let m = compare(&golden, &g.render_scene(&scene)).unwrap();
+    assert!(
+        !m.within(&TOLERANCE),
+        "a light moved by 2 units passed: {m:?}"
+    );
+}
+
+/// The harness can fail: one patch of faces turned inside out (flipped normals) is caught.
+#[test]
+fn flipped_normals_fail_the_golden() {
+    let g = &ch01_cross_product::GOLDEN;
+    let golden = g.render().unwrap();
+    let scene = (g.scene)().unwrap();
+    let mut mesh = scene.mesh().clone();
+    // Flip the winding of the body's front patches (each patch has 128 triangles).
+    for t in &mut mesh.triangles[4 * 128..8 * 128] {
+        t.swap(1, 2);
+    }
+    let m = compare(&golden, &golden_render(&scene.with_mesh(mesh))).unwrap();
+    assert!(!m.within(&TOLERANCE), "flipped faces passed: {m:?}");
+}
+
+/// The tolerance is not tighter than noise: moving the camera and lights by 1e-5 of the scene
+/// size (a stand-in for another platform's rounding) stays within it.
+#[test]
+fn rounding_noise_stays_within_tolerance() {
+    for g in goldens::all() {
+        let golden = g.render().unwrap();
+        let mut scene = (g.scene)().unwrap();
+        let bounds = scene.mesh().bounds();
+        let nudge = Vec3::new(1.0, -1.0, 1.0) * 1e-5 * bounds.extent().length();
+        let pivot = (scene.camera.eye - bounds.center()).length();
+        scene.camera = scene.camera.nudged(nudge, pivot);
+        for light in &mut scene.lights {
+            light.position += nudge;
+        }
+        let m = compare(&golden, &g.render_scene(&scene)).unwrap();
+        eprintln!("{}: noise {m:?}", g.name);
+        assert!(
+            m.within(&g.tolerance),
+            "{}: rounding-sized noise fails the tolerance: {m:?}",
+            g.name
+        );
+    }
+}
+
+/// Every chapter's goldens are on disk under their own names, and no file in golden/ is
+/// left without a chapter that declares it.
+#[test]
+fn every_golden_file_belongs_to_a_chapter() {
+    let declared: Vec<&str> = CHAPTERS
+        .iter()
+        .flat_map(|c| c.goldens.iter().map(|g| g.name))
+        .collect();
+    let mut files: Vec<String> = std::fs::read_dir(golden::golden_dir())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter_map(|f| f.strip_suffix(".png").map(str::to_owned))
+        .collect();
+    files.sort();
+    let mut expected: Vec<String> = declared.iter().map(|s| s.to_string()).collect();
+    expected.sort();
+    assert_eq!(files, expected);
+}
+
+/// Rendering is deterministic: the same bytes on 1 thread and on 4.
+#[test]
+fn same_bytes_for_one_thread_or_many() {
+    let on = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| ch02_flat_shading::GOLDEN.render().unwrap())
+    };
+    let (one, many) = (on(1), on(4));
+    assert_eq!(
+        one.as_raw(),
+        many.as_raw(),
+        "1-thread and 4-thread renders differ"
+    );
+    assert_eq!(one.as_raw(), on(4).as_raw(), "two 4-thread renders differ");
+}
+
+/// A missing golden is a failure naming the update command, and nothing is written.
+#[test]
+fn a_missing_golden_fails_with_the_update_command() {
+    if golden::updating() {
+        return;
+    }
+    let image = image::RgbImage::new(4, 4);
+    let err = golden::check("no_such_chapter", &image, &TOLERANCE).unwrap_err();
+    assert!(
+        err.contains("missing") && err.contains("update_goldens"),
+        "{err}"
+    );
+    assert!(!golden::golden_path("no_such_chapter").exists());
+}

@@ -1,0 +1,240 @@
+//! Chapter 6: acne, below-surface reflections and the shadow terminator, counted on small
+//! renders and snapshotted; and the pieces (offsets, bend, Hanika's point, spheres) checked
+//! against exact arithmetic.
+
+use glam::{DVec3, Vec3};
+use proptest::prelude::*;
+use smoothray::chapters::ch06_reflective::{
+    acne_table, below_surface, differing_pixels, render_logged, scene, terminator_table,
+    DEFAULT_REFLECTANCE, TRANSLATIONS,
+};
+use smoothray::measure::image_diff::compare;
+use smoothray::render::camera::render;
+use smoothray::render::integrator::{
+    bend_above, offset_past_error, reflect, terminator_point, RayOffset, BENT_MIN_COS,
+    DEFAULT_DEPTH,
+};
+use smoothray::render::material::Phong;
+use smoothray::render::props::Sphere;
+use smoothray::render::surface_point::gamma;
+use smoothray::trace::ray::Ray;
+
+const SIZE: (u32, u32) = (160, 120);
+
+fn teapot() -> smoothray::geometry::mesh::Mesh {
+    smoothray::geometry::teapot::teapot(8).unwrap()
+}
+
+/// Both robust offsets give no acne at any translation; the naive epsilon gives acne far from
+/// the origin (so the oracle comparison can fail), and none at the origin.
+#[test]
+fn robust_offsets_have_no_acne_and_the_naive_one_does() {
+    let rows = acne_table(&teapot(), SIZE);
+    assert_eq!(rows.len(), 3 * 2 * TRANSLATIONS.len());
+    for r in &rows {
+        match (r.offset, r.translation) {
+            (RayOffset::Naive, t) if t >= 1e5 => {
+                assert!(r.acne_pixels > 100, "naive at {t} shows no acne: {r:?}")
+            }
+            (RayOffset::Naive, _) => {}
+            _ => assert_eq!(r.acne_pixels, 0, "robust offset with acne: {r:?}"),
+        }
+        if r.translation == 0.0 {
+            assert_eq!(r.acne_pixels, 0, "acne at the origin: {r:?}");
+        }
+    }
+    // The error bound is the tighter of the two robust offsets, everywhere.
+    for t in TRANSLATIONS {
+        let of = |o: RayOffset| {
+            rows.iter()
+                .find(|r| r.offset == o && r.translation == t)
+                .map(|r| r.mean_offset)
+                .unwrap()
+        };
+        assert!(of(RayOffset::ErrorBound) * 10.0 < of(RayOffset::WaechterBinder));
+    }
+    insta::assert_json_snapshot!("acne_table", rows);
+}
+
+/// Smooth normals reflect some rays into the surface; bending fixes every one. Flat normals
+/// never do it.
+#[test]
+fn bending_removes_every_below_surface_reflection() {
+    let smooth = scene(teapot(), true, DEFAULT_REFLECTANCE, DEFAULT_DEPTH);
+    let flat = scene(teapot(), false, DEFAULT_REFLECTANCE, DEFAULT_DEPTH);
+    let (s, before, after) = below_surface(&smooth, SIZE);
+    let (f, _, _) = below_surface(&flat, SIZE);
+    assert!(s.before_pixels > 0, "{s:?}");
+    assert_eq!(s.after_pixels, 0, "{s:?}");
+    assert!(
+        s.changed_pixels > 0 && s.changed_pixels <= s.before_pixels,
+        "{s:?}"
+    );
+    assert_eq!(differing_pixels(&before, &after), s.changed_pixels);
+    assert_eq!((f.before_pixels, f.changed_pixels), (0, 0), "{f:?}");
+    insta::assert_json_snapshot!("below_surface", [f, s]);
+}
+
+/// Hanika's point shadows fewer lit-side samples near their start, at every tessellation,
+/// and the terminator shrinks as the mesh gets finer.
+#[test]
+fn hanikas_point_shrinks_the_terminator() {
+    let rows = terminator_table(SIZE).unwrap();
+    for pair in rows.chunks(2) {
+        let (flat, hanika) = (&pair[0], &pair[1]);
+        assert_eq!(flat.lit_samples, hanika.lit_samples);
+        assert!(hanika.locally_blocked < flat.locally_blocked, "{pair:?}");
+    }
+    let flat: Vec<f64> = rows.iter().step_by(2).map(|r| r.blocked_percent).collect();
+    assert!(flat.windows(2).all(|w| w[1] < w[0]), "{flat:?}");
+    insta::assert_json_snapshot!("terminator_table", rows);
+}
+
+/// Recursion converges: each doubling of the depth changes fewer pixels than the one before
+/// (paths trapped between spout, handle and body need more than 4 bounces, but few do).
+#[test]
+fn reflections_converge_with_depth() {
+    let at = |depth| render_logged(&scene(teapot(), true, 0.8, depth), SIZE.0, SIZE.1).0;
+    let images: Vec<_> = [0, 1, 2, 4, 8, 16].map(at).into_iter().collect();
+    let changed: Vec<f64> = images
+        .windows(2)
+        .map(|w| compare(&w[0], &w[1]).unwrap().changed_fraction)
+        .collect();
+    eprintln!("changed fraction per doubling: {changed:?}");
+    assert!(
+        changed[0] > 0.05,
+        "the first reflection changes little: {changed:?}"
+    );
+    assert!(changed.windows(2).all(|w| w[1] < w[0]), "{changed:?}");
+    assert!(
+        changed[3] < changed[0] / 20.0,
+        "depth 4 -> 8 changes a lot: {changed:?}"
+    );
+}
+
+/// Reflectance blends Phong with the mirror: a pixel is `(1 − r)·phong + r·mirror`. With the
+/// depth limit at 0 the mirror term is black, so reflectance 0.8 must give exactly 0.2 of the
+/// reflectance-0 image on the teapot (and the same props and ground elsewhere); reflectance 0
+/// takes no reflection at all. And 1 shows no Phong colour where the mirror sees sky.
+#[test]
+fn reflectance_blends_phong_and_mirror() {
+    let (w, h) = SIZE;
+    let phong = render(&scene(teapot(), true, 0.0, DEFAULT_DEPTH), w, h, 1);
+    let mirror_cut = render(&scene(teapot(), true, 0.8, 0), w, h, 1);
+    let s = scene(teapot(), true, 0.0, DEFAULT_DEPTH);
+    let (mut teapot_pixels, mut worst) = (0, 0.0f32);
+    for (i, (p, m)) in phong.pixels.iter().zip(&mirror_cut.pixels).enumerate() {
+        let (x, y) = (i as u32 % w, i as u32 / w);
+        let ray = s.camera.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
+        let on_teapot = s
+            .world
+            .bvh()
+            .intersect(&ray, f32::INFINITY)
+            .is_some_and(|hit| {
+                // The teapot is the nearest thing (no prop in front of it).
+                s.props
+                    .spheres
+                    .iter()
+                    .all(|sp| sp.intersect(&ray, hit.t).is_none())
+            });
+        let expected = if on_teapot { *p * 0.2 } else { *p };
+        teapot_pixels += on_teapot as usize;
+        worst = worst.max((expected - *m).abs().max_element() / p.max_element().max(1e-3));
+    }
+    assert!(teapot_pixels > 1000, "{teapot_pixels} teapot pixels");
+    assert!(
+        worst < 1e-5,
+        "reflectance 0.8 at depth 0 is not 0.2 of Phong: {worst}"
+    );
+
+    let s = scene(teapot(), true, 1.0, DEFAULT_DEPTH);
+    let ray = Ray::new(Vec3::new(0.0, 10.0, 0.0), Vec3::NEG_Y);
+    // Straight down onto the lid's knob: a perfect mirror sends the ray straight up, to the sky.
+    let c = s.trace(&ray);
+    let sky = smoothray::render::props::sky(Vec3::Y);
+    assert!((c - sky).abs().max_element() < 0.05, "{c} vs sky {sky}");
+}
+
+/// The signed distance of `q` from the plane of (a, b, c), in f64.
+fn signed_distance(q: Vec3, a: Vec3, b: Vec3, c: Vec3) -> f64 {
+    let (a, b, c, q) = (a.as_dvec3(), b.as_dvec3(), c.as_dvec3(), q.as_dvec3());
+    let n: DVec3 = (b - a).cross(c - a).normalize();
+    (q - a).dot(n)
+}
+
+fn coordinate() -> impl Strategy<Value = f32> {
+    -1.0f32..1.0
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    /// pbrt-v4's offset always lands strictly on the normal's side of the triangle's exact
+    /// plane, for any triangle at any distance from the origin up to 1e6.
+    #[test]
+    fn error_bound_offset_leaves_the_exact_plane(
+        corners in prop::array::uniform9(coordinate()),
+        bary in (0.0f32..1.0, 0.0f32..1.0),
+        exponent in 0i32..7,
+    ) {
+        let shift = Vec3::splat(10f32.powi(exponent));
+        let [a, b, c] = [0, 3, 6].map(|i| Vec3::new(corners[i], corners[i + 1], corners[i + 2]) + shift);
+        let n = (b - a).cross(c - a);
+        prop_assume!(n.length() > 1e-3);
+        let n = n.normalize();
+        let (u, v) = if bary.0 + bary.1 > 1.0 { (1.0 - bary.0, 1.0 - bary.1) } else { bary };
+        let w = [1.0 - u - v, u, v];
+        let p = a * w[0] + b * w[1] + c * w[2];
+        let error = gamma(7) * ((w[0] * a).abs() + (w[1] * b).abs() + (w[2] * c).abs());
+        let above = offset_past_error(p, n, error);
+        let below = offset_past_error(p, -n, error);
+        prop_assert!(signed_distance(above, a, b, c) > 0.0, "above {above} from {p}");
+        prop_assert!(signed_distance(below, a, b, c) < 0.0, "below {below} from {p}");
+    }
+
+    /// A bent reflection is unit length and above the geometric surface; one already above
+    /// it is untouched.
+    #[test]
+    fn bent_reflections_stay_above(d in prop::array::uniform3(coordinate()), s in prop::array::uniform3(coordinate())) {
+        let (d, s) = (Vec3::from(d), Vec3::from(s));
+        prop_assume!(d.length() > 1e-2 && s.length() > 1e-2);
+        let n_g = Vec3::Y;
+        let r = reflect(d.normalize(), s.normalize());
+        let bent = bend_above(r, n_g);
+        prop_assert!((bent.length() - 1.0).abs() < 1e-5);
+        prop_assert!(bent.dot(n_g) >= BENT_MIN_COS * 0.99, "{bent}");
+        if r.dot(n_g) >= BENT_MIN_COS {
+            prop_assert_eq!(bent, r);
+        }
+    }
+
+    /// Hanika's point: unchanged where the corner normals are the face normal, and never
+    /// below the facet where they lean outwards (a convex patch).
+    #[test]
+    fn hanikas_point_lifts_convex_patches(bary in (0.0f32..1.0, 0.0f32..1.0), lean in 0.0f32..0.5) {
+        let corners = [Vec3::ZERO, Vec3::X, Vec3::Z];
+        let (u, v) = if bary.0 + bary.1 > 1.0 { (1.0 - bary.0, 1.0 - bary.1) } else { bary };
+        let w = [1.0 - u - v, u, v];
+        let p = corners[0] * w[0] + corners[1] * w[1] + corners[2] * w[2];
+        let flat = terminator_point(p, w, corners, [Vec3::Y; 3]);
+        prop_assert!((flat - p).length() < 1e-6);
+        let centroid = Vec3::new(1.0, 0.0, 1.0) / 3.0;
+        let outward = corners.map(|c| (Vec3::Y + (c - centroid) * lean).normalize());
+        let lifted = terminator_point(p, w, corners, outward);
+        prop_assert!(lifted.y >= -1e-7, "{lifted}");
+    }
+
+    /// Spheres far from the origin are hit where they are: the distance is right to a few
+    /// ulps of the distance travelled, and a ray that passes beside is a miss.
+    #[test]
+    fn far_spheres_are_hit_precisely(exponent in 0i32..6, offset in -0.9f32..0.9) {
+        let far = 10f32.powi(exponent);
+        let sphere = Sphere { center: Vec3::ZERO, radius: 1.0, material: Phong::GLAZED };
+        let ray = Ray::new(Vec3::new(offset, 0.0, far + 2.0), Vec3::NEG_Z);
+        let t = sphere.intersect(&ray, f32::INFINITY).expect("a hit");
+        let exact = far as f64 + 2.0 - (1.0 - (offset as f64).powi(2)).sqrt();
+        prop_assert!(((t as f64) - exact).abs() <= 4.0 * (far as f64 + 2.0) * f32::EPSILON as f64, "t {t} vs {exact}");
+        let beside = Ray::new(Vec3::new(1.01, 0.0, far + 2.0), Vec3::NEG_Z);
+        prop_assert!(sphere.intersect(&beside, f32::INFINITY).is_none());
+    }
+}

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Chapter 8 against Embree 3, side by side in one run: the same 1M-triangle torus, the same
-# camera, the same machine. Needs ../shared/anchors (it installs Debian's libembree-dev).
-#   benches/embree_compare.sh [TRIANGLES] [ROUNDS]
+# camera, the same machine. The Embree side is a small C benchmark of Embree 3's rtcIntersect1
+# (built against Debian's libembree-dev) that prints one `RESULT,embree,...` line per mode;
+# this repository does not ship it yet: point EMBREE_BENCH at its launcher script.
+#   EMBREE_BENCH=path/to/embree-bench.sh benches/embree_compare.sh [TRIANGLES] [ROUNDS]
 # Prints both tracers' figures per round and the ratios the target is judged on:
 # primary-ray throughput on all threads >= 0.5x Embree's rtcIntersect1, build <= 3x Embree's
 # medium-quality build.
@@ -9,8 +11,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 tris=${1:-1000000}
 rounds=${2:-3}
-anchor=../shared/anchors/embree-bench.sh
-[ -x "$anchor" ] || [ -f "$anchor" ] || { echo "error: $anchor not found" >&2; exit 1; }
+anchor=${EMBREE_BENCH:-}
+[ -n "$anchor" ] && [ -f "$anchor" ] || {
+  echo "error: set EMBREE_BENCH to the Embree 3 primary-ray benchmark's launcher script" >&2
+  exit 1
+}
 cargo build --release --locked --bin ch08_acceleration >&2
 for round in $(seq 1 "$rounds"); do
   embree=$(bash "$anchor" --tris "$tris" --w 1024 --h 768 --reps 5 --threads 2 \

@@ -254,8 +254,8 @@ pub fn right_angle_cylinder(n: u32) -> Result<Mesh> {
     Ok(mesh)
 }
 
-/// The Embree benchmark's torus (`../shared/anchors/README.md`), built exactly as it is there
-/// so that chapter 8 and Embree trace the same triangles: R = 1, r = 0.4 around z, tilted 30°
+/// The torus of Embree's primary-ray benchmark, built exactly as its C code builds it (every
+/// coordinate in f64, stored as f32) so that chapter 8 and Embree trace the same triangles: R = 1, r = 0.4 around z, tilted 30°
 /// about x, `nv = round(sqrt(N / 4))` (at least 3), `nu = 2 nv`, triangles in its order.
 pub fn bench_torus(target_triangles: usize) -> Result<Mesh> {
     let nv = ((target_triangles as f64 / 4.0).sqrt().round() as usize).max(3);

@@ -342,3 +342,70 @@ fn offset_origins_leave_the_surface_at_any_magnitude() {
         }
     }
 }
+
+/// A ray exactly along a shared edge whose f32 edge function rounds to exactly zero, though the
+/// true value is not: both triangles would claim the ray. The f64 re-check gives the edge
+/// function its true sign in each, so exactly one triangle is hit.
+#[test]
+fn an_edge_function_that_rounds_to_zero_is_decided_once() {
+    // Projected on the ray's plane (the ray runs along +z through x = y = 0), the shared edge
+    // runs from B to C through the origin: C·x·B·y = −(1 + 2⁻¹¹ + 2⁻²⁴) rounds (ties to even) to
+    // −(1 + 2⁻¹¹) = C·y·B·x, so the f32 edge function is 0; in f64 it is −2⁻²⁴.
+    let e12 = 2f32.powi(-12);
+    let b = Vec3::new(1.0, 1.0 + e12, 0.0);
+    let c = Vec3::new(-(1.0 + e12), -(1.0 + 2.0 * e12), 0.0);
+    assert_eq!(
+        c.x * b.y - c.y * b.x,
+        0.0,
+        "the f32 edge function must round to zero"
+    );
+    assert_ne!(
+        c.x as f64 * b.y as f64 - c.y as f64 * b.x as f64,
+        0.0,
+        "but not in f64"
+    );
+    let (above, below) = (Vec3::new(-1.0, 1.0, 0.0), Vec3::new(1.0, -1.0, 0.0));
+    let mesh = Mesh::new("edge", vec![above, b, c, below], vec![[0, 1, 2], [3, 2, 1]]).unwrap();
+    let ray = Ray::new(Vec3::new(0.0, 0.0, -1.0), Vec3::Z);
+    let prepared = WatertightRay::new(&ray);
+    let hits: Vec<u32> = (0..2u32)
+        .filter(|&t| {
+            let [p0, p1, p2] = mesh.corners(t as usize);
+            intersect_watertight(&prepared, t, p0, p1, p2, f32::INFINITY).is_some()
+        })
+        .collect();
+    assert_eq!(hits.len(), 1, "triangles hit: {hits:?}");
+    let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
+    assert_eq!(bvh.count_hits(&ray), 1);
+}
+
+/// The torus's exact normal is the parametric one, ∂S/∂u × ∂S/∂v, at any point of the surface
+/// (not only at the vertices where the mesh samples it).
+#[test]
+fn the_torus_exact_normal_is_the_parametric_normal() {
+    let mesh = shapes::torus(4).unwrap();
+    let (major, minor) = (1.0f64, 0.4f64);
+    for i in 0..37 {
+        for j in 0..23 {
+            let (u, v) = (0.17 * i as f64, 0.29 * j as f64);
+            let ring = glam::DVec3::new(u.cos(), 0.0, u.sin());
+            let p = ring * (major + minor * v.cos()) + glam::DVec3::Y * minor * v.sin();
+            // Partial derivatives of S(u, v) = (R + r cos v)·ring(u) + r sin v·y.
+            let du = glam::DVec3::new(-u.sin(), 0.0, u.cos()) * (major + minor * v.cos());
+            let dv = ring * (-minor * v.sin()) + glam::DVec3::Y * minor * v.cos();
+            let truth = dv.cross(du).normalize().as_vec3();
+            let n = mesh
+                .surface
+                .normal_at(0, [1.0, 0.0, 0.0], p.as_vec3())
+                .unwrap();
+            let off = smoothray::measure::stats::angle_deg(n, truth);
+            assert!(off < 1e-3, "at u = {u}, v = {v}: {off} degrees off");
+        }
+    }
+    // And at the vertices, where the mesh recorded the exact normal itself.
+    let truth = mesh.true_normals.as_ref().unwrap();
+    for (p, t) in mesh.positions.iter().zip(truth) {
+        let n = mesh.surface.normal_at(0, [1.0, 0.0, 0.0], *p).unwrap();
+        assert!(smoothray::measure::stats::angle_deg(n, *t) < 1e-3);
+    }
+}

@@ -166,6 +166,24 @@ fn coordinate() -> impl Strategy<Value = f32> {
     -1.0f32..1.0
 }
 
+/// A reflection just above the surface but below the bend's margin (cos 5e-4 < 1e-3) is
+/// bent up to the margin; one at the margin or above is left alone.
+#[test]
+fn reflections_below_the_margin_are_bent_to_it() {
+    let n = Vec3::Y;
+    let low = Vec3::new((1.0f32 - 25e-8).sqrt(), 5e-4, 0.0);
+    assert!((low.dot(n) - 5e-4).abs() < 1e-7);
+    let bent = bend_above(low, n);
+    assert!(
+        (bent.dot(n) - BENT_MIN_COS).abs() < 1e-5,
+        "cos after bending: {}",
+        bent.dot(n)
+    );
+    assert!((bent.length() - 1.0).abs() < 1e-6);
+    let high = Vec3::new(0.6, 0.8, 0.0);
+    assert_eq!(bend_above(high, n), high);
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(2000))]
 

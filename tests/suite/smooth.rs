@@ -339,3 +339,29 @@ fn smooth_barycentric_is_far_closer_to_the_true_surface_than_flat() {
     let rounded: Vec<_> = acc.iter().map(|a| (a.method, a.error.rounded(1))).collect();
     insta::assert_json_snapshot!("ch05_accuracy", rounded);
 }
+
+/// Where a vertex's faces cancel, its normal falls back to its largest face's: here a big
+/// face up against two small faces down, whose area-weighted sum is zero at the shared vertex.
+#[test]
+fn a_cancelled_vertex_normal_takes_its_largest_face() {
+    let positions = vec![
+        Vec3::ZERO,
+        Vec3::new(2.0, 0.0, 0.0),
+        Vec3::new(0.0, 2.0, 0.0),
+        Vec3::new(0.0, 2.0, 0.0),
+        Vec3::new(1.0, 0.0, 0.0),
+        Vec3::new(0.0, -2.0, 0.0),
+        Vec3::new(-1.0, 0.0, 0.0),
+    ];
+    // Face 0 points up (+z, cross product of length 4); faces 1 and 2 down (length 2 each).
+    let triangles = vec![[0, 1, 2], [0, 3, 4], [0, 5, 6]];
+    let mesh = Mesh::new("cancelling_fan", positions, triangles).unwrap();
+    let (normals, fallbacks) = vertex_normals(&mesh, Weighting::Area);
+    assert_eq!(fallbacks, 1, "only the shared vertex cancels");
+    let off = smoothray::measure::stats::angle_deg(normals[0], Vec3::Z);
+    assert!(
+        off < 0.1,
+        "the fallback is {:?}, not the largest face's +z",
+        normals[0]
+    );
+}

@@ -1,4 +1,4 @@
-//! Where methods fail (issue 6): leaks at shared edges, degenerate and grazing triangles, the
+//! Where methods fail (chapter 9): leaks at shared edges, degenerate and grazing triangles, the
 //! tutorial's u/v outside its domain, hostile scenes, and random bytes as OBJ files.
 
 use glam::Vec3;

@@ -17,6 +17,7 @@ use crate::render::camera::render;
 use crate::render::scene::Scene;
 use crate::render::surface_point::{hit_position, normals_at, Interpolation, ShadingNormals};
 use crate::trace::triangle::Hit;
+use rayon::prelude::*;
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -225,14 +226,25 @@ pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
                     times[k].push(start.elapsed().as_secs_f64() * 1e3);
                 }
             }
-            for ((scene, method), (mut times, image)) in scenes
+            // The accuracy figures need no quiet machine: one method per thread. The cost
+            // figures were timed above, and ns per normal is timed below, one thread at a time.
+            let accuracy: Vec<Result<_>> = scenes
+                .par_iter()
+                .zip(&images)
+                .map(|(scene, image)| {
+                    let image = image.as_ref().expect("at least one render");
+                    Ok((
+                        normal_error(scene, w, h, &scene.normals),
+                        compare(&reference, image)?,
+                    ))
+                })
+                .collect();
+            for ((scene, method), (mut times, accuracy)) in scenes
                 .iter()
                 .zip(&methods)
-                .zip(times.into_iter().zip(images))
+                .zip(times.into_iter().zip(accuracy))
             {
-                let image = image.expect("at least one render");
-                let error = normal_error(scene, w, h, &scene.normals);
-                let metrics = compare(&reference, &image)?;
+                let (error, metrics) = accuracy?;
                 points.push(Point {
                     surface: surface.clone(),
                     method: method.name(),

@@ -14,7 +14,7 @@ pub struct CommonArgs {
     /// Image height in pixels (1 to 16384).
     #[arg(long, default_value_t = 480, value_parser = clap::value_parser!(u32).range(1..=16384))]
     pub height: u32,
-    /// Where to write the image, as .png, .jpg or .jpeg [default: out/<chapter>.png].
+    /// Where to write the image, as .png, .jpg or .jpeg [default: out/CHAPTER.png].
     #[arg(long, value_parser = image_path)]
     pub out: Option<PathBuf>,
     /// teapot, sphere, icosphere, torus, cube, bench-torus, bench-sphere, or the path of an

@@ -2,8 +2,9 @@
 //! is the set of undominated points, and `--max-error` picks the cheapest point in budget.
 
 use smoothray::chapters::ch07_speed_vs_accuracy::{
-    cheapest_within, mark_pareto, sweep, Point, SweepConfig,
+    chart, cheapest_within, mark_pareto, sweep, ErrorAxis, Point, ShadingMethod, SweepConfig,
 };
+use smoothray::measure::cost::median;
 
 /// A small sweep: the teapot at three tessellations, tiny images, one timed render each.
 fn small_sweep() -> Vec<Point> {
@@ -55,9 +56,55 @@ fn accuracy_improves_with_tessellation_and_barycentrics_beat_the_tutorial() {
         );
     }
     for p in &points {
-        assert!(p.render_ms > 0.0 && p.ns_per_normal > 0.0, "{p:?}");
         assert!(p.p95_deg >= p.mean_deg && p.max_deg >= p.p95_deg, "{p:?}");
     }
+}
+
+/// The charts plot the sweep's own figures: for each method a series of its points in order
+/// of tessellation, at (median render time, mean error), and the ringed front is made of
+/// measured points, each better than every cheaper one. (How long a render takes is a
+/// benchmark's business, never a test's; what the chart does with the figure is.)
+#[test]
+fn the_charts_plot_each_points_measured_cost_and_error() {
+    let mut points = small_sweep();
+    mark_pareto(&mut points);
+    let c = chart(&points, "teapot", ErrorAxis::AngleDeg);
+    let methods = ShadingMethod::all();
+    assert_eq!(c.series.len(), methods.len());
+    for (series, method) in c.series.iter().zip(&methods) {
+        let expected: Vec<(f64, f64)> = [1, 4, 16]
+            .map(|n| {
+                let p = find(&points, &method.name(), n);
+                (p.render_ms, p.mean_deg.max(1e-4))
+            })
+            .into();
+        assert_eq!(series.name, method.name());
+        assert_eq!(series.points, expected, "{}", series.name);
+    }
+    let front = c.highlight.expect("the front is ringed").points;
+    assert!(!front.is_empty());
+    for w in front.windows(2) {
+        assert!(
+            w[0].0 <= w[1].0 && w[1].1 < w[0].1,
+            "front not monotone: {front:?}"
+        );
+    }
+    for (x, y) in &front {
+        assert!(
+            points
+                .iter()
+                .any(|p| p.render_ms == *x && p.mean_deg.max(1e-4) == *y),
+            "({x}, {y}) is not a measured point"
+        );
+    }
+}
+
+/// A figure timed several times reports the median, which one slow run does not move.
+#[test]
+fn a_timed_figure_is_the_median_of_its_runs() {
+    assert_eq!(median(&mut [30.0, 10.0, 20.0]), 20.0);
+    assert_eq!(median(&mut [10.0, 500.0, 11.0]), 11.0);
+    assert_eq!(median(&mut [4.0]), 4.0);
 }
 
 /// The choice meets the budget, no cheaper measured point does, and it lies on the front.

@@ -7,11 +7,13 @@
 //! - [`shapes`]: spheres, the torus, the cube and the Embree benchmark's meshes.
 //! - [`obj`]: Wavefront OBJ files, every error naming its line.
 //! - [`surface`]: the exact surface behind a mesh, for exact normals at any hit.
+//! - [`curved`]: Phong tessellation and PN triangles: curved sub-triangles from vertex normals.
 //! - [`normals`]: face normals by the cross product, vertex normals by four weightings.
 //! - [`barycentric`]: true barycentrics and the tutorial's u/v projection.
 
 pub mod barycentric;
 pub mod bezier;
+pub mod curved;
 pub mod mesh;
 pub mod normals;
 pub mod obj;

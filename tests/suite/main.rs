@@ -3,6 +3,7 @@
 
 mod acceleration;
 mod cli;
+mod curved;
 mod geometry;
 mod golden;
 mod obj;

@@ -1,7 +1,7 @@
 //! Chapter 1 — the cross product: face normals, the mesh's figures, normals as colours.
 
+use super::common::{load, render_and_write, DEFAULT_MESH};
 use super::goldens::{golden_render, golden_teapot, Golden, TOLERANCE};
-use super::{load, render_and_write, DEFAULT_MESH};
 use crate::error::Result;
 use crate::geometry::normals::{face_normal, face_normal_written_out};
 use crate::io::cli::CommonArgs;

@@ -1,7 +1,7 @@
 //! Chapter 2 — flat shading: one normal per triangle, Phong lighting, hard shadows.
 
+use super::common::{load, note_color, render_and_write, DEFAULT_MESH};
 use super::goldens::{golden_render, golden_teapot, Golden, TOLERANCE};
-use super::{load, note_color, render_and_write, DEFAULT_MESH};
 use crate::error::Result;
 use crate::geometry::mesh::Mesh;
 use crate::io::cli::CommonArgs;

@@ -1,8 +1,8 @@
 //! Chapter 3 — vertex normals by accumulation: four weightings measured against exact normals,
 //! the fallback where face normals cancel, and the crease angle that keeps a cube's edges.
 
+use super::common::load_named;
 use super::goldens::{golden_render, Golden, TOLERANCE};
-use super::load_named;
 use crate::error::Result;
 use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::{face_normals, vertex_normals, Weighting};

@@ -1,8 +1,8 @@
 //! Chapter 4 — the tutorial's u/v projection against true barycentrics: where and by how much
 //! the tutorial's method is wrong.
 
+use super::common::{load, DEFAULT_MESH};
 use super::goldens::{golden_teapot, Golden, GOLDEN_SIZE, HEATMAP_TOLERANCE};
-use super::{load, DEFAULT_MESH};
 use crate::error::Result;
 use crate::geometry::barycentric::{article_blend, article_uv, barycentric, ArticleUv};
 use crate::geometry::mesh::Mesh;

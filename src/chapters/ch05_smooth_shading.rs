@@ -1,8 +1,8 @@
 //! Chapter 5 — smooth shading: interpolated vertex normals, compared with flat shading and
 //! measured against the exact surface normal at every hit.
 
+use super::common::{load, note_color, DEFAULT_MESH};
 use super::goldens::{golden_render, golden_teapot, Golden, TOLERANCE};
-use super::{load, note_color, DEFAULT_MESH};
 use crate::error::Result;
 use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::Weighting;

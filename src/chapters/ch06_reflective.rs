@@ -3,8 +3,8 @@
 //! counted and fixed: acne (rays that hit the triangle they leave), reflections that point
 //! into the surface, and the shadow terminator of coarse smooth meshes.
 
+use super::common::{load, DEFAULT_MESH};
 use super::goldens::{golden_render, golden_teapot, Golden, TOLERANCE};
-use super::{load, DEFAULT_MESH};
 use crate::error::Result;
 use crate::geometry::mesh::{Bounds, Mesh};
 use crate::geometry::normals::Weighting;

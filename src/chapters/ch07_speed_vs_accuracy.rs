@@ -2,7 +2,7 @@
 //! its cost (render time, ns per normal) against its error (angle to the exact normal, image
 //! distance from a reference), the Pareto front, and the cheapest point that meets a budget.
 
-use super::load_named;
+use super::common::load_named;
 use crate::error::{Error, Result};
 use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::Weighting;

@@ -337,7 +337,7 @@ pub fn run(
     f.set("largest_teapot_bvh_speedup", speedup)
         .set("teapot_tessellation", teapot_n)
         .set("triangles", scene.mesh().triangles.len());
-    super::render_and_write(&scene, args, "ch08_acceleration", &mut f)?;
+    super::common::render_and_write(&scene, args, "ch08_acceleration", &mut f)?;
     let [csv, speed, build] = write_sweep(&points, &args.out_path("ch08_acceleration"))?;
     let peak = peak_memory_bytes();
     f.set("csv", csv.display().to_string())

@@ -312,7 +312,7 @@ pub fn run(args: &crate::io::cli::CommonArgs) -> Result<Figures> {
     let mut f = Figures::new("ch09_stability");
     let n = args.tessellation_or(8);
     let meshes = match args.mesh.as_deref() {
-        Some(name) => vec![super::load_named(name, n)?],
+        Some(name) => vec![super::common::load_named(name, n)?],
         None => leak_meshes(n)?,
     };
     let rows = leak_table(&meshes);

@@ -1,0 +1,66 @@
+//! What every chapter does the same way: load its mesh through the registry (printing the
+//! loader's warnings), render and write its image, and say where the mesh's colour came from.
+
+use crate::error::Result;
+use crate::geometry::mesh::Mesh;
+use crate::geometry::registry;
+use crate::io::cli::CommonArgs;
+use crate::io::figures::Figures;
+use crate::io::files::write_image;
+use crate::measure::cost::elapsed_ms;
+use crate::render::camera::render;
+use crate::render::scene::Scene;
+use std::time::Instant;
+
+/// Renders `scene` as `args` ask, writes the image to `args.out_path(chapter)`, and records the
+/// image's figures (path, size, rays per pixel, time).
+pub fn render_and_write(
+    scene: &Scene,
+    args: &CommonArgs,
+    chapter: &str,
+    figures: &mut Figures,
+) -> Result<()> {
+    let start = Instant::now();
+    let image = render(scene, args.width, args.height, args.samples).to_rgb8();
+    let render_ms = elapsed_ms(start);
+    let path = args.out_path(chapter);
+    write_image(&path, &image)?;
+    figures
+        .set("image", path.display().to_string())
+        .set("width", args.width)
+        .set("height", args.height)
+        .set("samples_per_pixel", args.samples * args.samples)
+        .set("render_ms", render_ms);
+    Ok(())
+}
+
+/// Records the mesh's colour in the figures, and where it came from: the file's material
+/// (an OBJ's `Kd`), or the default glaze.
+pub fn note_color(figures: &mut Figures, scene: &Scene) {
+    let from = if scene.mesh().color.is_some() {
+        "material file (Kd)"
+    } else {
+        "default"
+    };
+    figures
+        .set("material_color", scene.material.color.to_array())
+        .set("material_color_from", from);
+}
+
+/// The teapot at tessellation 8: the mesh most chapters use unless told otherwise.
+pub const DEFAULT_MESH: (&str, u32) = ("teapot", 8);
+
+/// Loads the mesh `args` name (or `default`) through the registry, printing the loader's
+/// warnings to stderr.
+pub fn load(args: &CommonArgs, default: (&str, u32)) -> Result<Mesh> {
+    load_named(args.mesh_or(default.0), args.tessellation_or(default.1))
+}
+
+/// Loads mesh `name` at tessellation `n` through the registry, printing its warnings.
+pub fn load_named(name: &str, n: u32) -> Result<Mesh> {
+    let loaded = registry::load_named(name, n)?;
+    for w in &loaded.warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(loaded.mesh)
+}

@@ -267,3 +267,32 @@ fn a_missing_golden_fails_with_the_update_command() {
     );
     assert!(!golden::golden_path("no_such_chapter").exists());
 }
+
+/// Linear values become sRGB bytes by the standard curve: a linear segment below 0.0031308,
+/// a 1/2.4 power above, rounded to the nearest byte.
+#[test]
+fn linear_values_are_encoded_by_the_srgb_curve() {
+    use smoothray::render::camera::encode_srgb;
+    for i in 0..=1000 {
+        let x = i as f64 / 1000.0 * 0.02
+            + if i > 500 {
+                0.3 * (i - 500) as f64 / 500.0
+            } else {
+                0.0
+            };
+        let s = if x <= 0.003_130_8 {
+            12.92 * x
+        } else {
+            1.055 * x.powf(1.0 / 2.4) - 0.055
+        };
+        let expected = (s * 255.0).round();
+        let got = encode_srgb(x as f32) as f64;
+        assert!(
+            (got - expected).abs() <= 1.0 && (x > 0.003 || got == expected),
+            "{x}: {got} against {expected}"
+        );
+    }
+    assert_eq!(encode_srgb(0.002), 7);
+    assert_eq!(encode_srgb(f32::NAN), 0);
+    assert_eq!(encode_srgb(2.0), 255);
+}

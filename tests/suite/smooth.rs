@@ -365,3 +365,40 @@ fn a_cancelled_vertex_normal_takes_its_largest_face() {
         normals[0]
     );
 }
+
+/// The crease angle keeps apart only the faces that meet more sharply than it: on a strip of
+/// faces bent by 10° and then by 60°, a 30° crease blends the first edge and keeps the second.
+#[test]
+fn the_crease_angle_separates_only_sharper_edges() {
+    // Four quads in a strip along x, bent about edges x = 1 (10°) and x = 2 (60°).
+    let bend = |deg: f32| Vec3::new(deg.to_radians().cos(), deg.to_radians().sin(), 0.0);
+    let (a, b) = (bend(10.0), bend(70.0));
+    let xs = [Vec3::ZERO, Vec3::X, Vec3::X + a, Vec3::X + a + b];
+    let mut positions = Vec::new();
+    for x in xs {
+        positions.extend([x, x + Vec3::Z]);
+    }
+    let triangles: Vec<[u32; 3]> = (0..3u32)
+        .flat_map(|q| {
+            let (p0, p1, p2, p3) = (2 * q, 2 * q + 2, 2 * q + 3, 2 * q + 1);
+            [[p0, p2, p1], [p0, p3, p2]]
+        })
+        .collect();
+    let mesh = Mesh::new("bent_strip", positions, triangles).unwrap();
+    let creased = corner_normals(&mesh, Weighting::Angle, Some(30.0)).normals;
+    let face = |t: usize| {
+        let [p, q, r] = mesh.corners(t);
+        (q - p).cross(r - p).normalize()
+    };
+    let deviation =
+        |t: usize, k: usize| smoothray::measure::stats::angle_deg(creased[t][k], face(t));
+    // Triangle 0 is in the first quad; its corner at vertex 2 (x = 1) blends across 10°.
+    let at = |t: usize, v: u32| mesh.triangles[t].iter().position(|&w| w == v).unwrap();
+    assert!(
+        deviation(0, at(0, 2)) > 2.0,
+        "the 10° edge was not smoothed"
+    );
+    // Triangle 4 is in the third quad; at vertex 4 (x = 2) the 60° edge stays sharp on its side.
+    let sharp = deviation(4, at(4, 4));
+    assert!(sharp < 6.0, "the 60° edge was smoothed: {sharp}°");
+}

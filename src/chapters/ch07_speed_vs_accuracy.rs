@@ -10,15 +10,13 @@ use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
 use crate::io::files::{beside, write_csv, write_image};
 use crate::io::progress::Progress;
-use crate::measure::cost::{median, median_time};
+use crate::measure::cost::{median, ns_per_normal};
 use crate::measure::image_diff::compare;
 use crate::measure::normal_error::normal_error;
 use crate::render::camera::render;
 use crate::render::scene::Scene;
-use crate::render::surface_point::{hit_position, normals_at, Interpolation, ShadingNormals};
-use crate::trace::triangle::Hit;
+use crate::render::surface_point::{Interpolation, ShadingNormals};
 use rayon::prelude::*;
-use std::hint::black_box;
 use std::time::Instant;
 
 pub mod charts;
@@ -135,35 +133,6 @@ fn method_scene(base: &Scene, method: ShadingMethod) -> Scene {
         normals: method.normals(base.mesh()),
         ..base.clone()
     }
-}
-
-/// Median ns per evaluation of a hit's normals (the face's and the shading normal) over a
-/// fixed interior point of up to 4096 triangles, as the criterion bench `normals` measures it
-/// (one thread, 5 batches).
-pub fn ns_per_normal(mesh: &Mesh, normals: &ShadingNormals) -> f64 {
-    let step = (mesh.triangles.len() / 4096).max(1);
-    let hits: Vec<(Hit, glam::Vec3)> = (0..mesh.triangles.len())
-        .step_by(step)
-        .map(|t| {
-            let hit = Hit {
-                triangle: t as u32,
-                t: 1.0,
-                barycentric: [0.2, 0.3, 0.5],
-            };
-            (hit, hit_position(mesh.corners(t), &hit))
-        })
-        .collect();
-    let rounds = (200_000 / hits.len()).max(1);
-    let (per_batch, _) = median_time(5, || {
-        for _ in 0..rounds {
-            let mut sum = glam::Vec3::ZERO;
-            for (hit, p) in &hits {
-                sum += normals_at(mesh, hit, *p, black_box(normals))[1];
-            }
-            black_box(sum);
-        }
-    });
-    per_batch * 1e9 / (rounds * hits.len()) as f64
 }
 
 /// What the sweep renders and how often.

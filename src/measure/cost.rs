@@ -1,7 +1,12 @@
-//! What work costs: median wall times, thread pools of a chosen size, and peak memory.
+//! What work costs: median wall times, thread pools of a chosen size, peak memory, and the
+//! time one hit's normals take (chapter 7).
 //! Timings are figures for benchmarks and chapters, never pass/fail tests.
 
 use crate::error::{Error, Result};
+use crate::geometry::mesh::Mesh;
+use crate::render::surface_point::{hit_position, normals_at, ShadingNormals};
+use crate::trace::triangle::Hit;
+use std::hint::black_box;
 use std::time::Instant;
 
 /// The median of `reps` timings of `f` (at least one), in seconds, with the last result.
@@ -42,4 +47,33 @@ pub fn peak_memory_bytes() -> Option<u64> {
     let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
     let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kib * 1024)
+}
+
+/// Median ns per evaluation of a hit's normals (the face's and the shading normal) over a
+/// fixed interior point of up to 4096 triangles, as the criterion bench `normals` measures it
+/// (one thread, 5 batches).
+pub fn ns_per_normal(mesh: &Mesh, normals: &ShadingNormals) -> f64 {
+    let step = (mesh.triangles.len() / 4096).max(1);
+    let hits: Vec<(Hit, glam::Vec3)> = (0..mesh.triangles.len())
+        .step_by(step)
+        .map(|t| {
+            let hit = Hit {
+                triangle: t as u32,
+                t: 1.0,
+                barycentric: [0.2, 0.3, 0.5],
+            };
+            (hit, hit_position(mesh.corners(t), &hit))
+        })
+        .collect();
+    let rounds = (200_000 / hits.len()).max(1);
+    let (per_batch, _) = median_time(5, || {
+        for _ in 0..rounds {
+            let mut sum = glam::Vec3::ZERO;
+            for (hit, p) in &hits {
+                sum += normals_at(mesh, hit, *p, black_box(normals))[1];
+            }
+            black_box(sum);
+        }
+    });
+    per_batch * 1e9 / (rounds * hits.len()) as f64
 }

@@ -9,6 +9,25 @@ pub struct BicubicPatch {
     pub points: [[DVec3; 4]; 4],
 }
 
+/// The cubic Bézier curve with control points `c` restricted to `[t0, t1]`: split at `t1`,
+/// keep the left part, split that at `t0 / t1`, keep the right part (de Casteljau).
+fn restrict(c: [DVec3; 4], t0: f64, t1: f64) -> [DVec3; 4] {
+    let split = |c: [DVec3; 4], t: f64| {
+        let ab = c[0].lerp(c[1], t);
+        let bc = c[1].lerp(c[2], t);
+        let cd = c[2].lerp(c[3], t);
+        let abc = ab.lerp(bc, t);
+        let bcd = bc.lerp(cd, t);
+        let mid = abc.lerp(bcd, t);
+        ([c[0], ab, abc, mid], [mid, bcd, cd, c[3]])
+    };
+    let left = if t1 < 1.0 { split(c, t1).0 } else { c };
+    if t0 <= 0.0 {
+        return left;
+    }
+    split(left, if t1 > 0.0 { t0 / t1 } else { 0.0 }).1
+}
+
 /// The four cubic Bernstein polynomials and their derivatives at `t`.
 fn bernstein(t: f64) -> ([f64; 4], [f64; 4]) {
     let s = 1.0 - t;
@@ -65,8 +84,23 @@ impl BicubicPatch {
         n.try_normalize().unwrap_or(DVec3::Z)
     }
 
-    /// The size of the control hull (largest extent), for relative tolerances.
-    fn scale(&self) -> f64 {
+    /// The patch restricted to `[u0, u1] × [v0, v1]`, as a Bézier patch of its own: its control
+    /// hull bounds that piece of the surface (the convex hull property).
+    pub fn sub_patch(&self, [u0, u1]: [f64; 2], [v0, v1]: [f64; 2]) -> BicubicPatch {
+        let mut rows = self.points;
+        // Restrict each row (along v), then each column (along u).
+        for row in rows.iter_mut() {
+            *row = restrict(*row, v0, v1);
+        }
+        let columns: [[DVec3; 4]; 4] =
+            std::array::from_fn(|j| restrict([0, 1, 2, 3].map(|i| rows[i][j]), u0, u1));
+        BicubicPatch {
+            points: std::array::from_fn(|i| std::array::from_fn(|j| columns[j][i])),
+        }
+    }
+
+    /// The bounds of the control points: a box around the patch.
+    pub fn hull_bounds(&self) -> (DVec3, DVec3) {
         let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
         for row in &self.points {
             for &p in row {
@@ -74,6 +108,12 @@ impl BicubicPatch {
                 hi = hi.max(p);
             }
         }
+        (lo, hi)
+    }
+
+    /// The size of the control hull (largest extent), for relative tolerances.
+    pub fn scale(&self) -> f64 {
+        let (lo, hi) = self.hull_bounds();
         (hi - lo).max_element().max(f64::MIN_POSITIVE)
     }
 

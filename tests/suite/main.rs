@@ -4,6 +4,7 @@
 mod acceleration;
 mod cli;
 mod curved;
+mod exact;
 mod geometry;
 mod golden;
 mod obj;

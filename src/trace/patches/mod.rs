@@ -1,0 +1,358 @@
+//! Rays against the exact surface: bicubic Bézier patches traced directly, with no tessellation
+//! at render time (chapter 10).
+//!
+//! A patch's control hull bounds it, and so does each sub-patch's. Each patch keeps a quadtree of
+//! its sub-patches' hull boxes, four levels deep (256 leaves); a ray walks the quadtrees nearest
+//! box first. At a leaf, Newton's method solves S(u, v) = o + t·d from the leaf's centre. Where
+//! Newton cannot be trusted (it did not converge, or the ray grazes the surface and could cross
+//! the small piece twice), the leaf is split again on the fly, up to four more levels, and its
+//! children's hulls are tested the same way: the nearest root is found, not just a root.
+
+use crate::geometry::bezier::BicubicPatch;
+use crate::trace::ray::Ray;
+use glam::DVec3;
+use std::sync::Arc;
+
+mod newton;
+use newton::{cone_sine, newton};
+
+/// Quadtree levels kept per patch below its root: 4⁴ = 256 leaves.
+const LEVELS: u32 = 4;
+/// Boxes kept per patch: 1 + 4 + … + 4⁴.
+const NODES: usize = (4usize.pow(LEVELS + 1) - 1) / 3;
+/// Further levels a leaf is split into when its Newton solve cannot be trusted.
+const EXTRA_LEVELS: u32 = 4;
+/// A leaf's normals are sampled on this grid (per side) to bound how far they turn.
+const CONE_SAMPLES: usize = 5;
+/// The sampled spread of a leaf's normals is widened by this factor, and by this many radians,
+/// to bound the spread between the samples.
+const CONE_WIDENING: (f64, f64) = (1.5, 0.02);
+/// Newton iterations before a solve is given up.
+const MAX_ITERATIONS: usize = 16;
+/// Converged when the point is this close to the ray, relative to the patch's size.
+const TOLERANCE: f64 = 1e-10;
+/// A root may sit this far outside its sub-patch's parameter range and still count: rays
+/// through a seam between sub-patches (or patches) are claimed by both, never by neither.
+const DOMAIN_MARGIN: f64 = 1e-9;
+
+/// Where a ray meets a patch: which patch, its parameters, and the distance along the ray.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PatchHit {
+    /// The patch's index.
+    pub patch: u32,
+    /// Its u parameter.
+    pub u: f64,
+    /// Its v parameter.
+    pub v: f64,
+    /// Ray parameter of the hit.
+    pub t: f64,
+}
+
+/// An axis-aligned box in f64.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Bounds {
+    min: DVec3,
+    max: DVec3,
+}
+
+/// A ray in f64, with what the slab test needs.
+struct Ray64 {
+    origin: DVec3,
+    direction: DVec3,
+    inverse: DVec3,
+}
+
+impl Ray64 {
+    fn new(ray: &Ray) -> Ray64 {
+        let direction = ray.direction.as_dvec3();
+        Ray64 {
+            origin: ray.origin.as_dvec3(),
+            direction,
+            inverse: direction.recip(),
+        }
+    }
+
+    /// The entry distance into `b` if the ray meets it within `[t_min, t_max]`.
+    fn enters(&self, b: &Bounds, t_min: f64, t_max: f64) -> Option<f64> {
+        let (mut near, mut far) = (t_min, t_max);
+        for k in 0..3 {
+            if self.direction[k] == 0.0 {
+                // Parallel to this slab: inside it for every t, or for none.
+                if self.origin[k] < b.min[k] || self.origin[k] > b.max[k] {
+                    return None;
+                }
+                continue;
+            }
+            let t0 = (b.min[k] - self.origin[k]) * self.inverse[k];
+            let t1 = (b.max[k] - self.origin[k]) * self.inverse[k];
+            near = near.max(t0.min(t1));
+            far = far.min(t0.max(t1));
+        }
+        (near <= far).then_some(near)
+    }
+}
+
+/// A sub-patch's parameter range.
+#[derive(Debug, Clone, Copy)]
+struct Domain {
+    u: [f64; 2],
+    v: [f64; 2],
+}
+
+impl Domain {
+    /// Its four quarters.
+    fn quarters(&self) -> [Domain; 4] {
+        let (um, vm) = (0.5 * (self.u[0] + self.u[1]), 0.5 * (self.v[0] + self.v[1]));
+        [
+            Domain {
+                u: [self.u[0], um],
+                v: [self.v[0], vm],
+            },
+            Domain {
+                u: [self.u[0], um],
+                v: [vm, self.v[1]],
+            },
+            Domain {
+                u: [um, self.u[1]],
+                v: [self.v[0], vm],
+            },
+            Domain {
+                u: [um, self.u[1]],
+                v: [vm, self.v[1]],
+            },
+        ]
+    }
+
+    fn contains(&self, u: f64, v: f64) -> bool {
+        (self.u[0] - DOMAIN_MARGIN..=self.u[1] + DOMAIN_MARGIN).contains(&u)
+            && (self.v[0] - DOMAIN_MARGIN..=self.v[1] + DOMAIN_MARGIN).contains(&v)
+    }
+}
+
+/// The exact patches and the quadtrees of their sub-patch bounds.
+#[derive(Debug, Clone)]
+pub struct ExactPatches {
+    patches: Arc<Vec<BicubicPatch>>,
+    /// `NODES` boxes per patch, level by level; in level `l` the box of sub-patch `(i, j)`
+    /// (i along u) is at `(4ˡ − 1) / 3 + i·2ˡ + j`.
+    bounds: Vec<Bounds>,
+    /// Each patch's size, for its convergence tolerance.
+    scales: Vec<f64>,
+    /// Per leaf (patch-major, `i·2ᴸ + j`): the sine of the angle its normals may turn from
+    /// their mean. A ray steeper than that to the surface crosses the leaf at most once.
+    cone_sines: Vec<f64>,
+    /// The bounds of every patch, tested first: most rays miss the teapot altogether.
+    all: Bounds,
+}
+
+/// Index of sub-patch `(i, j)` of quadtree level `level` among a patch's boxes.
+fn node(level: u32, i: usize, j: usize) -> usize {
+    (4usize.pow(level) - 1) / 3 + (i << level) + j
+}
+
+/// The hull box of `patch` restricted to `domain`, widened by a rounding margin.
+fn hull(patch: &BicubicPatch, domain: &Domain, scale: f64) -> Bounds {
+    let (min, max) = patch.sub_patch(domain.u, domain.v).hull_bounds();
+    // The subdivision rounds at about 1e-16 of the size; the margin is far above that.
+    let pad = DVec3::splat(1e-12 * scale);
+    Bounds {
+        min: min - pad,
+        max: max + pad,
+    }
+}
+
+impl ExactPatches {
+    /// Builds the quadtree of every patch.
+    pub fn new(patches: Arc<Vec<BicubicPatch>>) -> ExactPatches {
+        let mut bounds = Vec::with_capacity(patches.len() * NODES);
+        let scales: Vec<f64> = patches.iter().map(|p| p.scale()).collect();
+        for (patch, &scale) in patches.iter().zip(&scales) {
+            for level in 0..=LEVELS {
+                let n = 1usize << level;
+                for i in 0..n {
+                    for j in 0..n {
+                        let (step, (i, j)) = (1.0 / n as f64, (i as f64, j as f64));
+                        let domain = Domain {
+                            u: [i * step, (i + 1.0) * step],
+                            v: [j * step, (j + 1.0) * step],
+                        };
+                        bounds.push(hull(patch, &domain, scale));
+                    }
+                }
+            }
+        }
+        let leaves = 1usize << LEVELS;
+        let mut cone_sines = Vec::with_capacity(patches.len() * leaves * leaves);
+        for patch in patches.iter() {
+            for i in 0..leaves {
+                for j in 0..leaves {
+                    cone_sines.push(cone_sine(patch, i, j, leaves));
+                }
+            }
+        }
+        let all = bounds.iter().step_by(NODES).fold(bounds[0], |a, b| Bounds {
+            min: a.min.min(b.min),
+            max: a.max.max(b.max),
+        });
+        ExactPatches {
+            patches,
+            bounds,
+            scales,
+            cone_sines,
+            all,
+        }
+    }
+
+    /// The patches.
+    pub fn patches(&self) -> &[BicubicPatch] {
+        &self.patches
+    }
+
+    /// Bytes held: control points, boxes and scales.
+    pub fn memory_bytes(&self) -> usize {
+        self.patches.len() * std::mem::size_of::<BicubicPatch>()
+            + self.bounds.len() * std::mem::size_of::<Bounds>()
+            + self.scales.len() * 8
+    }
+
+    /// The nearest hit with `t_min < t < t_max`.
+    pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<PatchHit> {
+        let ray = Ray64::new(ray);
+        self.patches.first()?;
+        ray.enters(&self.all, t_min, t_max)?;
+        // Patches nearest first, by where the ray enters their hulls.
+        let mut order: Vec<(f64, usize)> = Vec::with_capacity(8);
+        for p in 0..self.patches.len() {
+            if let Some(entry) = ray.enters(&self.bounds[p * NODES], t_min, t_max) {
+                order.push((entry, p));
+            }
+        }
+        order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        let mut best: Option<PatchHit> = None;
+        for (entry, p) in order {
+            if best.is_some_and(|b| b.t < entry) {
+                break;
+            }
+            let domain = Domain {
+                u: [0.0, 1.0],
+                v: [0.0, 1.0],
+            };
+            self.visit_node(&ray, p, 0, (0, 0), domain, t_min, &mut best, t_max);
+        }
+        best
+    }
+
+    /// Whether any patch blocks the ray between `t_min` and `t_max`.
+    pub fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        self.intersect(ray, t_min, t_max).is_some()
+    }
+
+    /// Visits quadtree node `(level, ij)` of patch `p`, children nearest first.
+    #[allow(clippy::too_many_arguments)]
+    fn visit_node(
+        &self,
+        ray: &Ray64,
+        p: usize,
+        level: u32,
+        (i, j): (usize, usize),
+        domain: Domain,
+        t_min: f64,
+        best: &mut Option<PatchHit>,
+        t_max: f64,
+    ) {
+        if level == LEVELS {
+            let cone = self.cone_sines[(p << (2 * LEVELS)) + (i << LEVELS) + j];
+            self.solve(ray, p, domain, cone, 0, t_min, best, t_max);
+            return;
+        }
+        let children = domain.quarters();
+        let limit = best.map_or(t_max, |b| b.t);
+        let mut hit = [(f64::INFINITY, 0usize); 4];
+        let mut count = 0;
+        for c in 0..4 {
+            let (ci, cj) = (2 * i + c / 2, 2 * j + c % 2);
+            let box_ = &self.bounds[p * NODES + node(level + 1, ci, cj)];
+            if let Some(entry) = ray.enters(box_, t_min, limit) {
+                hit[count] = (entry, c);
+                count += 1;
+            }
+        }
+        let hit = &mut hit[..count];
+        hit.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        for &(entry, c) in hit.iter() {
+            if best.is_some_and(|b| b.t < entry) {
+                break;
+            }
+            let child = (2 * i + c / 2, 2 * j + c % 2);
+            self.visit_node(ray, p, level + 1, child, children[c], t_min, best, t_max);
+        }
+    }
+
+    /// Finds the nearest root in `domain` of patch `p`: Newton from the centre, trusted when it
+    /// converges inside the domain on a ray that does not graze; otherwise the domain is split
+    /// (up to `EXTRA_LEVELS` times) and its quarters whose hulls the ray meets are solved.
+    #[allow(clippy::too_many_arguments)]
+    fn solve(
+        &self,
+        ray: &Ray64,
+        p: usize,
+        domain: Domain,
+        cone_sine: f64,
+        extra: u32,
+        t_min: f64,
+        best: &mut Option<PatchHit>,
+        t_max: f64,
+    ) {
+        let patch = &self.patches[p];
+        let limit = best.map_or(t_max, |b| b.t);
+        let accept = |(u, v, t): (f64, f64, f64), best: &mut Option<PatchHit>| {
+            if t > t_min && t < best.map_or(t_max, |b| b.t) {
+                let patch = p as u32;
+                *best = Some(PatchHit { patch, u, v, t });
+            }
+        };
+        // Whether the ray crosses the surface at (u, v) steeply enough to cross this small
+        // piece only once. A collapsed edge has no normal to judge by; the pole is one point.
+        let root = newton(patch, ray, &domain, self.scales[p] * TOLERANCE);
+        // Steep enough when the ray's angle to the surface exceeds how far the normals turn.
+        let steep = |n: DVec3| {
+            let len = n.length() * ray.direction.length();
+            len == 0.0 || (n.dot(ray.direction) / len).abs() > cone_sine
+        };
+        let root = root.map(|(u, v, t, n)| ((u, v, t), steep(n)));
+        match root {
+            Some(((u, v, t), true)) => {
+                // A steep crossing inside the domain is its only root; one outside it belongs
+                // to a neighbour, and leaves this piece without one.
+                if domain.contains(u, v) {
+                    accept((u, v, t), best);
+                }
+                return;
+            }
+            Some((root, false)) if extra == EXTRA_LEVELS => {
+                // As fine as it goes: take what Newton found.
+                if domain.contains(root.0, root.1) {
+                    accept(root, best);
+                }
+                return;
+            }
+            None if extra == EXTRA_LEVELS => return,
+            _ => {}
+        }
+        let scale = self.scales[p];
+        let mut quarters: Vec<(f64, Domain)> = domain
+            .quarters()
+            .into_iter()
+            .filter_map(|q| Some((ray.enters(&hull(patch, &q, scale), t_min, limit)?, q)))
+            .collect();
+        quarters.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (entry, q) in quarters {
+            if best.is_some_and(|b| b.t < entry) {
+                break;
+            }
+            // A quarter's normals turn less than its parent's: half as far is a safe guess
+            // only for smooth patches, so the parent's bound is kept.
+            self.solve(ray, p, q, cone_sine, extra + 1, t_min, best, t_max);
+        }
+    }
+}

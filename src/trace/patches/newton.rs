@@ -1,0 +1,105 @@
+//! The numerical core of the exact intersector: Newton's method on one sub-patch, and the bound
+//! on how far a leaf's normals turn that says when its root can be trusted.
+
+use super::{Domain, Ray64, CONE_SAMPLES, CONE_WIDENING, MAX_ITERATIONS};
+use crate::geometry::bezier::BicubicPatch;
+use glam::DVec3;
+
+/// The sine of the largest angle between the normals sampled on leaf `(i, j)` of a patch cut
+/// into `n × n` leaves and their mean, widened to bound the unsampled ones (capped at 1).
+pub(super) fn cone_sine(patch: &BicubicPatch, i: usize, j: usize, n: usize) -> f64 {
+    let mut normals = Vec::with_capacity(CONE_SAMPLES * CONE_SAMPLES);
+    for a in 0..CONE_SAMPLES {
+        for b in 0..CONE_SAMPLES {
+            let s =
+                |k: usize, x: usize| (k as f64 + x as f64 / (CONE_SAMPLES - 1) as f64) / n as f64;
+            normals.push(patch.normal(s(i, a), s(j, b)));
+        }
+    }
+    let mean = normals.iter().sum::<DVec3>().normalize_or_zero();
+    if mean == DVec3::ZERO {
+        return 1.0;
+    }
+    let spread = normals
+        .iter()
+        .map(|n| n.dot(mean).clamp(-1.0, 1.0).acos())
+        .fold(0.0, f64::max);
+    // Two normals up to 2·spread apart: a ray must be that steep to cross only once.
+    (2.0 * (spread * CONE_WIDENING.0 + CONE_WIDENING.1))
+        .min(std::f64::consts::FRAC_PI_2)
+        .sin()
+}
+
+/// Newton's method (Gauss–Newton, lightly damped for the poles where ∂S/∂v vanishes) on
+/// S(u, v) − o − t·d = 0 from the centre of `domain`. Returns `(u, v, t)` when the point is
+/// within `tolerance` of the ray, inside the domain or near it (the caller checks which), with
+/// the unnormalised normal ∂S/∂v × ∂S/∂u there.
+pub(super) fn newton(
+    patch: &BicubicPatch,
+    ray: &Ray64,
+    domain: &Domain,
+    tolerance: f64,
+) -> Option<(f64, f64, f64, DVec3)> {
+    let (o, d) = (ray.origin, ray.direction);
+    let (mut u, mut v) = (
+        0.5 * (domain.u[0] + domain.u[1]),
+        0.5 * (domain.v[0] + domain.v[1]),
+    );
+    let width = (domain.u[1] - domain.u[0]).max(domain.v[1] - domain.v[0]);
+    let mut t = (patch.evaluate(u, v).0 - o).dot(d) / d.length_squared();
+    for _ in 0..MAX_ITERATIONS {
+        let (s, su, sv) = patch.evaluate(u, v);
+        let f = s - (o + t * d);
+        if f.length_squared() <= tolerance * tolerance {
+            return Some((u, v, t, sv.cross(su)));
+        }
+        // The normal equations of J = [∂S/∂u, ∂S/∂v, −d]: JᵀJ δ = −Jᵀf, with a damping of
+        // 1e-12 of the trace so that a singular J (at a pole) still gives a step.
+        let columns = [su, sv, -d];
+        let mut a = [[0.0f64; 3]; 3];
+        let mut b = [0.0f64; 3];
+        for r in 0..3 {
+            for c in 0..3 {
+                a[r][c] = columns[r].dot(columns[c]);
+            }
+            b[r] = -columns[r].dot(f);
+        }
+        let damping = 1e-12 * (a[0][0] + a[1][1] + a[2][2]);
+        for (k, row) in a.iter_mut().enumerate() {
+            row[k] += damping;
+        }
+        let step = solve3(a, b)?;
+        (u, v, t) = (u + step[0], v + step[1], t + step[2]);
+        // Far outside the sub-patch: the root, if any, is another sub-patch's.
+        let (cu, cv) = (
+            u.clamp(domain.u[0], domain.u[1]),
+            v.clamp(domain.v[0], domain.v[1]),
+        );
+        if (u - cu).abs() > width || (v - cv).abs() > width || !t.is_finite() {
+            return None;
+        }
+    }
+    None
+}
+
+/// Solves the 3 × 3 system `a x = b` by Cramer's rule; `None` when it is singular.
+fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
+    let det = |m: [[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(a);
+    if d == 0.0 || !d.is_finite() {
+        return None;
+    }
+    let mut x = [0.0; 3];
+    for (k, xk) in x.iter_mut().enumerate() {
+        let mut m = a;
+        for r in 0..3 {
+            m[r][k] = b[r];
+        }
+        *xk = det(m) / d;
+    }
+    Some(x)
+}

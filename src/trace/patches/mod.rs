@@ -29,11 +29,16 @@ const CONE_SAMPLES: usize = 5;
 const CONE_WIDENING: (f64, f64) = (1.5, 0.02);
 /// Newton iterations before a solve is given up.
 const MAX_ITERATIONS: usize = 16;
-/// Converged when the point is this close to the ray, relative to the patch's size.
+/// Converged when the point is this close to the ray, relative to the patch's size…
 const TOLERANCE: f64 = 1e-10;
+/// A ray given in f32 is itself known only to about this, relative to its coordinates (a few
+/// f32 ulps). Near a pole, a ray that misses the pole point by its own rounding can be met only
+/// by turning v, which the collapsed edge makes ill-conditioned for Newton; a ray that close
+/// to the pole meets the surface at the pole, as far as anyone can tell.
+const RAY_ROUNDING: f64 = 4.0 * f32::EPSILON as f64;
 /// A root may sit this far outside its sub-patch's parameter range and still count: rays
 /// through a seam between sub-patches (or patches) are claimed by both, never by neither.
-const DOMAIN_MARGIN: f64 = 1e-9;
+const DOMAIN_MARGIN: f64 = 1e-7;
 
 /// Where a ray meets a patch: which patch, its parameters, and the distance along the ray.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -141,8 +146,26 @@ pub struct ExactPatches {
     /// Per leaf (patch-major, `i·2ᴸ + j`): the sine of the angle its normals may turn from
     /// their mean. A ray steeper than that to the surface crosses the leaf at most once.
     cone_sines: Vec<f64>,
+    /// Per patch, which of its edges u = 0, u = 1, v = 0, v = 1 collapse to a point (a pole).
+    poles: Vec<[bool; 4]>,
     /// The bounds of every patch, tested first: most rays miss the teapot altogether.
     all: Bounds,
+}
+
+/// Which edges of `patch` (u = 0, u = 1, v = 0, v = 1) collapse to one point.
+fn collapsed_edges(patch: &BicubicPatch, scale: f64) -> [bool; 4] {
+    let edge = |k: usize| -> [DVec3; 4] {
+        std::array::from_fn(|m| match k {
+            0 => patch.points[0][m],
+            1 => patch.points[3][m],
+            2 => patch.points[m][0],
+            _ => patch.points[m][3],
+        })
+    };
+    std::array::from_fn(|k| {
+        let e = edge(k);
+        e.iter().all(|p| (*p - e[0]).length() <= 1e-12 * scale)
+    })
 }
 
 /// Index of sub-patch `(i, j)` of quadtree level `level` among a patch's boxes.
@@ -190,6 +213,11 @@ impl ExactPatches {
                 }
             }
         }
+        let poles = patches
+            .iter()
+            .zip(&scales)
+            .map(|(p, &s)| collapsed_edges(p, s))
+            .collect();
         let all = bounds.iter().step_by(NODES).fold(bounds[0], |a, b| Bounds {
             min: a.min.min(b.min),
             max: a.max.max(b.max),
@@ -199,6 +227,7 @@ impl ExactPatches {
             bounds,
             scales,
             cone_sines,
+            poles,
             all,
         }
     }
@@ -288,6 +317,44 @@ impl ExactPatches {
         }
     }
 
+    /// Where the ray passes within its own rounding of a pole of patch `p` on an edge of
+    /// `domain`: `(u, v, t)` at the pole.
+    fn pole_hit(&self, ray: &Ray64, p: usize, domain: &Domain) -> Option<(f64, f64, f64)> {
+        let [u0, u1, v0, v1] = self.poles[p];
+        let (um, vm) = (
+            0.5 * (domain.u[0] + domain.u[1]),
+            0.5 * (domain.v[0] + domain.v[1]),
+        );
+        let at = [
+            (u0 && domain.u[0] == 0.0, (0.0, vm)),
+            (u1 && domain.u[1] == 1.0, (1.0, vm)),
+            (v0 && domain.v[0] == 0.0, (um, 0.0)),
+            (v1 && domain.v[1] == 1.0, (um, 1.0)),
+        ];
+        let (_, (u, v)) = at.into_iter().find(|(pole, _)| *pole)?;
+        let point = self.patches[p].evaluate(u, v).0;
+        let (o, d) = (ray.origin, ray.direction);
+        let t = (point - o).dot(d) / d.length_squared();
+        let miss = (o + t * d - point).length();
+        let rounding = RAY_ROUNDING * (o.abs().max_element() + (t * d).abs().max_element());
+        (miss <= rounding).then_some((u, v, t))
+    }
+
+    /// A root just past a collapsed edge of patch `p`, moved onto that edge (the pole): within
+    /// a tenth of the domain's width, and only across an edge of the patch that is a pole.
+    fn onto_pole(&self, p: usize, domain: &Domain, u: f64, v: f64, t: f64) -> (f64, f64, f64) {
+        let reach = 0.1 * (domain.u[1] - domain.u[0]).max(domain.v[1] - domain.v[0]);
+        let [u0, u1, v0, v1] = self.poles[p];
+        let past = |x: f64, edge: f64| (x - edge).abs() <= reach;
+        match () {
+            _ if u0 && u < 0.0 && past(u, 0.0) && domain.u[0] == 0.0 => (0.0, v.clamp(0.0, 1.0), t),
+            _ if u1 && u > 1.0 && past(u, 1.0) && domain.u[1] == 1.0 => (1.0, v.clamp(0.0, 1.0), t),
+            _ if v0 && v < 0.0 && past(v, 0.0) && domain.v[0] == 0.0 => (u.clamp(0.0, 1.0), 0.0, t),
+            _ if v1 && v > 1.0 && past(v, 1.0) && domain.v[1] == 1.0 => (u.clamp(0.0, 1.0), 1.0, t),
+            _ => (u, v, t),
+        }
+    }
+
     /// Finds the nearest root in `domain` of patch `p`: Newton from the centre, trusted when it
     /// converges inside the domain on a ray that does not graze; otherwise the domain is split
     /// (up to `EXTRA_LEVELS` times) and its quarters whose hulls the ray meets are solved.
@@ -313,13 +380,21 @@ impl ExactPatches {
         };
         // Whether the ray crosses the surface at (u, v) steeply enough to cross this small
         // piece only once. A collapsed edge has no normal to judge by; the pole is one point.
-        let root = newton(patch, ray, &domain, self.scales[p] * TOLERANCE);
+        if let Some(pole) = self.pole_hit(ray, p, &domain) {
+            accept(pole, best);
+        }
+        let tolerance = self.scales[p] * TOLERANCE;
+        let root = newton(patch, ray, &domain, (0.5, 0.5), tolerance);
         // Steep enough when the ray's angle to the surface exceeds how far the normals turn.
         let steep = |n: DVec3| {
             let len = n.length() * ray.direction.length();
             len == 0.0 || (n.dot(ray.direction) / len).abs() > cone_sine
         };
         let root = root.map(|(u, v, t, n)| ((u, v, t), steep(n)));
+        // Near a pole the patch's polynomial continues past the collapsed edge as a mirror image
+        // of the surface, and a ray passing within rounding of the pole can converge there. That
+        // point is the pole itself, as far as the ray can tell: it is taken at the pole.
+        let root = root.map(|((u, v, t), steep)| (self.onto_pole(p, &domain, u, v, t), steep));
         match root {
             Some(((u, v, t), true)) => {
                 // A steep crossing inside the domain is its only root; one outside it belongs
@@ -330,9 +405,17 @@ impl ExactPatches {
                 return;
             }
             Some((root, false)) if extra == EXTRA_LEVELS => {
-                // As fine as it goes: take what Newton found.
-                if domain.contains(root.0, root.1) {
-                    accept(root, best);
+                // As fine as it goes, and still grazing: the ray may dip in and out of this
+                // piece. Newton from each quarter's centre too; the nearest root wins.
+                let starts = [(0.25, 0.25), (0.25, 0.75), (0.75, 0.25), (0.75, 0.75)];
+                let others = starts
+                    .iter()
+                    .filter_map(|&s| newton(patch, ray, &domain, s, tolerance))
+                    .map(|(u, v, t, _)| self.onto_pole(p, &domain, u, v, t));
+                for (u, v, t) in std::iter::once(root).chain(others) {
+                    if domain.contains(u, v) {
+                        accept((u, v, t), best);
+                    }
                 }
                 return;
             }

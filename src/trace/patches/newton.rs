@@ -31,19 +31,21 @@ pub(super) fn cone_sine(patch: &BicubicPatch, i: usize, j: usize, n: usize) -> f
 }
 
 /// Newton's method (Gauss–Newton, lightly damped for the poles where ∂S/∂v vanishes) on
-/// S(u, v) − o − t·d = 0 from the centre of `domain`. Returns `(u, v, t)` when the point is
+/// S(u, v) − o − t·d = 0 from `start` in `domain`. Returns `(u, v, t)` when the point is
 /// within `tolerance` of the ray, inside the domain or near it (the caller checks which), with
 /// the unnormalised normal ∂S/∂v × ∂S/∂u there.
 pub(super) fn newton(
     patch: &BicubicPatch,
     ray: &Ray64,
     domain: &Domain,
+    start: (f64, f64),
     tolerance: f64,
 ) -> Option<(f64, f64, f64, DVec3)> {
     let (o, d) = (ray.origin, ray.direction);
+    // `start` is a place in the domain, (0, 0) to (1, 1).
     let (mut u, mut v) = (
-        0.5 * (domain.u[0] + domain.u[1]),
-        0.5 * (domain.v[0] + domain.v[1]),
+        domain.u[0] + start.0 * (domain.u[1] - domain.u[0]),
+        domain.v[0] + start.1 * (domain.v[1] - domain.v[0]),
     );
     let width = (domain.u[1] - domain.u[0]).max(domain.v[1] - domain.v[0]);
     let mut t = (patch.evaluate(u, v).0 - o).dot(d) / d.length_squared();

@@ -14,7 +14,9 @@ use glam::DVec3;
 use std::sync::Arc;
 
 mod newton;
+mod poles;
 use newton::{cone_sine, newton};
+use poles::collapsed_edges;
 
 /// Quadtree levels kept per patch below its root: 4⁴ = 256 leaves.
 const LEVELS: u32 = 4;
@@ -150,22 +152,6 @@ pub struct ExactPatches {
     poles: Vec<[bool; 4]>,
     /// The bounds of every patch, tested first: most rays miss the teapot altogether.
     all: Bounds,
-}
-
-/// Which edges of `patch` (u = 0, u = 1, v = 0, v = 1) collapse to one point.
-fn collapsed_edges(patch: &BicubicPatch, scale: f64) -> [bool; 4] {
-    let edge = |k: usize| -> [DVec3; 4] {
-        std::array::from_fn(|m| match k {
-            0 => patch.points[0][m],
-            1 => patch.points[3][m],
-            2 => patch.points[m][0],
-            _ => patch.points[m][3],
-        })
-    };
-    std::array::from_fn(|k| {
-        let e = edge(k);
-        e.iter().all(|p| (*p - e[0]).length() <= 1e-12 * scale)
-    })
 }
 
 /// Index of sub-patch `(i, j)` of quadtree level `level` among a patch's boxes.
@@ -314,44 +300,6 @@ impl ExactPatches {
             }
             let child = (2 * i + c / 2, 2 * j + c % 2);
             self.visit_node(ray, p, level + 1, child, children[c], t_min, best, t_max);
-        }
-    }
-
-    /// Where the ray passes within its own rounding of a pole of patch `p` on an edge of
-    /// `domain`: `(u, v, t)` at the pole.
-    fn pole_hit(&self, ray: &Ray64, p: usize, domain: &Domain) -> Option<(f64, f64, f64)> {
-        let [u0, u1, v0, v1] = self.poles[p];
-        let (um, vm) = (
-            0.5 * (domain.u[0] + domain.u[1]),
-            0.5 * (domain.v[0] + domain.v[1]),
-        );
-        let at = [
-            (u0 && domain.u[0] == 0.0, (0.0, vm)),
-            (u1 && domain.u[1] == 1.0, (1.0, vm)),
-            (v0 && domain.v[0] == 0.0, (um, 0.0)),
-            (v1 && domain.v[1] == 1.0, (um, 1.0)),
-        ];
-        let (_, (u, v)) = at.into_iter().find(|(pole, _)| *pole)?;
-        let point = self.patches[p].evaluate(u, v).0;
-        let (o, d) = (ray.origin, ray.direction);
-        let t = (point - o).dot(d) / d.length_squared();
-        let miss = (o + t * d - point).length();
-        let rounding = RAY_ROUNDING * (o.abs().max_element() + (t * d).abs().max_element());
-        (miss <= rounding).then_some((u, v, t))
-    }
-
-    /// A root just past a collapsed edge of patch `p`, moved onto that edge (the pole): within
-    /// a tenth of the domain's width, and only across an edge of the patch that is a pole.
-    fn onto_pole(&self, p: usize, domain: &Domain, u: f64, v: f64, t: f64) -> (f64, f64, f64) {
-        let reach = 0.1 * (domain.u[1] - domain.u[0]).max(domain.v[1] - domain.v[0]);
-        let [u0, u1, v0, v1] = self.poles[p];
-        let past = |x: f64, edge: f64| (x - edge).abs() <= reach;
-        match () {
-            _ if u0 && u < 0.0 && past(u, 0.0) && domain.u[0] == 0.0 => (0.0, v.clamp(0.0, 1.0), t),
-            _ if u1 && u > 1.0 && past(u, 1.0) && domain.u[1] == 1.0 => (1.0, v.clamp(0.0, 1.0), t),
-            _ if v0 && v < 0.0 && past(v, 0.0) && domain.v[0] == 0.0 => (u.clamp(0.0, 1.0), 0.0, t),
-            _ if v1 && v > 1.0 && past(v, 1.0) && domain.v[1] == 1.0 => (u.clamp(0.0, 1.0), 1.0, t),
-            _ => (u, v, t),
         }
     }
 

@@ -7,23 +7,14 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use smoothray::geometry::normals::Weighting;
 use smoothray::geometry::teapot::teapot;
-use smoothray::render::surface_point::{hit_position, normals_at, Interpolation, ShadingNormals};
-use smoothray::trace::triangle::Hit;
+use smoothray::measure::cost::sample_hits;
+use smoothray::render::surface_point::{normals_at, Interpolation, ShadingNormals};
 use std::hint::black_box;
 
 fn normal_evaluation(c: &mut Criterion) {
     let mesh = teapot(8).expect("the teapot builds");
     // Hits spread over every triangle, at a fixed interior point of each.
-    let hits: Vec<(Hit, glam::Vec3)> = (0..mesh.triangles.len())
-        .map(|t| {
-            let hit = Hit {
-                triangle: t as u32,
-                t: 1.0,
-                barycentric: [0.2, 0.3, 0.5],
-            };
-            (hit, hit_position(mesh.corners(t), &hit))
-        })
-        .collect();
+    let hits = sample_hits(&mesh, usize::MAX);
     let smooth = |i| ShadingNormals::smooth(&mesh, Weighting::Area, None, i);
     let mut group = c.benchmark_group("shading_normal");
     group.throughput(criterion::Throughput::Elements(hits.len() as u64));

@@ -53,18 +53,7 @@ pub fn peak_memory_bytes() -> Option<u64> {
 /// fixed interior point of up to 4096 triangles, as the criterion bench `normals` measures it
 /// (one thread, 5 batches).
 pub fn ns_per_normal(mesh: &Mesh, normals: &ShadingNormals) -> f64 {
-    let step = (mesh.triangles.len() / 4096).max(1);
-    let hits: Vec<(Hit, glam::Vec3)> = (0..mesh.triangles.len())
-        .step_by(step)
-        .map(|t| {
-            let hit = Hit {
-                triangle: t as u32,
-                t: 1.0,
-                barycentric: [0.2, 0.3, 0.5],
-            };
-            (hit, hit_position(mesh.corners(t), &hit))
-        })
-        .collect();
+    let hits = sample_hits(mesh, 4096);
     let rounds = (200_000 / hits.len()).max(1);
     let (per_batch, _) = median_time(5, || {
         for _ in 0..rounds {
@@ -76,4 +65,21 @@ pub fn ns_per_normal(mesh: &Mesh, normals: &ShadingNormals) -> f64 {
         }
     });
     per_batch * 1e9 / (rounds * hits.len()) as f64
+}
+
+/// Hits at a fixed interior point (barycentrics 0.2, 0.3, 0.5) of up to `most` triangles spread
+/// evenly over `mesh`, with their positions: what the normal timings evaluate.
+pub fn sample_hits(mesh: &Mesh, most: usize) -> Vec<(Hit, glam::Vec3)> {
+    let step = (mesh.triangles.len() / most.max(1)).max(1);
+    (0..mesh.triangles.len())
+        .step_by(step)
+        .map(|t| {
+            let hit = Hit {
+                triangle: t as u32,
+                t: 1.0,
+                barycentric: [0.2, 0.3, 0.5],
+            };
+            (hit, hit_position(mesh.corners(t), &hit))
+        })
+        .collect()
 }

@@ -34,25 +34,9 @@ fn plane() -> (Mesh, Vec<[Vec3; 3]>) {
         n.any_orthonormal_vector(),
         n.cross(n.any_orthonormal_vector()),
     );
-    let mut positions = Vec::new();
-    for i in 0..4 {
-        for j in 0..4 {
-            positions.push(u * i as f32 + v * (j as f32 * 0.7 + i as f32 * 0.2));
-        }
-    }
-    let mut triangles = Vec::new();
-    for i in 0..3u32 {
-        for j in 0..3u32 {
-            let (a, b, c, d) = (
-                i * 4 + j,
-                (i + 1) * 4 + j,
-                (i + 1) * 4 + j + 1,
-                i * 4 + j + 1,
-            );
-            triangles.extend([[a, b, c], [a, c, d]]);
-        }
-    }
-    let mesh = Mesh::new("plane", positions, triangles).unwrap();
+    let mesh = crate::grid_mesh("plane", |i, j| {
+        u * i as f32 + v * (j as f32 * 0.7 + i as f32 * 0.2)
+    });
     let corners = vec![[n; 3]; mesh.triangles.len()];
     (mesh, corners)
 }

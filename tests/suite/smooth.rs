@@ -132,29 +132,16 @@ fn interpolation_at_a_corner_returns_that_corners_normal() {
 
 #[test]
 fn on_a_flat_mesh_shading_normals_equal_the_geometric_normal() {
-    let mut positions = Vec::new();
-    for i in 0..4 {
-        for j in 0..4 {
-            positions.push(Vec3::new(
-                i as f32,
-                0.3 * (i + j) as f32,
-                j as f32 * 0.7 + i as f32 * 0.1,
-            ));
-        }
-    }
-    let mut triangles = Vec::new();
-    for i in 0..3u32 {
-        for j in 0..3u32 {
-            let (a, b, c, d) = (
-                i * 4 + j,
-                (i + 1) * 4 + j,
-                (i + 1) * 4 + j + 1,
-                i * 4 + j + 1,
-            );
-            triangles.extend([[a, c, b], [a, d, c]]);
-        }
-    }
-    let mesh = Mesh::new("plane", positions, triangles).unwrap();
+    // Wound the other way round: the face normals point to −y's side.
+    let up = crate::grid_mesh("plane", |i, j| {
+        Vec3::new(
+            i as f32,
+            0.3 * (i + j) as f32,
+            j as f32 * 0.7 + i as f32 * 0.1,
+        )
+    });
+    let triangles = up.triangles.iter().map(|t| [t[0], t[2], t[1]]).collect();
+    let mesh = Mesh::new("plane", up.positions, triangles).unwrap();
     let corners = corner_normals(&mesh, Weighting::Area, None).normals;
     let interpolated = smooth_normals(&corners, Interpolation::Barycentric);
     for t in 0..mesh.triangles.len() {

@@ -3,9 +3,13 @@
 //! - [`stats`]: angle statistics (mean, p95, max) and the angle between two directions.
 //! - [`normal_error`]: per hit pixel, a shading normal against the exact one.
 //! - [`image_diff`]: how two images differ: SSIM, RMS, changed pixels, FLIP.
+//! - [`silhouette`]: which pixels meet the object, and how two outlines disagree.
+//! - [`position_error`]: how far a mesh lies from its exact patches.
 //! - [`cost`]: median timings, thread pools of a given size, peak memory.
 
 pub mod cost;
 pub mod image_diff;
 pub mod normal_error;
+pub mod position_error;
+pub mod silhouette;
 pub mod stats;

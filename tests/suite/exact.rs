@@ -2,6 +2,8 @@
 //! outline agrees with a very fine mesh's.
 
 use smoothray::geometry::teapot::{teapot, teapot_patches};
+use smoothray::measure::position_error::max_distance_to_patches;
+use smoothray::measure::silhouette::{exact_mask, mesh_mask, silhouette_error};
 use smoothray::render::scene::framing_camera;
 use smoothray::trace::bvh::Bvh;
 use smoothray::trace::patches::ExactPatches;
@@ -48,33 +50,49 @@ fn exact_hits_lie_on_the_surface_with_the_analytic_normal() {
 #[test]
 fn the_exact_outline_agrees_with_a_fine_mesh_and_coarse_meshes_converge_to_it() {
     let (w, h) = (320, 240);
-    let rays = camera_rays(w, h);
-    let exact = ExactPatches::new(teapot_patches());
-    let mask_exact: Vec<bool> = rays
-        .iter()
-        .map(|r| exact.intersect(r, 0.0, f64::INFINITY).is_some())
-        .collect();
-    let object = mask_exact.iter().filter(|&&m| m).count();
-    let disagreement = |n: u32| {
+    let camera = framing_camera(teapot(8).unwrap().bounds());
+    let exact = exact_mask(&ExactPatches::new(teapot_patches()), &camera, w, h);
+    let against = |n: u32| {
         let mesh = teapot(n).unwrap();
         let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
-        rays.iter()
-            .zip(&mask_exact)
-            .filter(|(r, &m)| bvh.intersect(r, f32::INFINITY).is_some() != m)
-            .count()
+        silhouette_error(&exact, &mesh_mask(&bvh, &camera, w, h))
     };
-    let fine = disagreement(128);
-    eprintln!("{object} object pixels; n = 128 differs on {fine}");
-    assert!(
-        fine <= object / 500 + 2,
-        "n = 128 differs on {fine} of {object}"
-    );
-    let coarse: Vec<usize> = [4, 8, 16].map(disagreement).into();
+    assert_eq!(silhouette_error(&exact, &exact).silhouette_pixels, 0);
+    let fine = against(128);
+    eprintln!("n = 128: {fine:?}");
+    assert!(fine.silhouette_per_mille < 2.0, "n = 128: {fine:?}");
+    let coarse: Vec<usize> = [4, 8, 16].map(|n| against(n).silhouette_pixels).into();
     eprintln!("n = 4, 8, 16 differ on {coarse:?}");
     for pair in coarse.windows(2) {
         let ratio = pair[0] as f64 / pair[1].max(1) as f64;
         assert!((3.0..5.5).contains(&ratio), "halving the edge: {coarse:?}");
     }
+}
+
+/// A mesh's distance from its patches shrinks about 4× per halving of the edge (the chord
+/// error of a curve is quadratic in its length), and a PN-triangle refinement of a coarse mesh
+/// lies closer to the surface than the coarse mesh itself.
+#[test]
+fn meshes_approach_the_exact_surface() {
+    use smoothray::geometry::curved::{refine, Curving};
+    use smoothray::geometry::normals::{corner_normals, Weighting};
+    let height = teapot(8).unwrap().bounds().extent().y as f64;
+    let errors: Vec<f64> = [2, 4, 8]
+        .map(|n| max_distance_to_patches(&teapot(n).unwrap()).unwrap() / height)
+        .into();
+    eprintln!("largest distance / height at n = 2, 4, 8: {errors:?}");
+    for pair in errors.windows(2) {
+        let ratio = pair[0] / pair[1];
+        assert!((2.5..6.0).contains(&ratio), "{errors:?}");
+    }
+    let coarse = teapot(2).unwrap();
+    let corners = corner_normals(&coarse, Weighting::Area, None).normals;
+    let pn = refine(&coarse, &corners, Curving::PnTriangles, 4).unwrap();
+    let curved = max_distance_to_patches(&pn.mesh).unwrap() / height;
+    eprintln!("PN triangles from n = 2, k = 4: {curved}");
+    assert!(curved < errors[0], "PN {curved} against flat {}", errors[0]);
+    // A mesh that does not know its patches has no such figure.
+    assert!(max_distance_to_patches(&smoothray::geometry::shapes::cube(1).unwrap()).is_none());
 }
 
 #[test]

@@ -236,15 +236,29 @@ impl ExactPatches {
         self.patches.first()?;
         ray.enters(&self.all, t_min, t_max)?;
         // Patches nearest first, by where the ray enters their hulls.
-        let mut order: Vec<(f64, usize)> = Vec::with_capacity(8);
+        // On the stack for up to 64 patches (the teapot has 32): no allocation per ray.
+        let mut on_stack = [(f64::INFINITY, 0usize); 64];
+        let mut on_heap = Vec::new();
+        let mut count = 0;
         for p in 0..self.patches.len() {
             if let Some(entry) = ray.enters(&self.bounds[p * NODES], t_min, t_max) {
-                order.push((entry, p));
+                if count < on_stack.len() {
+                    on_stack[count] = (entry, p);
+                } else {
+                    on_heap.push((entry, p));
+                }
+                count += 1;
             }
         }
+        let order: &mut [(f64, usize)] = if on_heap.is_empty() {
+            &mut on_stack[..count]
+        } else {
+            on_heap.extend_from_slice(&on_stack);
+            &mut on_heap
+        };
         order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
         let mut best: Option<PatchHit> = None;
-        for (entry, p) in order {
+        for &(entry, p) in order.iter() {
             if best.is_some_and(|b| b.t < entry) {
                 break;
             }
@@ -371,13 +385,17 @@ impl ExactPatches {
             _ => {}
         }
         let scale = self.scales[p];
-        let mut quarters: Vec<(f64, Domain)> = domain
-            .quarters()
-            .into_iter()
-            .filter_map(|q| Some((ray.enters(&hull(patch, &q, scale), t_min, limit)?, q)))
-            .collect();
-        quarters.sort_by(|a, b| a.0.total_cmp(&b.0));
-        for (entry, q) in quarters {
+        let mut quarters = [(f64::INFINITY, domain); 4];
+        let mut count = 0;
+        for q in domain.quarters() {
+            if let Some(entry) = ray.enters(&hull(patch, &q, scale), t_min, limit) {
+                quarters[count] = (entry, q);
+                count += 1;
+            }
+        }
+        let quarters = &mut quarters[..count];
+        quarters.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        for &(entry, q) in quarters.iter() {
             if best.is_some_and(|b| b.t < entry) {
                 break;
             }

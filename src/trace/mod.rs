@@ -3,10 +3,12 @@
 //! - [`ray`]: a half-line.
 //! - [`triangle`]: the watertight and Möller–Trumbore ray–triangle tests, and the hit record.
 //! - [`bvh`]: the bounding volume hierarchy: node layout, binned SAH build, traversal.
+//! - [`exact_shapes`]: the exact sphere and torus, traced as formulas.
 //! - [`patches`]: the exact Bézier patches, traced directly: hull quadtrees and Newton.
 //! - [`world`]: a mesh and its hierarchy, built together so they can never disagree.
 
 pub mod bvh;
+pub mod exact_shapes;
 pub mod patches;
 pub mod ray;
 pub mod triangle;

@@ -276,3 +276,50 @@ fn aimed_and_grazing_rays_find_their_point() {
         );
     }
 }
+
+/// The exact sphere and torus: hits lie on the surface with the analytic normal, and the
+/// meshes' outlines converge to theirs about 4× per halving of the edge.
+#[test]
+fn the_exact_sphere_and_torus_are_traced_as_formulas() {
+    use smoothray::geometry::shapes::{torus, uv_sphere};
+    use smoothray::trace::exact_shapes::ExactShape;
+    let (w, h) = (320, 240);
+    for (name, build) in [
+        (
+            "sphere",
+            uv_sphere as fn(u32) -> smoothray::error::Result<smoothray::geometry::mesh::Mesh>,
+        ),
+        ("torus", torus),
+    ] {
+        let fine = build(8).unwrap();
+        let shape = ExactShape::of(&fine.surface).unwrap();
+        let camera = framing_camera(fine.bounds());
+        let mut exact = Vec::new();
+        for p in 0..w * h {
+            let ray = camera.ray((p % w) as f32 + 0.5, (p / w) as f32 + 0.5, w, h);
+            let hit = shape.intersect(&ray, 0.0, f64::INFINITY);
+            if let Some(hit) = hit {
+                let on_ray = ray.origin.as_dvec3() + hit.t * ray.direction.as_dvec3();
+                assert!((hit.point - on_ray).length() < 1e-6, "{name}: {hit:?}");
+                let truth = fine
+                    .surface
+                    .normal_at(0, [1.0, 0.0, 0.0], hit.point.as_vec3())
+                    .unwrap();
+                let off = smoothray::measure::stats::angle_deg(hit.normal.as_vec3(), truth);
+                assert!(off < 1e-3, "{name}: normal {off} degrees off");
+            }
+            exact.push(hit.is_some());
+        }
+        let against = |n: u32| {
+            let mesh = build(n).unwrap();
+            let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
+            silhouette_error(&exact, &mesh_mask(&bvh, &camera, w, h)).silhouette_pixels
+        };
+        let coarse: Vec<usize> = [4, 8, 16].map(against).into();
+        eprintln!("{name}: n = 4, 8, 16 differ on {coarse:?} pixels");
+        for pair in coarse.windows(2) {
+            let ratio = pair[0] as f64 / pair[1].max(1) as f64;
+            assert!((3.0..5.5).contains(&ratio), "{name}: {coarse:?}");
+        }
+    }
+}

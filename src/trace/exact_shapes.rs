@@ -81,7 +81,8 @@ impl ExactShape {
                 let f = o - center;
                 let b = -f.dot(dn);
                 let disc = radius * radius - (f + b * dn).length_squared();
-                if !(disc >= 0.0) {
+                // A NaN discriminant (a degenerate ray) is no hit either.
+                if disc.is_nan() || disc < 0.0 {
                     return None;
                 }
                 let q = b + b.signum() * disc.sqrt();

@@ -9,18 +9,20 @@ pub struct BicubicPatch {
     pub points: [[DVec3; 4]; 4],
 }
 
+/// A cubic Bézier curve split at `t` into its two halves (de Casteljau).
+fn split(c: [DVec3; 4], t: f64) -> ([DVec3; 4], [DVec3; 4]) {
+    let ab = c[0].lerp(c[1], t);
+    let bc = c[1].lerp(c[2], t);
+    let cd = c[2].lerp(c[3], t);
+    let abc = ab.lerp(bc, t);
+    let bcd = bc.lerp(cd, t);
+    let mid = abc.lerp(bcd, t);
+    ([c[0], ab, abc, mid], [mid, bcd, cd, c[3]])
+}
+
 /// The cubic Bézier curve with control points `c` restricted to `[t0, t1]`: split at `t1`,
-/// keep the left part, split that at `t0 / t1`, keep the right part (de Casteljau).
+/// keep the left part, split that at `t0 / t1`, keep the right part.
 fn restrict(c: [DVec3; 4], t0: f64, t1: f64) -> [DVec3; 4] {
-    let split = |c: [DVec3; 4], t: f64| {
-        let ab = c[0].lerp(c[1], t);
-        let bc = c[1].lerp(c[2], t);
-        let cd = c[2].lerp(c[3], t);
-        let abc = ab.lerp(bc, t);
-        let bcd = bc.lerp(cd, t);
-        let mid = abc.lerp(bcd, t);
-        ([c[0], ab, abc, mid], [mid, bcd, cd, c[3]])
-    };
     let left = if t1 < 1.0 { split(c, t1).0 } else { c };
     if t0 <= 0.0 {
         return left;
@@ -97,6 +99,28 @@ impl BicubicPatch {
         BicubicPatch {
             points: std::array::from_fn(|i| std::array::from_fn(|j| columns[j][i])),
         }
+    }
+
+    /// The patch's four quarters, `[0, ½]²`, `[0, ½] × [½, 1]`, `[½, 1] × [0, ½]` and `[½, 1]²`
+    /// (u first), each a patch of its own: one de Casteljau split at ½ per row and column.
+    pub fn quarters(&self) -> [BicubicPatch; 4] {
+        // Along v, row by row; then along u, column by column.
+        let mut halves = [[[DVec3::ZERO; 4]; 4]; 2];
+        for (i, row) in self.points.iter().enumerate() {
+            (halves[0][i], halves[1][i]) = split(*row, 0.5);
+        }
+        let along_u = |p: &[[DVec3; 4]; 4]| {
+            let (mut low, mut high) = ([[DVec3::ZERO; 4]; 4], [[DVec3::ZERO; 4]; 4]);
+            for j in 0..4 {
+                let (a, b) = split([p[0][j], p[1][j], p[2][j], p[3][j]], 0.5);
+                for i in 0..4 {
+                    (low[i][j], high[i][j]) = (a[i], b[i]);
+                }
+            }
+            (low, high)
+        };
+        let ((ll, hl), (lh, hh)) = (along_u(&halves[0]), along_u(&halves[1]));
+        [ll, lh, hl, hh].map(|points| BicubicPatch { points })
     }
 
     /// The bounds of the control points: a box around the patch.

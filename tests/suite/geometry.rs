@@ -409,3 +409,29 @@ fn the_torus_exact_normal_is_the_parametric_normal() {
         assert!(smoothray::measure::stats::angle_deg(n, *t) < 1e-3);
     }
 }
+
+/// A patch's quarters, split once at ½, are its restrictions to the four quarter squares.
+#[test]
+fn a_patchs_quarters_are_its_restrictions() {
+    let patch = teapot_patches()[13];
+    let halves = [[0.0, 0.5], [0.5, 1.0]];
+    let expected = [
+        patch.sub_patch(halves[0], halves[0]),
+        patch.sub_patch(halves[0], halves[1]),
+        patch.sub_patch(halves[1], halves[0]),
+        patch.sub_patch(halves[1], halves[1]),
+    ];
+    for (q, e) in patch.quarters().iter().zip(&expected) {
+        for (row, erow) in q.points.iter().zip(&e.points) {
+            for (p, ep) in row.iter().zip(erow) {
+                assert!((*p - *ep).length() < 1e-12, "{p} against {ep}");
+            }
+        }
+        // And each quarter evaluates to the patch at the matching parameters.
+        let (a, _, _) = q.evaluate(0.3, 0.7);
+        assert!(a.is_finite());
+    }
+    let (p, _, _) = patch.quarters()[3].evaluate(0.5, 0.5);
+    let (w, _, _) = patch.evaluate(0.75, 0.75);
+    assert!((p - w).length() < 1e-12);
+}

@@ -26,6 +26,8 @@ const LEVELS: u32 = 4;
 const NODES: usize = (4usize.pow(LEVELS + 1) - 1) / 3;
 /// Further levels a leaf is split into when its Newton solve cannot be trusted.
 const EXTRA_LEVELS: u32 = 4;
+/// Patches per group of the top level.
+const GROUP: usize = 4;
 /// A leaf's normals are sampled on this grid (per side) to bound how far they turn.
 const CONE_SAMPLES: usize = 5;
 /// The sampled spread of a leaf's normals is widened by this factor, and by this many radians,
@@ -73,6 +75,9 @@ pub struct ExactPatches {
     poles: Vec<[bool; 4]>,
     /// The bounds of every patch, tested first: most rays miss the teapot altogether.
     all: Bounds,
+    /// The bounds of each run of `GROUP` consecutive patches (Newell's patches come in fours
+    /// that lie together: rim, body, handle, spout, lid, bottom): tested before their patches.
+    groups: Vec<Bounds>,
 }
 
 /// Index of sub-patch `(i, j)` of quadtree level `level` among a patch's boxes.
@@ -82,8 +87,13 @@ fn node(level: u32, i: usize, j: usize) -> usize {
 
 /// The hull box of `patch` restricted to `domain`, widened by a rounding margin.
 fn hull(patch: &BicubicPatch, domain: &Domain, scale: f64) -> Bounds {
-    let (min, max) = patch.sub_patch(domain.u, domain.v).hull_bounds();
-    // The subdivision rounds at about 1e-16 of the size; the margin is far above that.
+    padded_hull(&patch.sub_patch(domain.u, domain.v), scale)
+}
+
+/// The hull box of a piece's control points, widened by a rounding margin: the subdivision
+/// rounds at about 1e-16 of the size; the margin is far above that.
+fn padded_hull(piece: &BicubicPatch, scale: f64) -> Bounds {
+    let (min, max) = piece.hull_bounds();
     let pad = DVec3::splat(1e-12 * scale);
     Bounds {
         min: min - pad,
@@ -125,6 +135,15 @@ impl ExactPatches {
             .zip(&scales)
             .map(|(p, &s)| collapsed_edges(p, s))
             .collect();
+        let union = |a: Bounds, b: &Bounds| Bounds {
+            min: a.min.min(b.min),
+            max: a.max.max(b.max),
+        };
+        let roots: Vec<Bounds> = bounds.iter().step_by(NODES).copied().collect();
+        let groups = roots
+            .chunks(GROUP)
+            .map(|c| c.iter().fold(c[0], union))
+            .collect();
         let all = bounds.iter().step_by(NODES).fold(bounds[0], |a, b| Bounds {
             min: a.min.min(b.min),
             max: a.max.max(b.max),
@@ -136,6 +155,7 @@ impl ExactPatches {
             cone_sines,
             poles,
             all,
+            groups,
         }
     }
 
@@ -161,7 +181,13 @@ impl ExactPatches {
         let mut on_stack = [(f64::INFINITY, 0usize); 64];
         let mut on_heap = Vec::new();
         let mut count = 0;
-        for p in 0..self.patches.len() {
+        let candidates = self
+            .groups
+            .iter()
+            .enumerate()
+            .filter(|(_, g)| ray.enters(g, t_min, t_max).is_some())
+            .flat_map(|(g, _)| g * GROUP..((g + 1) * GROUP).min(self.patches.len()));
+        for p in candidates {
             if let Some(entry) = ray.enters(&self.bounds[p * NODES], t_min, t_max) {
                 if count < on_stack.len() {
                     on_stack[count] = (entry, p);
@@ -212,7 +238,7 @@ impl ExactPatches {
     ) {
         if level == LEVELS {
             let cone = self.cone_sines[(p << (2 * LEVELS)) + (i << LEVELS) + j];
-            self.solve(ray, p, domain, cone, 0, t_min, best, t_max);
+            self.solve(ray, p, domain, None, cone, 0, t_min, best, t_max);
             return;
         }
         let children = domain.quarters();
@@ -247,6 +273,7 @@ impl ExactPatches {
         ray: &Ray64,
         p: usize,
         domain: Domain,
+        piece: Option<&BicubicPatch>,
         cone_sine: f64,
         extra: u32,
         t_min: f64,
@@ -305,24 +332,43 @@ impl ExactPatches {
             None if extra == EXTRA_LEVELS => return,
             _ => {}
         }
+        // The quarters' control points, split from this piece's (itself restricted once, at
+        // the first split), and their hulls.
         let scale = self.scales[p];
-        let mut quarters = [(f64::INFINITY, domain); 4];
+        let own = match piece {
+            Some(piece) => *piece,
+            None => patch.sub_patch(domain.u, domain.v),
+        };
+        let pieces = own.quarters();
+        let mut quarters = [(f64::INFINITY, 0usize); 4];
         let mut count = 0;
-        for q in domain.quarters() {
-            if let Some(entry) = ray.enters(&hull(patch, &q, scale), t_min, limit) {
-                quarters[count] = (entry, q);
+        for (k, piece) in pieces.iter().enumerate() {
+            if let Some(entry) = ray.enters(&padded_hull(piece, scale), t_min, limit) {
+                quarters[count] = (entry, k);
                 count += 1;
             }
         }
         let quarters = &mut quarters[..count];
         quarters.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
-        for &(entry, q) in quarters.iter() {
+        let domains = domain.quarters();
+        for &(entry, k) in quarters.iter() {
             if best.is_some_and(|b| b.t < entry) {
                 break;
             }
             // A quarter's normals turn less than its parent's: half as far is a safe guess
             // only for smooth patches, so the parent's bound is kept.
-            self.solve(ray, p, q, cone_sine, extra + 1, t_min, best, t_max);
+            let q = domains[k];
+            self.solve(
+                ray,
+                p,
+                q,
+                Some(&pieces[k]),
+                cone_sine,
+                extra + 1,
+                t_min,
+                best,
+                t_max,
+            );
         }
     }
 }

@@ -3,7 +3,7 @@
 
 use super::DOMAIN_MARGIN;
 use crate::trace::ray::Ray;
-use glam::DVec3;
+use glam::{DVec3, Vec3A};
 
 /// An axis-aligned box in f64.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -12,11 +12,63 @@ pub(super) struct Bounds {
     pub(super) max: DVec3,
 }
 
-/// A ray in f64, with what the slab test needs.
+/// A stored box in f32, rounded outwards from its f64 bounds: half the memory, and a slab
+/// test in SIMD lanes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Box32 {
+    min: Vec3A,
+    max: Vec3A,
+}
+
+impl Box32 {
+    /// `b` rounded outwards to f32.
+    pub(super) fn around(b: &Bounds) -> Box32 {
+        let down = |x: f64| {
+            let y = x as f32;
+            if y as f64 > x {
+                y.next_down()
+            } else {
+                y
+            }
+        };
+        let up = |x: f64| {
+            let y = x as f32;
+            if (y as f64) < x {
+                y.next_up()
+            } else {
+                y
+            }
+        };
+        Box32 {
+            min: Vec3A::from(b.min.to_array().map(down)),
+            max: Vec3A::from(b.max.to_array().map(up)),
+        }
+    }
+
+    fn bounds(&self) -> Bounds {
+        Bounds {
+            min: self.min.as_dvec3(),
+            max: self.max.as_dvec3(),
+        }
+    }
+}
+
+/// Slab distances in f32 are rounded; widening the far one by 2γ₃ (as the BVH does) keeps a
+/// box that the ray only touches from being culled.
+const FAR_WIDENING: f32 = 1.0 + 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5);
+/// An f32 entry distance may be this much too late (relative); it is moved this much earlier,
+/// so that no nearer root is pruned by a rounding.
+const ENTRY_SLACK: f64 = 1e-6;
+
+/// A ray in f64, with what the slab tests need (in f64, and in f32 for stored boxes).
 pub(super) struct Ray64 {
     pub(super) origin: DVec3,
     pub(super) direction: DVec3,
     inverse: DVec3,
+    origin32: Vec3A,
+    inverse32: Vec3A,
+    /// A zero direction component: the f32 test would meet 0 × ∞; the f64 one handles it.
+    axis_parallel: bool,
 }
 
 impl Ray64 {
@@ -26,7 +78,26 @@ impl Ray64 {
             origin: ray.origin.as_dvec3(),
             direction,
             inverse: direction.recip(),
+            origin32: Vec3A::from(ray.origin),
+            inverse32: Vec3A::from(ray.direction).recip(),
+            axis_parallel: ray.direction.cmpeq(glam::Vec3::ZERO).any(),
         }
+    }
+
+    /// The entry distance into the stored box `b` if the ray meets it within `[t_min, t_max]`
+    /// (never later than the true entry).
+    #[inline]
+    pub(super) fn enters32(&self, b: &Box32, t_min: f64, t_max: f64) -> Option<f64> {
+        if self.axis_parallel {
+            return self.enters(&b.bounds(), t_min, t_max);
+        }
+        let t0 = (b.min - self.origin32) * self.inverse32;
+        let t1 = (b.max - self.origin32) * self.inverse32;
+        let near = t0.min(t1).max_element();
+        let far = t0.max(t1).min_element() * FAR_WIDENING;
+        let (near, far) = (near as f64 * (1.0 - ENTRY_SLACK), far as f64);
+        let (near, far) = (near.max(t_min), far.min(t_max));
+        (near <= far).then_some(near)
     }
 
     /// The entry distance into `b` if the ray meets it within `[t_min, t_max]`.

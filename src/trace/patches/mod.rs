@@ -16,7 +16,7 @@ use std::sync::Arc;
 mod domain;
 mod newton;
 mod poles;
-use domain::{Bounds, Domain, Ray64};
+use domain::{Bounds, Box32, Domain, Ray64};
 use newton::{cone_sine, newton};
 use poles::collapsed_edges;
 
@@ -65,7 +65,7 @@ pub struct ExactPatches {
     patches: Arc<Vec<BicubicPatch>>,
     /// `NODES` boxes per patch, level by level; in level `l` the box of sub-patch `(i, j)`
     /// (i along u) is at `(4ˡ − 1) / 3 + i·2ˡ + j`.
-    bounds: Vec<Bounds>,
+    bounds: Vec<Box32>,
     /// Each patch's size, for its convergence tolerance.
     scales: Vec<f64>,
     /// Per leaf (patch-major, `i·2ᴸ + j`): the sine of the angle its normals may turn from
@@ -74,10 +74,10 @@ pub struct ExactPatches {
     /// Per patch, which of its edges u = 0, u = 1, v = 0, v = 1 collapse to a point (a pole).
     poles: Vec<[bool; 4]>,
     /// The bounds of every patch, tested first: most rays miss the teapot altogether.
-    all: Bounds,
+    all: Box32,
     /// The bounds of each run of `GROUP` consecutive patches (Newell's patches come in fours
     /// that lie together: rim, body, handle, spout, lid, bottom): tested before their patches.
-    groups: Vec<Bounds>,
+    groups: Vec<Box32>,
 }
 
 /// Index of sub-patch `(i, j)` of quadtree level `level` among a patch's boxes.
@@ -142,15 +142,12 @@ impl ExactPatches {
         let roots: Vec<Bounds> = bounds.iter().step_by(NODES).copied().collect();
         let groups = roots
             .chunks(GROUP)
-            .map(|c| c.iter().fold(c[0], union))
+            .map(|c| Box32::around(&c.iter().fold(c[0], union)))
             .collect();
-        let all = bounds.iter().step_by(NODES).fold(bounds[0], |a, b| Bounds {
-            min: a.min.min(b.min),
-            max: a.max.max(b.max),
-        });
+        let all = Box32::around(&roots.iter().fold(roots[0], union));
         ExactPatches {
             patches,
-            bounds,
+            bounds: bounds.iter().map(Box32::around).collect(),
             scales,
             cone_sines,
             poles,
@@ -167,7 +164,10 @@ impl ExactPatches {
     /// Bytes held: control points, boxes and scales.
     pub fn memory_bytes(&self) -> usize {
         self.patches.len() * std::mem::size_of::<BicubicPatch>()
-            + self.bounds.len() * std::mem::size_of::<Bounds>()
+            + self.bounds.len() * std::mem::size_of::<Box32>()
+            + self.groups.len() * std::mem::size_of::<Box32>()
+            + self.cone_sines.len() * 8
+            + self.poles.len() * 4
             + self.scales.len() * 8
     }
 
@@ -175,7 +175,7 @@ impl ExactPatches {
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<PatchHit> {
         let ray = Ray64::new(ray);
         self.patches.first()?;
-        ray.enters(&self.all, t_min, t_max)?;
+        ray.enters32(&self.all, t_min, t_max)?;
         // Patches nearest first, by where the ray enters their hulls.
         // On the stack for up to 64 patches (the teapot has 32): no allocation per ray.
         let mut on_stack = [(f64::INFINITY, 0usize); 64];
@@ -185,10 +185,10 @@ impl ExactPatches {
             .groups
             .iter()
             .enumerate()
-            .filter(|(_, g)| ray.enters(g, t_min, t_max).is_some())
+            .filter(|(_, g)| ray.enters32(g, t_min, t_max).is_some())
             .flat_map(|(g, _)| g * GROUP..((g + 1) * GROUP).min(self.patches.len()));
         for p in candidates {
-            if let Some(entry) = ray.enters(&self.bounds[p * NODES], t_min, t_max) {
+            if let Some(entry) = ray.enters32(&self.bounds[p * NODES], t_min, t_max) {
                 if count < on_stack.len() {
                     on_stack[count] = (entry, p);
                 } else {
@@ -248,7 +248,7 @@ impl ExactPatches {
         for c in 0..4 {
             let (ci, cj) = (2 * i + c / 2, 2 * j + c % 2);
             let box_ = &self.bounds[p * NODES + node(level + 1, ci, cj)];
-            if let Some(entry) = ray.enters(box_, t_min, limit) {
+            if let Some(entry) = ray.enters32(box_, t_min, limit) {
                 hit[count] = (entry, c);
                 count += 1;
             }

@@ -26,7 +26,7 @@ impl Box32 {
         let down = |x: f64| {
             let y = x as f32;
             if y as f64 > x {
-                y.next_down()
+                -next_up(-y)
             } else {
                 y
             }
@@ -34,7 +34,7 @@ impl Box32 {
         let up = |x: f64| {
             let y = x as f32;
             if (y as f64) < x {
-                y.next_up()
+                next_up(y)
             } else {
                 y
             }
@@ -51,6 +51,15 @@ impl Box32 {
             max: self.max.as_dvec3(),
         }
     }
+}
+
+/// The smallest f32 above `x` (finite `x`; the crate's Rust version predates `f32::next_up`).
+fn next_up(x: f32) -> f32 {
+    if x == 0.0 {
+        return f32::from_bits(1);
+    }
+    let bits = x.to_bits();
+    f32::from_bits(if x > 0.0 { bits + 1 } else { bits - 1 })
 }
 
 /// Slab distances in f32 are rounded; widening the far one by 2γ₃ (as the BVH does) keeps a

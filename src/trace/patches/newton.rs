@@ -55,22 +55,34 @@ pub(super) fn newton(
         if f.length_squared() <= tolerance * tolerance {
             return Some((u, v, t, sv.cross(su)));
         }
-        // The normal equations of J = [∂S/∂u, ∂S/∂v, −d]: JᵀJ δ = −Jᵀf, with a damping of
-        // 1e-12 of the trace so that a singular J (at a pole) still gives a step.
+        // J = [∂S/∂u, ∂S/∂v, −d] is square: solve J δ = −f by Cramer's rule with triple
+        // products. Where J is nearly singular (at a pole, ∂S/∂v vanishes), the normal
+        // equations JᵀJ δ = −Jᵀf, damped by 1e-12 of their trace, still give a step.
         let columns = [su, sv, -d];
-        let mut a = [[0.0f64; 3]; 3];
-        let mut b = [0.0f64; 3];
-        for r in 0..3 {
-            for c in 0..3 {
-                a[r][c] = columns[r].dot(columns[c]);
+        let det = su.dot(sv.cross(-d));
+        let conditioned = det.abs() > 1e-9 * su.length() * sv.length() * d.length();
+        let step = if conditioned {
+            let g = -f;
+            [
+                g.dot(sv.cross(-d)) / det,
+                su.dot(g.cross(-d)) / det,
+                su.dot(sv.cross(g)) / det,
+            ]
+        } else {
+            let mut a = [[0.0f64; 3]; 3];
+            let mut b = [0.0f64; 3];
+            for r in 0..3 {
+                for c in 0..3 {
+                    a[r][c] = columns[r].dot(columns[c]);
+                }
+                b[r] = -columns[r].dot(f);
             }
-            b[r] = -columns[r].dot(f);
-        }
-        let damping = 1e-12 * (a[0][0] + a[1][1] + a[2][2]);
-        for (k, row) in a.iter_mut().enumerate() {
-            row[k] += damping;
-        }
-        let step = solve3(a, b)?;
+            let damping = 1e-12 * (a[0][0] + a[1][1] + a[2][2]);
+            for (k, row) in a.iter_mut().enumerate() {
+                row[k] += damping;
+            }
+            solve3(a, b)?
+        };
         (u, v, t) = (u + step[0], v + step[1], t + step[2]);
         // Far outside the sub-patch: the root, if any, is another sub-patch's.
         let (cu, cv) = (

@@ -291,17 +291,9 @@ fn finish(
         other => other.clone(),
     };
     // Sub-triangles that curving squashed to nothing are dropped, with their normals.
-    let keep: Vec<bool> = refined
-        .triangles
-        .iter()
-        .map(|t| {
-            let [a, b, c] = t.map(|v| refined.positions[v as usize].as_dvec3());
-            t[0] != t[1] && t[1] != t[2] && t[0] != t[2] && (b - a).cross(c - a).length() > 0.0
-        })
-        .collect();
+    let keep = refined.drop_degenerate();
     let mut kept = keep.iter();
     normals.retain(|_| *kept.next().unwrap_or(&true));
-    refined.drop_degenerate();
     Ok(Curved {
         mesh: refined,
         corners: normals,

@@ -79,8 +79,9 @@ impl Mesh {
     }
 
     /// Removes triangles with a repeated vertex or zero area, keeping per-triangle surface data
-    /// in step. Returns how many were removed (also added to `dropped_degenerate`).
-    pub fn drop_degenerate(&mut self) -> usize {
+    /// in step, and counts them in `dropped_degenerate`. Returns which triangles were kept
+    /// (by their old index), for callers with per-triangle data of their own.
+    pub fn drop_degenerate(&mut self) -> Vec<bool> {
         let keep: Vec<bool> = self
             .triangles
             .iter()
@@ -96,7 +97,7 @@ impl Mesh {
             self.surface.retain_triangles(&keep);
         }
         self.dropped_degenerate += dropped;
-        dropped
+        keep
     }
 
     /// Twice the area of a triangle, in f64 so that needles are not rounded to zero.

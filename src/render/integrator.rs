@@ -9,6 +9,7 @@ use crate::render::props::sky;
 use crate::render::scene::{Scene, Shader};
 use crate::render::surface_point::{gamma, surface_point, Prim, SurfacePoint};
 use crate::trace::ray::{offset_ray_origin, Ray};
+use crate::trace::triangle::Hit;
 use glam::Vec3;
 
 /// The most reflections a path follows unless told otherwise.
@@ -54,7 +55,7 @@ pub struct PathLog {
 /// The first thing a ray meets, and where.
 #[derive(Clone, Copy)]
 enum Nearest {
-    Mesh(crate::trace::triangle::Hit),
+    Mesh(Hit),
     Sphere(usize, f32),
     Ground(f32),
 }
@@ -203,8 +204,7 @@ impl Scene {
             (Terminator::Hanika, Some(corners), Prim::Triangle { index, barycentric }) => {
                 let side = if sp.front_face { 1.0 } else { -1.0 };
                 let normals = corners[index as usize].map(|n| n * side);
-                let mesh = self.mesh();
-                let triangle = mesh.triangles[index as usize].map(|v| mesh.positions[v as usize]);
+                let triangle = self.mesh().corners(index as usize);
                 terminator_point(sp.position, barycentric, triangle, normals)
             }
             _ => sp.position,

@@ -20,7 +20,7 @@ use crate::render::integrator::{
 use crate::render::material::Phong;
 use crate::render::props::Sphere;
 use crate::render::scene::{framing_camera, Light, Scene};
-use crate::render::surface_point::{surface_point, Interpolation};
+use crate::render::surface_point::Interpolation;
 use glam::Vec3;
 use image::RgbImage;
 
@@ -239,10 +239,9 @@ fn bent_below_counts(scene: &Scene, size: (u32, u32)) -> usize {
     let (w, h) = size;
     let below = par_pixels(w, h, "bent reflections", |x, y| {
         let ray = scene.camera.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
-        let Some(hit) = scene.world.bvh().intersect(&ray, f32::INFINITY) else {
+        let Some((_, sp)) = scene.first_hit(&ray) else {
             return false;
         };
-        let sp = surface_point(scene.mesh(), &hit, &ray, &scene.normals);
         let r = reflect(ray.direction.normalize(), sp.shading_normal);
         bend_above(r, sp.geometric_normal).dot(sp.geometric_normal) <= 0.0
     });

@@ -6,9 +6,11 @@ use crate::render::camera::par_pixels;
 use crate::render::scene::Scene;
 use crate::render::surface_point::{hit_corners, hit_position, normals_at, ShadingNormals};
 use crate::trace::triangle::Hit;
+use crate::trace::world::WorldHit;
 use glam::Vec3;
 
-/// For every pixel centre whose ray meets the mesh, `f(hit, position)` with the hit point
+/// For every pixel centre whose ray meets a triangle of the mesh (none, when the world traces
+/// the exact surface), `f(hit, position)` with the hit point
 /// rebuilt from the barycentrics; `None` where the ray misses. In parallel, one writer per pixel.
 pub fn per_hit_pixel<T: Send + Clone>(
     scene: &Scene,
@@ -22,7 +24,10 @@ pub fn per_hit_pixel<T: Send + Clone>(
         let ray = scene
             .camera
             .ray(x as f32 + 0.5, y as f32 + 0.5, width, height);
-        let hit = scene.world.bvh().intersect(&ray, f32::INFINITY)?;
+        let Some(WorldHit::Triangle(hit)) = scene.world.intersect(&ray, 0.0, f32::INFINITY, None)
+        else {
+            return None;
+        };
         f(&hit, hit_position(hit_corners(mesh, &hit), &hit))
     })
 }

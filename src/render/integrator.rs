@@ -7,9 +7,9 @@
 use crate::render::material::Phong;
 use crate::render::props::sky;
 use crate::render::scene::{Scene, Shader};
-use crate::render::surface_point::{gamma, surface_point, Prim, SurfacePoint};
+use crate::render::surface_point::{gamma, world_point, Prim, SurfacePoint};
 use crate::trace::ray::{offset_ray_origin, Ray};
-use crate::trace::triangle::Hit;
+use crate::trace::world::WorldHit;
 use glam::Vec3;
 
 /// The most reflections a path follows unless told otherwise.
@@ -55,7 +55,7 @@ pub struct PathLog {
 /// The first thing a ray meets, and where.
 #[derive(Clone, Copy)]
 enum Nearest {
-    Mesh(Hit),
+    World(WorldHit),
     Sphere(usize, f32),
     Ground(f32),
 }
@@ -79,8 +79,8 @@ impl Scene {
         };
         // Make the hit a surface point, and find its material.
         let (sp, material) = match nearest {
-            Nearest::Mesh(hit) => {
-                let sp = surface_point(self.mesh(), &hit, ray, &self.normals);
+            Nearest::World(hit) => {
+                let sp = world_point(&self.world, &hit, ray, &self.normals);
                 if self.shader == Shader::FaceNormalColor {
                     // The raw face normal, unflipped: inward faces show their true colour.
                     let n = if sp.front_face {
@@ -137,18 +137,14 @@ impl Scene {
 
     /// The first thing `ray` meets. With `exclude_own`, never `leaving` itself (the acne oracle).
     fn nearest(&self, ray: &Ray, leaving: Option<Prim>, log: &mut PathLog) -> Option<Nearest> {
-        let bvh = self.world.bvh();
-        let own_triangle = leaving.and_then(|p| p.triangle());
-        let mesh_hit = match own_triangle {
-            Some(t) if self.integrator.exclude_own => {
-                bvh.intersect_excluding(ray, f32::INFINITY, t)
+        let (t_min, exclude) = self.own_exclusion(leaving);
+        let mesh_hit = self.world.intersect(ray, t_min, f32::INFINITY, exclude);
+        if let Some(WorldHit::Triangle(h)) = mesh_hit {
+            if Some(h.triangle) == leaving.and_then(|p| p.triangle()) {
+                log.self_hits += 1;
             }
-            _ => bvh.intersect(ray, f32::INFINITY),
-        };
-        if mesh_hit.is_some_and(|h| Some(h.triangle) == own_triangle) {
-            log.self_hits += 1;
         }
-        let mut best = mesh_hit.map(|h| (h.t, Nearest::Mesh(h)));
+        let mut best = mesh_hit.map(|h| (h.t(), Nearest::World(h)));
         if self.shader != Shader::Phong {
             return best.map(|(_, n)| n);
         }
@@ -167,6 +163,24 @@ impl Scene {
             }
         }
         best.map(|(_, n)| n)
+    }
+
+    /// What the acne oracle keeps a ray leaving `leaving` from hitting: the nearest distance
+    /// it may hit the world at, and a triangle it may not hit. A flat triangle cannot truly be
+    /// met again, so it is excluded whole; a curved exact surface can (a concave patch), so only
+    /// the start's own neighbourhood, `OWN_NEIGHBOURHOOD` of the object's size, is.
+    fn own_exclusion(&self, leaving: Option<Prim>) -> (f32, Option<u32>) {
+        if !self.integrator.exclude_own {
+            return (0.0, None);
+        }
+        match leaving {
+            Some(Prim::Triangle { index, .. }) => (0.0, Some(index)),
+            Some(Prim::Patch { .. } | Prim::Shape) => {
+                let size = self.mesh().bounds().extent().length();
+                (OWN_NEIGHBOURHOOD * size, None)
+            }
+            _ => (0.0, None),
+        }
     }
 
     /// Phong lighting at a surface point: ambient plus each light it can see.
@@ -227,15 +241,15 @@ impl Scene {
         let sphere = self.props.spheres.iter().enumerate().any(|(i, s)| {
             !(exclude_own && leaving == Prim::Sphere(i)) && s.intersect(ray, distance).is_some()
         });
-        let bvh = self.world.bvh();
-        ground
-            || sphere
-            || match leaving.triangle() {
-                Some(t) if exclude_own => bvh.occluded_excluding(ray, distance, t),
-                _ => bvh.occluded(ray, distance),
-            }
+        let (t_min, exclude) = self.own_exclusion(Some(leaving));
+        ground || sphere || self.world.occluded(ray, t_min, distance, exclude)
     }
 }
+
+/// The acne oracle's neighbourhood of a point on the exact surface, as a fraction of the
+/// object's size: secondary rays that hit the world nearer than this to where they start are
+/// ignored. Far above any rounding error (1e-7), far below any real second crossing.
+pub const OWN_NEIGHBOURHOOD: f32 = 1e-3;
 
 /// Where shadow rays from a mesh hit start.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, clap::ValueEnum)]

@@ -8,8 +8,9 @@ use crate::render::camera::Camera;
 use crate::render::integrator::Integrator;
 use crate::render::material::Phong;
 use crate::render::props::{Ground, Props};
-use crate::render::surface_point::{Interpolation, ShadingNormals};
-use crate::trace::world::World;
+use crate::render::surface_point::{world_point, Interpolation, ShadingNormals, SurfacePoint};
+use crate::trace::ray::Ray;
+use crate::trace::world::{World, WorldHit};
 use glam::Vec3;
 
 /// A point light (no falloff, as in the tutorial).
@@ -112,6 +113,12 @@ impl Scene {
     /// The mesh.
     pub fn mesh(&self) -> &Mesh {
         self.world.mesh()
+    }
+
+    /// Where `ray` first meets the world (props and ground ignored), and its surface point.
+    pub fn first_hit(&self, ray: &Ray) -> Option<(WorldHit, SurfacePoint)> {
+        let hit = self.world.intersect(ray, 0.0, f32::INFINITY, None)?;
+        Some((hit, world_point(&self.world, &hit, ray, &self.normals)))
     }
 
     /// The same scene around another mesh (its hierarchy built anew), everything else kept.

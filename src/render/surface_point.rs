@@ -5,9 +5,11 @@
 use crate::geometry::barycentric::{article_blend, article_uv};
 use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::{corner_normals, Weighting};
+use crate::trace::patches::{ExactPatches, PatchHit};
 use crate::trace::ray::Ray;
 use crate::trace::triangle::Hit;
-use glam::Vec3;
+use crate::trace::world::{World, WorldHit};
+use glam::{DVec3, Vec3};
 use std::sync::Arc;
 
 /// How corner normals are blended across a triangle.
@@ -145,6 +147,15 @@ pub enum Prim {
         /// Weights of its corners 0, 1, 2.
         barycentric: [f32; 3],
     },
+    /// An exact Bézier patch, and where on it.
+    Patch {
+        /// The patch's index.
+        index: u32,
+        /// Its parameters at the point.
+        uv: [f64; 2],
+    },
+    /// The exact sphere or torus behind the mesh.
+    Shape,
     /// One of the scene's spheres, by index.
     Sphere(usize),
     /// The ground plane.
@@ -220,4 +231,46 @@ pub fn surface_point(mesh: &Mesh, hit: &Hit, ray: &Ray, normals: &ShadingNormals
         position_error: gamma(7)
             * ((b[0] * corners[0]).abs() + (b[1] * corners[1]).abs() + (b[2] * corners[2]).abs()),
     }
+}
+
+/// Builds the surface point for any hit in `world`: a triangle's as `surface_point`; on the
+/// exact surface, both normals are the true one.
+pub fn world_point(
+    world: &World,
+    hit: &WorldHit,
+    ray: &Ray,
+    normals: &ShadingNormals,
+) -> SurfacePoint {
+    match hit {
+        WorldHit::Triangle(h) => surface_point(world.mesh(), h, ray, normals),
+        WorldHit::Patch(h) => {
+            let patches = world
+                .patches()
+                .expect("a patch hit comes from the world's patches");
+            patch_point(patches, h, ray)
+        }
+        WorldHit::Shape(h) => exact_point(h.point, h.normal, Prim::Shape, ray),
+    }
+}
+
+/// The surface point of a patch hit: the patch evaluated at the hit's (u, v), with the exact
+/// normal from its partial derivatives (the limit normal at a collapsed edge).
+pub fn patch_point(patches: &ExactPatches, hit: &PatchHit, ray: &Ray) -> SurfacePoint {
+    let patch = &patches.patches()[hit.patch as usize];
+    let (p, _, _) = patch.evaluate(hit.u, hit.v);
+    let prim = Prim::Patch {
+        index: hit.patch,
+        uv: [hit.u, hit.v],
+    };
+    exact_point(p, patch.normal(hit.u, hit.v), prim, ray)
+}
+
+/// The surface point at `p` (in f64, on the surface to its precision) with outward unit normal
+/// `n`, turned to the side `ray` came from.
+fn exact_point(p: DVec3, n: DVec3, prim: Prim, ray: &Ray) -> SurfacePoint {
+    let (position, n) = (p.as_vec3(), n.as_vec3());
+    let front_face = n.dot(ray.direction) < 0.0;
+    let n = if front_face { n } else { -n };
+    // Rounding the f64 point to f32 is the only error left: the solve is far tighter.
+    SurfacePoint::exact(position, n, prim, front_face, gamma(2) * position.abs())
 }

@@ -1,26 +1,103 @@
-//! The world a ray meets: a mesh and its hierarchy, built together in one step and never
-//! changed apart, so that a hit's triangle index always names the mesh's triangle; and the
-//! orientation check that needs both (chapter 1).
+//! The world a ray meets: a mesh and what traces it, built together in one step and never
+//! changed apart, so that a hit always names the mesh's own triangle or patch. What traces it is
+//! the `--geometry` choice: the mesh's triangles under a BVH, or the exact surface behind the
+//! mesh (Bézier patches or a formula), for which the mesh only frames the scene (chapter 10).
+//! Here too is the orientation check that needs a mesh and its hierarchy (chapter 1).
 
+use crate::error::{Error, Result};
 use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::face_normals;
+use crate::geometry::surface::Surface;
 use crate::trace::bvh::Bvh;
+use crate::trace::exact_shapes::{ExactShape, ShapeHit};
+use crate::trace::patches::{ExactPatches, PatchHit};
 use crate::trace::ray::{offset_ray_origin, Ray};
+use crate::trace::triangle::Hit;
 use glam::Vec3;
 use rayon::prelude::*;
 
-/// A mesh with its hierarchy. To change the mesh, build a new world from it.
+/// What a mesh is traced as: `--geometry` on every chapter that renders a mesh.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum Geometry {
+    /// Its triangles as they are.
+    #[default]
+    Mesh,
+    /// Each triangle refined and curved by Phong tessellation (`geometry::curved`).
+    Phong,
+    /// Each triangle refined and curved as a PN triangle (`geometry::curved`).
+    Pn,
+    /// The exact surface the mesh approximates, traced directly (teapot, sphere, torus).
+    Exact,
+}
+
+/// What traces the world's rays.
+#[derive(Debug, Clone)]
+enum Tracer {
+    /// The mesh's triangles under a BVH.
+    Triangles(Bvh),
+    /// The teapot's Bézier patches.
+    Patches(ExactPatches),
+    /// A sphere or torus, as a formula.
+    Shape(ExactShape),
+}
+
+/// Where a ray meets the world.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WorldHit {
+    /// A mesh triangle.
+    Triangle(Hit),
+    /// A Bézier patch.
+    Patch(PatchHit),
+    /// The exact sphere or torus.
+    Shape(ShapeHit),
+}
+
+impl WorldHit {
+    /// Ray parameter of the hit.
+    pub fn t(&self) -> f32 {
+        match self {
+            WorldHit::Triangle(h) => h.t,
+            WorldHit::Patch(h) => h.t as f32,
+            WorldHit::Shape(h) => h.t as f32,
+        }
+    }
+}
+
+/// A mesh with what traces it. To change the mesh, build a new world from it.
 #[derive(Debug, Clone)]
 pub struct World {
     mesh: Mesh,
-    bvh: Bvh,
+    tracer: Tracer,
 }
 
 impl World {
     /// Builds the hierarchy over `mesh` and keeps both.
     pub fn new(mesh: Mesh) -> World {
         let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
-        World { mesh, bvh }
+        World {
+            mesh,
+            tracer: Tracer::Triangles(bvh),
+        }
+    }
+
+    /// The exact surface behind `mesh`, traced directly; the mesh is kept to frame the scene.
+    /// A mesh without one (an OBJ file, the cube) is an error.
+    pub fn exact(mesh: Mesh) -> Result<World> {
+        let tracer = match &mesh.surface {
+            Surface::Patches { patches, .. } => Tracer::Patches(ExactPatches::new(patches.clone())),
+            surface => match ExactShape::of(surface) {
+                Some(shape) => Tracer::Shape(shape),
+                None => {
+                    return Err(Error::new(format!(
+                        "--geometry exact: mesh '{}' has no exact surface (only teapot, sphere \
+                         and torus do)",
+                        mesh.name
+                    )))
+                }
+            },
+        };
+        Ok(World { mesh, tracer })
     }
 
     /// The mesh.
@@ -28,14 +105,76 @@ impl World {
         &self.mesh
     }
 
-    /// Its hierarchy.
-    pub fn bvh(&self) -> &Bvh {
-        &self.bvh
+    /// Its hierarchy, when the triangles are traced.
+    pub fn bvh(&self) -> Option<&Bvh> {
+        match &self.tracer {
+            Tracer::Triangles(bvh) => Some(bvh),
+            _ => None,
+        }
     }
 
-    /// The mesh, giving up the hierarchy.
+    /// The exact patches, when they are traced.
+    pub fn patches(&self) -> Option<&ExactPatches> {
+        match &self.tracer {
+            Tracer::Patches(p) => Some(p),
+            _ => None,
+        }
+    }
+
+    /// Whether the exact surface is traced rather than triangles.
+    pub fn is_exact(&self) -> bool {
+        self.bvh().is_none()
+    }
+
+    /// The mesh, giving up what traced it.
     pub fn into_mesh(self) -> Mesh {
         self.mesh
+    }
+
+    /// The nearest hit with `t_min < t < t_max`. Triangles ignore `t_min` (their hits are
+    /// trusted from zero: the offset keeps secondary rays off their own face); `exclude`, a
+    /// triangle's index, is never hit (chapter 6's oracle).
+    pub fn intersect(
+        &self,
+        ray: &Ray,
+        t_min: f32,
+        t_max: f32,
+        exclude: Option<u32>,
+    ) -> Option<WorldHit> {
+        match &self.tracer {
+            Tracer::Triangles(bvh) => match exclude {
+                Some(t) => bvh.intersect_excluding(ray, t_max, t),
+                None => bvh.intersect(ray, t_max),
+            }
+            .map(WorldHit::Triangle),
+            Tracer::Patches(p) => p
+                .intersect(ray, t_min as f64, t_max as f64)
+                .map(WorldHit::Patch),
+            Tracer::Shape(s) => s
+                .intersect(ray, t_min as f64, t_max as f64)
+                .map(WorldHit::Shape),
+        }
+    }
+
+    /// Whether anything blocks `ray` with `t_min < t < t_max` (`exclude` as in `intersect`).
+    pub fn occluded(&self, ray: &Ray, t_min: f32, t_max: f32, exclude: Option<u32>) -> bool {
+        match &self.tracer {
+            Tracer::Triangles(bvh) => match exclude {
+                Some(t) => bvh.occluded_excluding(ray, t_max, t),
+                None => bvh.occluded(ray, t_max),
+            },
+            Tracer::Patches(p) => p.occluded(ray, t_min as f64, t_max as f64),
+            Tracer::Shape(s) => s.intersect(ray, t_min as f64, t_max as f64).is_some(),
+        }
+    }
+
+    /// Bytes the tracer holds beyond the mesh: the BVH's nodes, or the patches' quadtrees.
+    pub fn tracer_bytes(&self) -> usize {
+        match &self.tracer {
+            Tracer::Triangles(bvh) => bvh.memory_bytes(),
+            Tracer::Patches(p) => p.memory_bytes(),
+            Tracer::Shape(_) => std::mem::size_of::<ExactShape>(),
+        }
     }
 }
 
@@ -55,7 +194,7 @@ const PARITY_TILT: Vec3 = Vec3::new(0.0123, 0.0171, 0.0089);
 
 /// The number of faces whose normal points into the object, and how that was decided.
 pub fn inward_faces(world: &World) -> (usize, OrientationCheck) {
-    let (mesh, bvh) = (world.mesh(), world.bvh());
+    let mesh = world.mesh();
     let normals = face_normals(mesh);
     if let Some(truth) = &mesh.true_normals {
         let inward = mesh
@@ -69,6 +208,15 @@ pub fn inward_faces(world: &World) -> (usize, OrientationCheck) {
             .count();
         return (inward, OrientationCheck::ExactNormals);
     }
+    // An exact world keeps no hierarchy over its mesh: build one for the parity rays.
+    let built;
+    let bvh = match world.bvh() {
+        Some(bvh) => bvh,
+        None => {
+            built = Bvh::build(&mesh.positions, &mesh.triangles);
+            &built
+        }
+    };
     let inward = (0..mesh.triangles.len())
         .into_par_iter()
         .filter(|&i| {

@@ -128,14 +128,13 @@ fn reflectance_blends_phong_and_mirror() {
         let ray = s.camera.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
         let on_teapot = s
             .world
-            .bvh()
-            .intersect(&ray, f32::INFINITY)
+            .intersect(&ray, 0.0, f32::INFINITY, None)
             .is_some_and(|hit| {
                 // The teapot is the nearest thing (no prop in front of it).
                 s.props
                     .spheres
                     .iter()
-                    .all(|sp| sp.intersect(&ray, hit.t).is_none())
+                    .all(|sp| sp.intersect(&ray, hit.t()).is_none())
             });
         let expected = if on_teapot { *p * 0.2 } else { *p };
         teapot_pixels += on_teapot as usize;

@@ -6,7 +6,6 @@ use crate::geometry::mesh::Mesh;
 use crate::render::camera::par_pixels;
 use crate::render::integrator::{RayOffset, DEFAULT_DEPTH};
 use crate::render::scene::Scene;
-use crate::render::surface_point::surface_point;
 use glam::Vec3;
 
 /// One line of the acne table.
@@ -60,8 +59,7 @@ fn mean_offset(scene: &Scene, size: (u32, u32)) -> f64 {
     let (w, h) = size;
     let per_pixel = par_pixels(w, h, "offsets", |x, y| {
         let ray = scene.camera.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
-        let hit = scene.world.bvh().intersect(&ray, f32::INFINITY)?;
-        let sp = surface_point(scene.mesh(), &hit, &ray, &scene.normals);
+        let (_, sp) = scene.first_hit(&ray)?;
         let moved =
             scene
                 .integrator

@@ -7,8 +7,9 @@ use crate::geometry::teapot::teapot;
 use crate::render::camera::par_pixels;
 use crate::render::integrator::Terminator;
 use crate::render::scene::Scene;
-use crate::render::surface_point::{hit_corners, surface_point};
+use crate::render::surface_point::hit_corners;
 use crate::trace::ray::Ray;
+use crate::trace::world::WorldHit;
 
 /// One line of the terminator table.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -26,17 +27,38 @@ pub struct TerminatorRow {
     pub blocked_percent: f64,
 }
 
-/// Measures how often the mesh shadows itself near the shading point in `scene`.
-pub fn terminator_row(scene: &Scene, tessellation: u32, size: (u32, u32)) -> TerminatorRow {
+/// How near its start a blocked shadow ray counts as the terminator's shadow.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Near {
+    /// Within two edge lengths of the triangle hit (chapter 6: the neighbouring facets).
+    TwoEdges,
+    /// Within this distance, the same for every geometry (chapter 10 compares meshes with the
+    /// exact surface, which has no edges).
+    Distance(f32),
+}
+
+/// Measures how often the world shadows itself near the shading point in `scene`.
+pub fn terminator_row(
+    scene: &Scene,
+    tessellation: u32,
+    size: (u32, u32),
+    near: Near,
+) -> TerminatorRow {
     let (w, h) = size;
     let per_pixel = par_pixels(w, h, "terminator", |x, y| {
         let ray = scene.camera.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
-        let Some(hit) = scene.world.bvh().intersect(&ray, f32::INFINITY) else {
+        let Some((hit, sp)) = scene.first_hit(&ray) else {
             return (0usize, 0usize);
         };
-        let sp = surface_point(scene.mesh(), &hit, &ray, &scene.normals);
-        let [a, b, c] = hit_corners(scene.mesh(), &hit);
-        let near = 2.0 * (a - b).length().max((b - c).length()).max((c - a).length());
+        let near = match (near, hit) {
+            (Near::Distance(d), _) => d,
+            (Near::TwoEdges, WorldHit::Triangle(hit)) => {
+                let [a, b, c] = hit_corners(scene.mesh(), &hit);
+                2.0 * (a - b).length().max((b - c).length()).max((c - a).length())
+            }
+            // The exact surface has no edges: only the fixed distance applies.
+            (Near::TwoEdges, _) => 0.0,
+        };
         let origin = scene.shadow_origin(&sp);
         let (mut lit, mut blocked) = (0, 0);
         for light in &scene.lights {
@@ -47,7 +69,7 @@ pub fn terminator_row(scene: &Scene, tessellation: u32, size: (u32, u32)) -> Ter
             }
             lit += 1;
             let shadow = Ray::new(origin, (light.position - origin).normalize());
-            if scene.self_shadowed(&sp, l) || scene.world.bvh().intersect(&shadow, near).is_some() {
+            if scene.self_shadowed(&sp, l) || scene.world.occluded(&shadow, 0.0, near, None) {
                 blocked += 1;
             }
         }
@@ -71,7 +93,7 @@ pub fn terminator_table(size: (u32, u32)) -> Result<Vec<TerminatorRow>> {
     for n in TERMINATOR_TESSELLATIONS {
         for t in [Terminator::Flat, Terminator::Hanika] {
             let s = terminator_scene(teapot(n)?, t);
-            rows.push(terminator_row(&s, n, size));
+            rows.push(terminator_row(&s, n, size, Near::TwoEdges));
         }
     }
     Ok(rows)

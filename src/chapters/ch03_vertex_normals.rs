@@ -1,7 +1,7 @@
 //! Chapter 3 — vertex normals by accumulation: four weightings measured against exact normals,
 //! the fallback where face normals cancel, and the crease angle that keeps a cube's edges.
 
-use super::common::load_named;
+use super::common::{load_named, note_geometry, with_geometry};
 use super::goldens::{golden_render, Golden, TOLERANCE};
 use crate::error::Result;
 use crate::geometry::mesh::Mesh;
@@ -168,6 +168,9 @@ pub fn run(args: &CommonArgs, crease_deg: f32) -> Result<Figures> {
             "cube_corner_deviation_deg_with_crease",
             max_corner_deviation(&sharp),
         );
+    // Rendered as --geometry asks: the crease keeps a curved cube's edges straight too.
+    let (blob, sharp) = (with_geometry(blob, args)?, with_geometry(sharp, args)?);
+    note_geometry(&mut f, args, &sharp);
     // Each half keeps the image's aspect ratio (the camera frames for it): half width, half height.
     let (w, h) = ((args.width / 2).max(1), (args.height / 2).max(1));
     let pair = side_by_side(&[

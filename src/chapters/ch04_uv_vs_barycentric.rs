@@ -1,7 +1,7 @@
 //! Chapter 4 — the tutorial's u/v projection against true barycentrics: where and by how much
 //! the tutorial's method is wrong.
 
-use super::common::{load, DEFAULT_MESH};
+use super::common::{curved_mesh, load, note_geometry, DEFAULT_MESH};
 use super::goldens::{golden_teapot, Golden, GOLDEN_SIZE, HEATMAP_TOLERANCE};
 use crate::error::Result;
 use crate::geometry::barycentric::{article_blend, article_uv, barycentric, ArticleUv};
@@ -171,7 +171,7 @@ pub fn angle_table_text(rows: &[AngleRow]) -> String {
 /// error against the angle at vb.
 pub fn run(args: &CommonArgs) -> Result<Figures> {
     let mut f = Figures::new("ch04_uv_vs_barycentric");
-    let scene = smooth(load(args, DEFAULT_MESH)?);
+    let scene = smooth(curved_mesh(load(args, DEFAULT_MESH)?, args, "chapter 4")?);
     let (map, teapot) = difference_map(&scene, args.width, args.height);
     let path = args.out_path("ch04_uv_vs_barycentric");
     write_image(
@@ -183,6 +183,7 @@ pub fn run(args: &CommonArgs) -> Result<Figures> {
     )?);
     let (_, right_summary) = difference_map(&right, args.width, args.height);
     let rows = angle_table();
+    note_geometry(&mut f, args, &scene);
     f.set("tessellation", args.tessellation_or(DEFAULT_MESH.1))
         .set("teapot_mean_deg", teapot.difference.mean_deg)
         .set("surfaces", [&teapot, &right_summary])

@@ -3,7 +3,7 @@
 //! counted and fixed: acne (rays that hit the triangle they leave), reflections that point
 //! into the surface, and the shadow terminator of coarse smooth meshes.
 
-use super::common::{load, DEFAULT_MESH};
+use super::common::{load, with_geometry, DEFAULT_MESH};
 use super::goldens::{golden_render, golden_teapot, Golden, TOLERANCE};
 use crate::error::Result;
 use crate::geometry::mesh::{Bounds, Mesh};
@@ -21,6 +21,7 @@ use crate::render::material::Phong;
 use crate::render::props::Sphere;
 use crate::render::scene::{framing_camera, Light, Scene};
 use crate::render::surface_point::Interpolation;
+use crate::trace::world::Geometry;
 use glam::Vec3;
 use image::RgbImage;
 
@@ -256,14 +257,14 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
     let (w, h) = (args.width, args.height);
     let path = args.out_path("ch06_reflective");
 
-    let smooth = scene(mesh.clone(), true, reflectance, depth);
-    let flat = scene(mesh.clone(), false, reflectance, depth);
+    let smooth = with_geometry(scene(mesh.clone(), true, reflectance, depth), args)?;
+    let flat = with_geometry(scene(mesh.clone(), false, reflectance, depth), args)?;
     write_image(&path, &render(&smooth, w, h, args.samples).to_rgb8())?;
     let flat_path = beside(&path, "flat", "png");
     write_image(&flat_path, &render(&flat, w, h, args.samples).to_rgb8())?;
 
     eprintln!("acne: 3 offsets x 2 shadings x 3 translations, each against its oracle");
-    let acne = acne_table(&mesh, (w, h));
+    let acne = acne_table(&mesh, (args.geometry, args.refine), (w, h))?;
     let acne_of = |robust: bool| -> usize {
         acne.iter()
             .filter(|r| (r.offset != RayOffset::Naive) == robust)
@@ -272,7 +273,7 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
     };
     // The strip: robust and naive at 1e5, and where they differ.
     let far = mesh.transformed(1.0, Vec3::splat(TRANSLATIONS[2]));
-    let mut far_scene = scene(far, true, reflectance, depth);
+    let mut far_scene = with_geometry(scene(far, true, reflectance, depth), args)?;
     let (robust_far, _) = render_logged(&far_scene, w, h);
     far_scene.integrator.offset = RayOffset::Naive;
     let (naive_far, _) = render_logged(&far_scene, w, h);
@@ -322,6 +323,11 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
         .set("reflectance", reflectance)
         .set("depth", depth)
         .set("naive_epsilon", NAIVE_EPSILON)
+        .set("geometry", args.geometry)
+        .set(
+            "refine",
+            matches!(args.geometry, Geometry::Phong | Geometry::Pn).then_some(args.refine),
+        )
         .set_with_table("acne", &acne, acne_text(&acne))
         .set_with_table(
             "below_surface",

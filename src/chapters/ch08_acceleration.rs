@@ -2,6 +2,7 @@
 //! volume hierarchy tests a few dozen. Rays per second against triangle count, both ways, and
 //! the figures a comparison with Embree's primary-ray benchmark needs (same torus, same camera).
 
+use super::common::curved_mesh;
 use crate::error::{Error, Result};
 use crate::geometry::mesh::Mesh;
 use crate::geometry::registry::{self, MeshName, Resolution};
@@ -259,6 +260,7 @@ pub fn run(
     if primary_only {
         let (mesh, eye) =
             mesh_with_triangles(args.mesh_or("bench-torus"), triangles.unwrap_or(1_000_000))?;
+        let mesh = curved_mesh(mesh, args, "chapter 8")?;
         let t = throughput(&mesh, &eye, w, h, reps)?;
         f.set("mode", "primary_only");
         if let serde_json::Value::Object(map) = serde_json::to_value(&t).unwrap_or_default() {
@@ -293,6 +295,11 @@ pub fn run(
         let camera = framing_camera(mesh.bounds());
         meshes.push((mesh, Eye::Camera(camera)));
     }
+    let meshes = meshes
+        .into_iter()
+        .map(|(mesh, eye)| Ok((curved_mesh(mesh, args, "chapter 8")?, eye)))
+        .collect::<Result<Vec<_>>>()?;
+    f.set("geometry", args.geometry);
     let progress = Progress::new(meshes.len() as u64, "sweep");
     let points: Vec<SweepPoint> = meshes
         .iter()

@@ -315,6 +315,10 @@ pub fn run(args: &crate::io::cli::CommonArgs) -> Result<Figures> {
         Some(name) => vec![super::common::load_named(name, n)?],
         None => leak_meshes(n)?,
     };
+    let meshes = meshes
+        .into_iter()
+        .map(|m| super::common::curved_mesh(m, args, "chapter 9"))
+        .collect::<Result<Vec<_>>>()?;
     let rows = leak_table(&meshes);
     let mut table = format!(
         "  {:<16} {:<10} {:<12} {:>7} {:>6} {:>7} {:>6} {:>5}\n",
@@ -346,6 +350,7 @@ pub fn run(args: &crate::io::cli::CommonArgs) -> Result<Figures> {
     let path = args.out_path("ch09_stability");
     crate::io::files::write_image(&path, &image)?;
     f.set("tessellation", n)
+        .set("geometry", args.geometry)
         .set("image", path.display().to_string())
         .set_with_table("leaks", &rows, table)
         .set("watertight_leaks", total("watertight"))

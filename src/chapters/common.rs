@@ -1,8 +1,10 @@
 //! What every chapter does the same way: load its mesh through the registry (printing the
 //! loader's warnings), render and write its image, and say where the mesh's colour came from.
 
-use crate::error::Result;
+use crate::error::{Error, Result};
+use crate::geometry::curved::{self, Curving, DEFAULT_ALPHA};
 use crate::geometry::mesh::Mesh;
+use crate::geometry::normals::{corner_normals, Weighting};
 use crate::geometry::registry;
 use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
@@ -10,6 +12,7 @@ use crate::io::files::write_image;
 use crate::measure::cost::elapsed_ms;
 use crate::render::camera::render;
 use crate::render::scene::Scene;
+use crate::trace::world::Geometry;
 use std::time::Instant;
 
 /// Renders `scene` as `args` ask, writes the image to `args.out_path(chapter)`, and records the
@@ -45,6 +48,43 @@ pub fn note_color(figures: &mut Figures, scene: &Scene) {
     figures
         .set("material_color", scene.material.color.to_array())
         .set("material_color_from", from);
+}
+
+/// `scene` with its mesh traced as `args` ask (`--geometry`, `--refine`).
+pub fn with_geometry(scene: Scene, args: &CommonArgs) -> Result<Scene> {
+    scene.with_geometry(args.geometry, args.refine)
+}
+
+/// `mesh` as `args` ask, for chapters that measure triangles themselves (4, 8, 9): refined and
+/// curved (by its angle-weighted vertex normals) for phong and pn; exact is an error naming
+/// `chapter`, whose measurement needs triangles.
+pub fn curved_mesh(mesh: Mesh, args: &CommonArgs, chapter: &str) -> Result<Mesh> {
+    let curving = match args.geometry {
+        Geometry::Mesh => return Ok(mesh),
+        Geometry::Exact => {
+            return Err(Error::new(format!(
+                "--geometry exact: {chapter} measures triangles, and the exact surface has none \
+                 (use mesh, phong or pn; chapter 10 measures the exact surface)"
+            )))
+        }
+        Geometry::Phong => Curving::Phong {
+            alpha: DEFAULT_ALPHA,
+        },
+        Geometry::Pn => Curving::PnTriangles,
+    };
+    let corners = corner_normals(&mesh, Weighting::Angle, None).normals;
+    Ok(curved::refine(&mesh, &corners, curving, args.refine)?.mesh)
+}
+
+/// Records what the mesh was traced as: the geometry, the refinement (curved meshes only) and
+/// the triangles traced (none on the exact surface).
+pub fn note_geometry(figures: &mut Figures, args: &CommonArgs, scene: &Scene) {
+    let curved = matches!(args.geometry, Geometry::Phong | Geometry::Pn);
+    let traced = (!scene.world.is_exact()).then(|| scene.mesh().triangles.len());
+    figures
+        .set("geometry", args.geometry)
+        .set("refine", curved.then_some(args.refine))
+        .set("triangles_traced", traced);
 }
 
 /// The teapot at tessellation 8: the mesh most chapters use unless told otherwise.

@@ -107,14 +107,14 @@ impl Mesh {
     }
 
     /// The mesh scaled by `scale` about the origin, then moved by `offset` (positions in f32,
-    /// as a file far from the origin would store them). The exact surface is forgotten.
+    /// as a file far from the origin would store them). The exact surface moves with it.
     pub fn transformed(&self, scale: f32, offset: Vec3) -> Mesh {
         Mesh {
             name: self.name.clone(),
             positions: self.positions.iter().map(|p| *p * scale + offset).collect(),
             triangles: self.triangles.clone(),
             true_normals: self.true_normals.clone(),
-            surface: Surface::Unknown,
+            surface: self.surface.transformed(scale, offset),
             dropped_degenerate: self.dropped_degenerate,
             color: self.color,
         }

@@ -64,6 +64,44 @@ impl Surface {
         }
     }
 
+    /// The surface scaled by `scale` about the origin, then moved by `offset` (`scale` > 0).
+    pub fn transformed(&self, scale: f32, offset: Vec3) -> Surface {
+        match self {
+            Surface::Unknown => Surface::Unknown,
+            Surface::Sphere { center, radius } => Surface::Sphere {
+                center: *center * scale + offset,
+                radius: radius * scale,
+            },
+            Surface::Torus {
+                center,
+                major,
+                minor,
+            } => Surface::Torus {
+                center: *center * scale + offset,
+                major: major * scale,
+                minor: minor * scale,
+            },
+            Surface::Patches {
+                patches,
+                triangle_patch,
+                corner_uv,
+            } => {
+                let (s, o) = (scale as f64, offset.as_dvec3());
+                let moved = patches
+                    .iter()
+                    .map(|p| BicubicPatch {
+                        points: p.points.map(|row| row.map(|q| q * s + o)),
+                    })
+                    .collect();
+                Surface::Patches {
+                    patches: Arc::new(moved),
+                    triangle_patch: triangle_patch.clone(),
+                    corner_uv: corner_uv.clone(),
+                }
+            }
+        }
+    }
+
     /// The exact area of the surface, when it is known (the limit the meshes' areas approach).
     pub fn exact_area(&self) -> Option<f64> {
         match self {

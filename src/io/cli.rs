@@ -2,10 +2,12 @@
 
 use crate::error::Result;
 use crate::io::files::image_format;
+use crate::trace::world::Geometry;
 use clap::Parser;
 use std::path::PathBuf;
 
-/// `--width --height --out --mesh --tessellation --json --samples`, shared by every chapter.
+/// `--width --height --out --mesh --tessellation --json --samples --geometry --refine`, shared
+/// by every chapter.
 #[derive(clap::Args, Debug, Clone)]
 pub struct CommonArgs {
     /// Image width in pixels (1 to 16384).
@@ -31,7 +33,19 @@ pub struct CommonArgs {
     /// Rays per pixel along each axis (1 = pixel centres; 2 = 4 rays).
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=16))]
     pub samples: u32,
+    /// What the mesh is traced as: its triangles (mesh), refined and curved by Phong
+    /// tessellation (phong) or PN triangles (pn), or the exact surface behind it (exact: teapot,
+    /// sphere and torus only).
+    #[arg(long, value_enum, default_value_t = Geometry::Mesh)]
+    pub geometry: Geometry,
+    /// With --geometry phong or pn: each triangle becomes refine × refine curved sub-triangles
+    /// (1 to 64).
+    #[arg(long, default_value_t = DEFAULT_REFINE, value_parser = clap::value_parser!(u32).range(1..=64))]
+    pub refine: u32,
 }
+
+/// `--refine`'s default: 16 sub-triangles per triangle.
+pub const DEFAULT_REFINE: u32 = 4;
 
 impl CommonArgs {
     /// `--mesh`, or the chapter's default.

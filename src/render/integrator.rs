@@ -137,7 +137,7 @@ impl Scene {
 
     /// The first thing `ray` meets. With `exclude_own`, never `leaving` itself (the acne oracle).
     fn nearest(&self, ray: &Ray, leaving: Option<Prim>, log: &mut PathLog) -> Option<Nearest> {
-        let (t_min, exclude) = self.own_exclusion(leaving);
+        let (t_min, exclude) = self.own_exclusion(ray.origin, leaving);
         let mesh_hit = self.world.intersect(ray, t_min, f32::INFINITY, exclude);
         if let Some(WorldHit::Triangle(h)) = mesh_hit {
             if Some(h.triangle) == leaving.and_then(|p| p.triangle()) {
@@ -165,11 +165,12 @@ impl Scene {
         best.map(|(_, n)| n)
     }
 
-    /// What the acne oracle keeps a ray leaving `leaving` from hitting: the nearest distance
-    /// it may hit the world at, and a triangle it may not hit. A flat triangle cannot truly be
-    /// met again, so it is excluded whole; a curved exact surface can (a concave patch), so only
-    /// the start's own neighbourhood, `OWN_NEIGHBOURHOOD` of the object's size, is.
-    fn own_exclusion(&self, leaving: Option<Prim>) -> (f32, Option<u32>) {
+    /// What the acne oracle keeps a ray from `origin`, leaving `leaving`, from hitting: the
+    /// nearest distance it may hit the world at, and a triangle it may not hit. A flat triangle
+    /// cannot truly be met again, so it is excluded whole; a curved exact surface can (a
+    /// concave patch, the spout where it meets the body), so only the start's own
+    /// neighbourhood is: `OWN_NEIGHBOURHOOD` of the object's size, plus a few ulps of the start.
+    fn own_exclusion(&self, origin: Vec3, leaving: Option<Prim>) -> (f32, Option<u32>) {
         if !self.integrator.exclude_own {
             return (0.0, None);
         }
@@ -177,7 +178,8 @@ impl Scene {
             Some(Prim::Triangle { index, .. }) => (0.0, Some(index)),
             Some(Prim::Patch { .. } | Prim::Shape) => {
                 let size = self.mesh().bounds().extent().length();
-                (OWN_NEIGHBOURHOOD * size, None)
+                let ulps = 8.0 * f32::EPSILON * origin.abs().max_element();
+                (OWN_NEIGHBOURHOOD * size + ulps, None)
             }
             _ => (0.0, None),
         }
@@ -241,15 +243,16 @@ impl Scene {
         let sphere = self.props.spheres.iter().enumerate().any(|(i, s)| {
             !(exclude_own && leaving == Prim::Sphere(i)) && s.intersect(ray, distance).is_some()
         });
-        let (t_min, exclude) = self.own_exclusion(Some(leaving));
+        let (t_min, exclude) = self.own_exclusion(ray.origin, Some(leaving));
         ground || sphere || self.world.occluded(ray, t_min, distance, exclude)
     }
 }
 
 /// The acne oracle's neighbourhood of a point on the exact surface, as a fraction of the
 /// object's size: secondary rays that hit the world nearer than this to where they start are
-/// ignored. Far above any rounding error (1e-7), far below any real second crossing.
-pub const OWN_NEIGHBOURHOOD: f32 = 1e-3;
+/// ignored. Far above the rounding of a point near the origin (1e-7); a real second crossing
+/// this near (where the spout meets the body, a ray leaving within 1e-5 of the seam) is rare.
+pub const OWN_NEIGHBOURHOOD: f32 = 1e-5;
 
 /// Where shadow rays from a mesh hit start.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, clap::ValueEnum)]

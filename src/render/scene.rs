@@ -2,16 +2,19 @@
 //! lights, seen by a camera; its material, its shading normals, and the integrator's settings.
 //! How a ray's radiance is found is the integrator's (`render::integrator`).
 
+use crate::error::Result;
+use crate::geometry::curved::{self, Curving, DEFAULT_ALPHA};
 use crate::geometry::mesh::{Bounds, Mesh};
-use crate::geometry::normals::Weighting;
+use crate::geometry::normals::{corner_normals, Weighting};
 use crate::render::camera::Camera;
 use crate::render::integrator::Integrator;
 use crate::render::material::Phong;
 use crate::render::props::{Ground, Props};
 use crate::render::surface_point::{world_point, Interpolation, ShadingNormals, SurfacePoint};
 use crate::trace::ray::Ray;
-use crate::trace::world::{World, WorldHit};
+use crate::trace::world::{Geometry, World, WorldHit};
 use glam::Vec3;
+use std::sync::Arc;
 
 /// A point light (no falloff, as in the tutorial).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -119,6 +122,44 @@ impl Scene {
     pub fn first_hit(&self, ray: &Ray) -> Option<(WorldHit, SurfacePoint)> {
         let hit = self.world.intersect(ray, 0.0, f32::INFINITY, None)?;
         Some((hit, world_point(&self.world, &hit, ray, &self.normals)))
+    }
+
+    /// The same scene with its mesh traced as `geometry` (`--geometry`): as it is; refined
+    /// into `refine × refine` sub-triangles per triangle and curved by Phong tessellation or
+    /// PN triangles, from the scene's own corner normals (a flat scene curves by its
+    /// angle-weighted vertex normals, and stays flat-shaded); or the exact surface behind it.
+    pub fn with_geometry(self, geometry: Geometry, refine: u32) -> Result<Scene> {
+        let curving = match geometry {
+            Geometry::Mesh => return Ok(self),
+            Geometry::Exact => {
+                let world = World::exact(self.world.into_mesh())?;
+                return Ok(Scene { world, ..self });
+            }
+            Geometry::Phong => Curving::Phong {
+                alpha: DEFAULT_ALPHA,
+            },
+            Geometry::Pn => Curving::PnTriangles,
+        };
+        let mesh = self.world.mesh();
+        let curved = match self.normals.corners() {
+            Some(corners) => curved::refine(mesh, corners, curving, refine)?,
+            None => {
+                let corners = corner_normals(mesh, Weighting::Angle, None).normals;
+                curved::refine(mesh, &corners, curving, refine)?
+            }
+        };
+        let normals = match &self.normals {
+            ShadingNormals::Smooth { interpolation, .. } => ShadingNormals::Smooth {
+                corners: Arc::new(curved.corners),
+                interpolation: *interpolation,
+            },
+            other => other.clone(),
+        };
+        Ok(Scene {
+            world: World::new(curved.mesh),
+            normals,
+            ..self
+        })
     }
 
     /// The same scene around another mesh (its hierarchy built anew), everything else kept.

@@ -18,6 +18,7 @@ use smoothray::render::material::Phong;
 use smoothray::render::props::Sphere;
 use smoothray::render::surface_point::gamma;
 use smoothray::trace::ray::Ray;
+use smoothray::trace::world::Geometry;
 
 const SIZE: (u32, u32) = (160, 120);
 
@@ -29,7 +30,7 @@ fn teapot() -> smoothray::geometry::mesh::Mesh {
 /// the origin (so the oracle comparison can fail), and none at the origin.
 #[test]
 fn robust_offsets_have_no_acne_and_the_naive_one_does() {
-    let rows = acne_table(&teapot(), SIZE);
+    let rows = acne_table(&teapot(), (Geometry::Mesh, 1), SIZE).unwrap();
     assert_eq!(rows.len(), 3 * 2 * TRANSLATIONS.len());
     for r in &rows {
         match (r.offset, r.translation) {

@@ -2,10 +2,12 @@
 //! oracle in which no secondary ray can hit the triangle or sphere it leaves.
 
 use super::{differing_pixels, render_logged, scene, DEFAULT_REFLECTANCE, TRANSLATIONS};
+use crate::error::Result;
 use crate::geometry::mesh::Mesh;
 use crate::render::camera::par_pixels;
 use crate::render::integrator::{RayOffset, DEFAULT_DEPTH};
 use crate::render::scene::Scene;
+use crate::trace::world::Geometry;
 use glam::Vec3;
 
 /// One line of the acne table.
@@ -13,7 +15,7 @@ use glam::Vec3;
 pub struct AcneRow {
     /// naive, waechter_binder or error_bound (pbrt-v4's).
     pub offset: RayOffset,
-    /// flat or smooth.
+    /// flat, smooth, or exact (the exact surface's own normal).
     pub shading: &'static str,
     /// How far the scene was moved from the origin, along each axis.
     pub translation: f32,
@@ -29,29 +31,36 @@ pub struct AcneRow {
     pub mean_offset: f64,
 }
 
-/// Acne of the mirror scene built from `mesh` moved by `translation`, with `offset`.
+/// Acne of the mirror scene built from `mesh` moved by `translation`, traced as `geometry`
+/// (with its `--refine`), with `offset`.
 pub fn acne_row(
     mesh: &Mesh,
     smooth: bool,
+    (geometry, refine): (Geometry, u32),
     offset: RayOffset,
     translation: f32,
     size: (u32, u32),
-) -> AcneRow {
+) -> Result<AcneRow> {
     let moved = mesh.transformed(1.0, Vec3::splat(translation));
-    let mut s = scene(moved, smooth, DEFAULT_REFLECTANCE, DEFAULT_DEPTH);
+    let mut s =
+        scene(moved, smooth, DEFAULT_REFLECTANCE, DEFAULT_DEPTH).with_geometry(geometry, refine)?;
     s.integrator.offset = offset;
     let (image, logs) = render_logged(&s, size.0, size.1);
     s.integrator.exclude_own = true;
     let (oracle, _) = render_logged(&s, size.0, size.1);
-    AcneRow {
+    Ok(AcneRow {
         offset,
-        shading: if smooth { "smooth" } else { "flat" },
+        shading: match (geometry, smooth) {
+            (Geometry::Exact, _) => "exact",
+            (_, true) => "smooth",
+            (_, false) => "flat",
+        },
         translation,
         pixels: logs.len(),
         acne_pixels: differing_pixels(&image, &oracle),
         self_hit_pixels: logs.iter().filter(|l| l.self_hits > 0).count(),
         mean_offset: mean_offset(&s, size),
-    }
+    })
 }
 
 /// The mean distance `scene.offset` moves the origins of rays leaving primary mesh hits.
@@ -73,21 +82,31 @@ fn mean_offset(scene: &Scene, size: (u32, u32)) -> f64 {
     format!("{mean:.3e}").parse().unwrap_or(mean)
 }
 
-/// The acne table: every offset × flat and smooth × every translation.
-pub fn acne_table(mesh: &Mesh, size: (u32, u32)) -> Vec<AcneRow> {
+/// The acne table: every offset × flat and smooth (the exact surface has one shading) × every
+/// translation.
+pub fn acne_table(
+    mesh: &Mesh,
+    geometry: (Geometry, u32),
+    size: (u32, u32),
+) -> Result<Vec<AcneRow>> {
+    let shadings: &[bool] = if geometry.0 == Geometry::Exact {
+        &[true]
+    } else {
+        &[false, true]
+    };
     let mut rows = Vec::new();
     for offset in [
         RayOffset::Naive,
         RayOffset::WaechterBinder,
         RayOffset::ErrorBound,
     ] {
-        for smooth in [false, true] {
+        for &smooth in shadings {
             for t in TRANSLATIONS {
-                rows.push(acne_row(mesh, smooth, offset, t, size));
+                rows.push(acne_row(mesh, smooth, geometry, offset, t, size)?);
             }
         }
     }
-    rows
+    Ok(rows)
 }
 
 /// The acne table for people.

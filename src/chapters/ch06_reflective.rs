@@ -29,7 +29,7 @@ pub mod acne;
 pub mod terminator;
 
 pub use acne::{acne_row, acne_table, acne_text, AcneRow};
-pub use terminator::{terminator_row, terminator_table, terminator_text, TerminatorRow};
+pub use terminator::{terminator_row, terminator_table, terminator_text, Near, TerminatorRow};
 
 /// The chapter's mirror: chrome, reflectance 0.8.
 pub const DEFAULT_REFLECTANCE: f32 = Phong::CHROME.reflectance;

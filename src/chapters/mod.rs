@@ -12,6 +12,7 @@ pub mod ch06_reflective;
 pub mod ch07_speed_vs_accuracy;
 pub mod ch08_acceleration;
 pub mod ch09_stability;
+pub mod ch10_curved_silhouettes;
 pub mod common;
 pub mod goldens;
 
@@ -132,5 +133,21 @@ pub const CHAPTERS: &[Chapter] = &[
         key_figure: "watertight_leaks",
         idea: "Rays aimed exactly where methods fail: shared edges and vertices, far from the origin, at tiny and huge scales.",
         goldens: &[&ch09_stability::GOLDEN],
+    },
+    Chapter {
+        number: 10,
+        name: "ch10_curved_silhouettes",
+        // The tour measures at 320 × 240 so that it stays quick; the chapter alone measures at
+        // its image size.
+        run: |a| ch10_curved_silhouettes::run(a, Some((320, 240))),
+        key_figure: "exact",
+        idea: "The exact teapot traced directly, and meshes curved by Phong tessellation and PN triangles: the outline measured against the truth.",
+        goldens: &[
+            &ch10_curved_silhouettes::FLAT,
+            &ch10_curved_silhouettes::SMOOTH,
+            &ch10_curved_silhouettes::PHONG,
+            &ch10_curved_silhouettes::PN,
+            &ch10_curved_silhouettes::EXACT,
+        ],
     },
 ];

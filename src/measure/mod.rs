@@ -5,9 +5,11 @@
 //! - [`image_diff`]: how two images differ: SSIM, RMS, changed pixels, FLIP.
 //! - [`silhouette`]: which pixels meet the object, and how two outlines disagree.
 //! - [`position_error`]: how far a mesh lies from its exact patches.
+//! - [`exact_stability`]: where the exact intersector misses or finds the wrong root.
 //! - [`cost`]: median timings, thread pools of a given size, peak memory.
 
 pub mod cost;
+pub mod exact_stability;
 pub mod image_diff;
 pub mod normal_error;
 pub mod position_error;

@@ -5,6 +5,7 @@
 use crate::render::camera::{par_pixels, Camera};
 use crate::trace::bvh::Bvh;
 use crate::trace::patches::ExactPatches;
+use crate::trace::world::World;
 
 /// Per pixel, whether the ray through its centre meets the object.
 pub type Mask = Vec<bool>;
@@ -14,6 +15,14 @@ pub fn mesh_mask(bvh: &Bvh, camera: &Camera, width: u32, height: u32) -> Mask {
     par_pixels(width, height, "mesh mask", |x, y| {
         let ray = camera.ray(x as f32 + 0.5, y as f32 + 0.5, width, height);
         bvh.intersect(&ray, f32::INFINITY).is_some()
+    })
+}
+
+/// The mask of whatever `world` traces (triangles or the exact surface), seen by `camera`.
+pub fn world_mask(world: &World, camera: &Camera, width: u32, height: u32) -> Mask {
+    par_pixels(width, height, "mask", |x, y| {
+        let ray = camera.ray(x as f32 + 0.5, y as f32 + 0.5, width, height);
+        world.intersect(&ray, 0.0, f32::INFINITY, None).is_some()
     })
 }
 

@@ -18,12 +18,14 @@ fn tmp(name: &str) -> PathBuf {
 
 const CH01: &str = env!("CARGO_BIN_EXE_ch01_cross_product");
 const CH02: &str = env!("CARGO_BIN_EXE_ch02_flat_shading");
+const CH05: &str = env!("CARGO_BIN_EXE_ch05_smooth_shading");
 const CH06: &str = env!("CARGO_BIN_EXE_ch06_reflective");
 const CH07: &str = env!("CARGO_BIN_EXE_ch07_speed_vs_accuracy");
 const COMPARE: &str = env!("CARGO_BIN_EXE_compare");
 const UPDATE_GOLDENS: &str = env!("CARGO_BIN_EXE_update_goldens");
 const CH08: &str = env!("CARGO_BIN_EXE_ch08_acceleration");
 const CH09: &str = env!("CARGO_BIN_EXE_ch09_stability");
+const CH10: &str = env!("CARGO_BIN_EXE_ch10_curved_silhouettes");
 
 #[test]
 fn ch01_json_reports_the_teapot_figures() {
@@ -151,6 +153,8 @@ fn help_lists_the_shared_flags() {
         "--mesh",
         "--tessellation",
         "--json",
+        "--geometry",
+        "--refine",
     ] {
         assert!(text.contains(flag), "--help lacks {flag}");
     }
@@ -509,4 +513,94 @@ fn an_obj_renders_in_its_material_colour() {
     let (v, teapot) = render("teapot", "red.png");
     assert_eq!(v["material_color_from"], "default");
     assert_eq!(green(&teapot), 0);
+}
+
+#[test]
+fn geometry_exact_without_an_exact_surface_exits_1_and_curved_obj_meshes_render() {
+    let obj = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/with_mtl.obj");
+    let out = tmp("curved_obj.png");
+    let out = out.to_str().unwrap();
+    let size = ["--width", "32", "--height", "24", "--out", out];
+    let exact = [&["--geometry", "exact", "--mesh", obj][..], &size].concat();
+    assert_one_line_error(&run(CH02, &exact), "has no exact surface");
+    let cube = [&["--geometry", "exact", "--mesh", "cube"][..], &size].concat();
+    assert_one_line_error(&run(CH05, &cube), "mesh 'cube' has no exact surface");
+    assert_one_line_error(&run(CH02, &["--refine", "0"]), "--refine");
+    assert_one_line_error(&run(CH02, &["--geometry", "bezier"]), "--geometry");
+    // Phong and PN curve any mesh, an OBJ file's too: the triangles multiply by refine².
+    for (geometry, refine) in [("phong", 3u32), ("pn", 2)] {
+        let k = refine.to_string();
+        let args = [
+            &[
+                "--json",
+                "--geometry",
+                geometry,
+                "--refine",
+                &k,
+                "--mesh",
+                obj,
+            ][..],
+            &size,
+        ];
+        let o = run(CH02, &args.concat());
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(v["geometry"], geometry);
+        assert_eq!(v["refine"], refine);
+        let flat = run(CH02, &[&["--json", "--mesh", obj][..], &size].concat());
+        let flat: serde_json::Value = serde_json::from_slice(&flat.stdout).unwrap();
+        assert_eq!(
+            v["triangles"].as_u64().unwrap(),
+            flat["triangles"].as_u64().unwrap() * (refine * refine) as u64
+        );
+    }
+}
+
+#[test]
+fn ch10_prints_rows_and_the_exact_figures_as_json() {
+    let out = tmp("ch10.png");
+    let o = run(
+        CH10,
+        &[
+            "--json",
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 4 * 5 + 1);
+    for key in [
+        "geometry",
+        "tessellation",
+        "refine",
+        "triangles",
+        "silhouette_pixels",
+        "silhouette_per_mille",
+        "max_position_error",
+        "mean_deg",
+        "p95_deg",
+        "max_deg",
+        "terminator_percent",
+        "ns_per_ray",
+    ] {
+        assert!(
+            rows.iter().all(|r| r.get(key).is_some()),
+            "a row lacks {key}"
+        );
+    }
+    let exact = rows.last().unwrap();
+    assert_eq!(exact["geometry"], "exact");
+    assert_eq!(exact["silhouette_pixels"], 0);
+    assert!(v["exact"]["ns_per_ray"].as_f64().unwrap() > 0.0);
+    assert_eq!(v["exact"]["stability"].as_array().unwrap().len(), 2);
+    let strip = image::open(&out).unwrap();
+    assert_eq!(strip.height(), 24, "panels are half the image size");
+    assert!(out.with_file_name("ch10_silhouette_vs_cost.png").exists());
+    assert_one_line_error(&run(CH10, &["--geometry", "pn"]), "chapter 10 measures");
 }

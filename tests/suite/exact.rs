@@ -160,120 +160,28 @@ fn the_exact_teapot_fits_in_a_megabyte() {
     );
 }
 
-/// Rays aimed at a 9 × 9 grid of points on every patch, its edges, its collapsed poles and the
-/// seams included, from outside along the normal and tilted up to 80° off it, and grazing rays
-/// skimming each point at 2° below its tangent plane: none misses, none finds a root beyond the
-/// point it was aimed at, none is non-finite. Points on the teapot's open boundary are left out.
+/// Rays aimed at a 9 × 9 grid of points on every patch (edges, collapsed poles and seams
+/// included) along the normal, tilted up to 80° and grazing 2° below the tangent plane, judged
+/// against a reference root on the f32 ray as traced: at the origin and moved 1e3 away, none
+/// misses, none is non-finite, and no steep ray returns a root beyond the nearest.
 #[test]
-fn aimed_and_grazing_rays_find_their_point() {
-    /// The last direction of each point is the grazing one.
-    const GRAZING: usize = 9;
-    use glam::DVec3;
-    use smoothray::geometry::bezier::BicubicPatch;
-    use std::sync::Arc;
-    // At the origin only: moved 10³ away, an f32 ray aimed at a point misses it by up to 1e-5
-    // of the teapot's size, which a grazing ray turns into a miss or a later root that is no
-    // fault of the intersector; judging those needs a reference on the rounded ray itself.
-    for offset in [DVec3::ZERO] {
-        let patches: Vec<BicubicPatch> = teapot_patches()
-            .iter()
-            .map(|p| BicubicPatch {
-                points: p.points.map(|row| row.map(|q| q + offset)),
-            })
-            .collect();
-        let exact = ExactPatches::new(Arc::new(patches.clone()));
-        let (mut rays, mut misses, mut beyond, mut non_finite) = (0, 0, 0, 0);
-        // Grazing rays whose root is past the point, and how far past (relative to t).
-        let (mut grazing_beyond, mut worst_grazing) = (0, 0.0f64);
-        // The teapot's open boundary (rim, spout tip, lid edge, handle ends): patch edges no
-        // other patch shares. A tilted ray aimed at such an edge may rightly pass just outside
-        // it, so points on those edges are left out; seams and poles are kept.
-        let near = |a: DVec3, b: DVec3| (a - b).length() < 1e-9 * (1.0 + a.length());
-        let edge_point = |q: &BicubicPatch, e: usize, x: f64| {
-            let (u, v) = [(0.0, x), (1.0, x), (x, 0.0), (x, 1.0)][e];
-            q.evaluate(u, v).0
-        };
-        let open: Vec<[bool; 4]> = (0..patches.len())
-            .map(|k| {
-                std::array::from_fn(|e| {
-                    let mid = edge_point(&patches[k], e, 0.5);
-                    !(0..patches.len()).any(|other| {
-                        other != k
-                            && (0..4).any(|f| {
-                                (0..=8).any(|m| {
-                                    near(edge_point(&patches[other], f, m as f64 / 8.0), mid)
-                                })
-                            })
-                    }) && !near(edge_point(&patches[k], e, 0.0), mid)
-                })
-            })
-            .collect();
-        for (k, patch) in patches.iter().enumerate() {
-            for i in 0..=8 {
-                for j in 0..=8 {
-                    let (u, v) = (i as f64 / 8.0, j as f64 / 8.0);
-                    let (p, su, _) = patch.evaluate(u, v);
-                    let on = [i == 0, i == 8, j == 0, j == 8];
-                    if (0..4).any(|e| on[e] && open[k][e]) {
-                        continue;
-                    }
-                    let n = patch.normal(u, v);
-                    let tangent = (su - su.dot(n) * n)
-                        .try_normalize()
-                        .unwrap_or(n.any_orthonormal_vector());
-                    let side = n.cross(tangent);
-                    let mut directions: Vec<DVec3> = [0.0f64, 40.0, 80.0]
-                        .iter()
-                        .flat_map(|deg| {
-                            let r = deg.to_radians();
-                            [tangent, side, -tangent].map(|t| -(n * r.cos() + t * r.sin()))
-                        })
-                        .collect();
-                    // Grazing: 2° below the tangent plane, skimming towards the point.
-                    directions
-                        .push(-(tangent * 2f64.to_radians().cos() + n * 2f64.to_radians().sin()));
-                    for (kind, d) in directions.into_iter().enumerate() {
-                        let distance = 0.5;
-                        let origin = p - d * distance;
-                        let ray = Ray::new(origin.as_vec3(), d.as_vec3());
-                        rays += 1;
-                        // The f32 ray passes within its rounding of the point aimed at.
-                        let slack = 1e-6 * (1.0 + origin.abs().max_element()) / distance;
-                        match exact.intersect(&ray, 0.0, f64::INFINITY) {
-                            None => misses += 1,
-                            Some(h) if !(h.t.is_finite() && h.u.is_finite() && h.v.is_finite()) => {
-                                non_finite += 1
-                            }
-                            Some(h) if h.t > distance * (1.0 + slack) + 1e-6 => {
-                                if kind == GRAZING {
-                                    grazing_beyond += 1;
-                                    worst_grazing = worst_grazing.max(h.t / distance - 1.0);
-                                } else {
-                                    beyond += 1;
-                                }
-                            }
-                            Some(_) => {}
-                        }
-                    }
-                }
-            }
-        }
-        eprintln!(
-            "offset {offset}: {rays} rays, {misses} misses, {beyond} beyond the point, \
-             {non_finite} non-finite; grazing: {grazing_beyond} beyond, by {worst_grazing:.1e} of t"
-        );
+fn aimed_and_grazing_rays_find_the_nearest_root() {
+    use smoothray::measure::exact_stability::aimed_ray_counts;
+    for offset in [0.0, 1e3] {
+        let c = aimed_ray_counts(&teapot_patches(), offset);
+        eprintln!("{c:?}");
         assert_eq!(
-            (misses, beyond, non_finite),
-            (0, 0, 0),
-            "offset {offset}, {rays} rays"
+            c.rays, 24480,
+            "every grid point of every patch, open edges left out"
         );
+        assert_eq!((c.misses, c.non_finite), (0, 0), "{c:?}");
         // A grazing ray can dip into a curved piece and out again within a thousandth of its
-        // length (at the spout's seam, 2 of these rays); there the far root may still be
-        // returned. Known and bounded: never past the dip.
-        assert!(
-            worst_grazing < 2e-3,
-            "offset {offset}: {grazing_beyond} grazing rays beyond, by {worst_grazing}"
-        );
+        // length (at the spout's seam, 2 rays at the origin); there the far root is returned.
+        // Known and bounded: only grazing rays, never past the dip.
+        assert_eq!(c.wrong_roots, c.grazing_wrong_roots, "{c:?}");
+        assert!(c.grazing_wrong_roots <= 2 && c.worst_excess < 2e-3, "{c:?}");
+        // The reference must judge nearly every ray, or the counts say little.
+        assert!(c.unjudged * 50 < c.rays, "{c:?}");
     }
 }
 
@@ -320,6 +228,85 @@ fn the_exact_sphere_and_torus_are_traced_as_formulas() {
         for pair in coarse.windows(2) {
             let ratio = pair[0] as f64 / pair[1].max(1) as f64;
             assert!((3.0..5.5).contains(&ratio), "{name}: {coarse:?}");
+        }
+    }
+}
+
+/// Chapter 10's table: the exact render is its own reference; every rung's outline converges
+/// to it, curved meshes beat the flat-sided mesh at the same tessellation, and the exact
+/// surface's hits are on the surface.
+#[test]
+fn chapter_10_rungs_converge_to_the_exact_outline() {
+    use smoothray::chapters::ch10_curved_silhouettes::table;
+    use smoothray::trace::world::Geometry;
+    let rows = table(&[2, 4, 8], 4, (160, 120)).unwrap();
+    let find = |g: Geometry, shading: &str, n: u32| {
+        rows.iter()
+            .find(|r| r.geometry == g && r.shading == shading && r.tessellation == Some(n))
+            .unwrap()
+    };
+    let exact = rows.last().unwrap();
+    assert_eq!(exact.geometry, Geometry::Exact);
+    assert_eq!(exact.silhouette_pixels, 0);
+    assert!(exact.max_position_error < 1e-5, "{exact:?}");
+    assert!(exact.max_deg < 1e-3, "{exact:?}");
+    for (g, shading) in [
+        (Geometry::Mesh, "smooth"),
+        (Geometry::Phong, "smooth"),
+        (Geometry::Pn, "smooth"),
+    ] {
+        let [a, b, c] = [2, 4, 8].map(|n| find(g, shading, n));
+        assert!(
+            a.silhouette_pixels > b.silhouette_pixels && b.silhouette_pixels > c.silhouette_pixels,
+            "{g:?}: {} {} {}",
+            a.silhouette_pixels,
+            b.silhouette_pixels,
+            c.silhouette_pixels
+        );
+        assert!(a.max_position_error > c.max_position_error, "{g:?}");
+    }
+    for n in [2, 4, 8] {
+        let mesh = find(Geometry::Mesh, "smooth", n);
+        assert_eq!(
+            mesh.silhouette_pixels,
+            find(Geometry::Mesh, "flat", n).silhouette_pixels
+        );
+        for g in [Geometry::Phong, Geometry::Pn] {
+            let curved = find(g, "smooth", n);
+            assert!(
+                curved.silhouette_pixels < mesh.silhouette_pixels,
+                "{g:?} at n = {n}: {} against the mesh's {}",
+                curved.silhouette_pixels,
+                mesh.silhouette_pixels
+            );
+            assert_eq!(curved.triangles, mesh.triangles.map(|t| t * 16));
+        }
+    }
+    // The coarse smooth mesh's terminator shows on lit samples; the exact surface keeps only
+    // real contact shadows.
+    assert!(find(Geometry::Mesh, "smooth", 2).terminator_percent > exact.terminator_percent + 1.0);
+}
+
+/// Chapter 6's mirror on the exact surface: no acne against the oracle at the origin and at
+/// 1e3, with either robust offset.
+#[test]
+fn the_exact_mirror_has_no_acne() {
+    use smoothray::chapters::ch06_reflective::acne_row;
+    use smoothray::render::integrator::RayOffset;
+    use smoothray::trace::world::Geometry;
+    let mesh = teapot(8).unwrap();
+    for offset in [RayOffset::ErrorBound, RayOffset::WaechterBinder] {
+        for translation in [0.0, 1e3] {
+            let row = acne_row(
+                &mesh,
+                true,
+                (Geometry::Exact, 1),
+                offset,
+                translation,
+                (96, 72),
+            )
+            .unwrap();
+            assert_eq!(row.acne_pixels, 0, "{row:?}");
         }
     }
 }

@@ -6,7 +6,7 @@ use glam::Vec3;
 use smoothray::chapters::goldens::{self, golden_render, Golden, TOLERANCE};
 use smoothray::chapters::{
     ch01_cross_product, ch02_flat_shading, ch03_vertex_normals, ch04_uv_vs_barycentric,
-    ch05_smooth_shading, ch06_reflective, ch09_stability, CHAPTERS,
+    ch05_smooth_shading, ch06_reflective, ch09_stability, ch10_curved_silhouettes, CHAPTERS,
 };
 use smoothray::measure::image_diff::compare;
 use smoothray::tools::golden;
@@ -109,7 +109,8 @@ fn each_chapter_changes_the_image() {
     use ch06_reflective::{BELOW_SURFACE_UNBENT, FLAT, SMOOTH, TERMINATOR_FLAT, TERMINATOR_HANIKA};
     /// The most pixels rounding noise changes in any golden (measured: 0.098%).
     const NOISE_CHANGED: f64 = 0.001;
-    let steps: [(&Golden, &Golden, bool); 8] = [
+    use ch10_curved_silhouettes as ch10;
+    let steps: [(&Golden, &Golden, bool); 12] = [
         (
             &ch01_cross_product::GOLDEN,
             &ch02_flat_shading::GOLDEN,
@@ -130,6 +131,10 @@ fn each_chapter_changes_the_image() {
         (&FLAT, &SMOOTH, true),
         (&SMOOTH, &BELOW_SURFACE_UNBENT, false),
         (&TERMINATOR_FLAT, &TERMINATOR_HANIKA, true),
+        (&ch10::FLAT, &ch10::SMOOTH, true),
+        (&ch10::SMOOTH, &ch10::PHONG, true),
+        (&ch10::PHONG, &ch10::PN, true),
+        (&ch10::PN, &ch10::EXACT, true),
     ];
     let mut recorded = serde_json::Map::new();
     for (before, after, beyond_tolerance) in steps {

@@ -1,0 +1,439 @@
+//! Chapter 10 — the silhouette: the exact teapot traced directly, and meshes curved by Phong
+//! tessellation and PN triangles, all measured against the exact surface.
+//!
+//! After chapter 5 the facets are gone but the outline is still a polygon. Here the reference is
+//! no longer a fine mesh: it is Newell's 32 Bézier patches, traced with no tessellation. Every
+//! rung (flat mesh, smooth mesh, Phong, PN) at teapot tessellations 1 … 16 is measured against
+//! it: the silhouette (pixels whose hit or miss differs), the largest distance to the surface,
+//! the shading normal's error, the shadow terminator, and the cost.
+
+use super::goldens::{Golden, GOLDEN_SAMPLES, GOLDEN_SIZE, TOLERANCE};
+use crate::error::Result;
+use crate::geometry::normals::Weighting;
+use crate::geometry::teapot::{teapot, teapot_patches};
+use crate::io::cli::CommonArgs;
+use crate::io::figures::Figures;
+use crate::io::files::{beside, write_image};
+use crate::measure::cost::{elapsed_ms, median_time};
+use crate::measure::exact_stability::{aimed_ray_counts, StabilityCounts};
+use crate::measure::normal_error::normal_error;
+use crate::measure::position_error::max_distance_to_patches;
+use crate::measure::silhouette::{silhouette_error, world_mask, Mask};
+use crate::measure::stats::{angle_deg, AngleStats};
+use crate::render::camera::par_pixels;
+use crate::render::scene::Scene;
+use crate::render::surface_point::{Interpolation, Prim};
+use crate::trace::world::Geometry;
+use image::RgbImage;
+use std::time::Instant;
+
+mod picture;
+pub use picture::{marked_panel, strip};
+
+/// Teapot tessellations measured.
+pub const TESSELLATIONS: [u32; 5] = [1, 2, 4, 8, 16];
+/// The tessellation the picture shows: coarse enough that every outline is visibly wrong.
+pub const PICTURE_TESSELLATION: u32 = 2;
+/// The teapot the exact scene is framed by (its camera, lights and ground frame every rung).
+const FRAMING_TESSELLATION: u32 = 8;
+/// A blocked shadow ray counts as the terminator's when its blocker is this near its start, as a
+/// fraction of the teapot's height: one distance for every rung, since the exact surface has no
+/// facets to measure by. What the exact surface still shows is real contact shadow.
+pub const TERMINATOR_RADIUS: f32 = 0.25;
+/// Timed passes over the primary rays per rung; the median is reported.
+const TIMING_REPS: usize = 3;
+/// Where the stability counts move the teapot (along each axis).
+pub const STABILITY_OFFSETS: [f64; 2] = [0.0, 1e3];
+
+/// One rung: what the teapot is traced as, and how it is shaded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Rung {
+    /// mesh, phong, pn or exact.
+    pub geometry: Geometry,
+    /// Flat (face normals) or smooth (corner normals blended); the exact surface has its own.
+    pub smooth: bool,
+}
+
+/// The rungs, coarsest idea first.
+pub const RUNGS: [Rung; 4] = [
+    Rung {
+        geometry: Geometry::Mesh,
+        smooth: false,
+    },
+    Rung {
+        geometry: Geometry::Mesh,
+        smooth: true,
+    },
+    Rung {
+        geometry: Geometry::Phong,
+        smooth: true,
+    },
+    Rung {
+        geometry: Geometry::Pn,
+        smooth: true,
+    },
+];
+
+impl Rung {
+    /// The exact surface.
+    pub const EXACT: Rung = Rung {
+        geometry: Geometry::Exact,
+        smooth: true,
+    };
+
+    /// flat, smooth or exact.
+    pub fn shading(&self) -> &'static str {
+        match (self.geometry, self.smooth) {
+            (Geometry::Exact, _) => "exact",
+            (_, true) => "smooth",
+            (_, false) => "flat",
+        }
+    }
+}
+
+/// The exact teapot in the standard scene: the reference every rung is framed by and
+/// measured against.
+pub fn reference_scene() -> Result<Scene> {
+    let framing = teapot(FRAMING_TESSELLATION)?;
+    Scene::smooth(framing, Weighting::Area, None, Interpolation::Barycentric)
+        .with_geometry(Geometry::Exact, 1)
+}
+
+/// The teapot at tessellation `n` traced as `rung` (curved meshes refined `refine` times), in
+/// the reference's camera, lights and ground.
+pub fn rung_scene(reference: &Scene, rung: Rung, n: u32, refine: u32) -> Result<Scene> {
+    let mesh = teapot(n)?;
+    let scene = if rung.smooth {
+        Scene::smooth(mesh, Weighting::Area, None, Interpolation::Barycentric)
+    } else {
+        Scene::standard(mesh)
+    }
+    .with_geometry(rung.geometry, refine)?;
+    Ok(Scene {
+        camera: reference.camera,
+        lights: reference.lights.clone(),
+        props: reference.props.clone(),
+        ..scene
+    })
+}
+
+/// One line of the table.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Row {
+    /// mesh, phong, pn or exact.
+    pub geometry: Geometry,
+    /// flat, smooth or exact.
+    pub shading: &'static str,
+    /// Teapot tessellation (none for the exact surface).
+    pub tessellation: Option<u32>,
+    /// Sub-triangles per triangle edge (curved meshes; 1 for the mesh; none for exact).
+    pub refine: Option<u32>,
+    /// Triangles traced (none for the exact surface).
+    pub triangles: Option<usize>,
+    /// Object pixels of the exact render.
+    pub object_pixels: usize,
+    /// Pixels whose hit or miss differs from the exact render.
+    pub silhouette_pixels: usize,
+    /// `silhouette_pixels` per 1000 object pixels.
+    pub silhouette_per_mille: f64,
+    /// Largest distance from the geometry to the exact surface (sampled on every triangle;
+    /// for the exact surface, from each hit to the ray), as a fraction of the teapot's height.
+    pub max_position_error: f64,
+    /// Mean angle between the shading normal and the exact normal at hit pixels, in degrees.
+    pub mean_deg: f64,
+    /// Its 95th percentile.
+    pub p95_deg: f64,
+    /// Its largest value.
+    pub max_deg: f64,
+    /// Lit-side shadow samples blocked within `TERMINATOR_RADIUS` of their start, in percent.
+    pub terminator_percent: f64,
+    /// Time to refine and build the hierarchy (or the patches' quadtrees), in milliseconds.
+    pub build_ms: f64,
+    /// Time per primary ray (pixel centres, median of `TIMING_REPS` passes), in nanoseconds.
+    pub ns_per_ray: f64,
+    /// Bytes the tracer holds (BVH nodes or quadtrees; not the mesh).
+    pub tracer_bytes: usize,
+}
+
+/// Measures `scene` (rung `rung` at tessellation `n`) against the exact mask `exact`.
+fn measure(scene: &Scene, rung: Rung, n: u32, refine: u32, exact: &Mask, size: (u32, u32)) -> Row {
+    let (w, h) = size;
+    let height = teapot_height(scene);
+    let silhouette = silhouette_error(exact, &world_mask(&scene.world, &scene.camera, w, h));
+    let is_exact = scene.world.is_exact();
+    let (position, normals) = if is_exact {
+        exact_accuracy(scene, size)
+    } else {
+        let position = max_distance_to_patches(scene.mesh()).unwrap_or(f64::NAN);
+        (position, normal_error(scene, w, h, &scene.normals))
+    };
+    let near = super::ch06_reflective::Near::Distance(TERMINATOR_RADIUS * height as f32);
+    let terminator = super::ch06_reflective::terminator_row(scene, n, size, near);
+    let curved = matches!(rung.geometry, Geometry::Phong | Geometry::Pn);
+    Row {
+        geometry: rung.geometry,
+        shading: rung.shading(),
+        tessellation: (!is_exact).then_some(n),
+        refine: (!is_exact).then_some(if curved { refine } else { 1 }),
+        triangles: (!is_exact).then(|| scene.mesh().triangles.len()),
+        object_pixels: silhouette.object_pixels,
+        silhouette_pixels: silhouette.silhouette_pixels,
+        silhouette_per_mille: round(silhouette.silhouette_per_mille, 3),
+        max_position_error: significant(position / height),
+        mean_deg: round(normals.mean_deg, 4),
+        p95_deg: round(normals.p95_deg, 4),
+        max_deg: round(normals.max_deg, 4),
+        terminator_percent: terminator.blocked_percent,
+        build_ms: 0.0,
+        ns_per_ray: ns_per_primary_ray(scene, size),
+        tracer_bytes: scene.world.tracer_bytes(),
+    }
+}
+
+/// The exact surface's own errors, measured rather than assumed: per hit pixel, the distance
+/// from the patch point S(u, v) to the ray, and the angle between the rendered normal (f32)
+/// and the patch's analytic normal (f64).
+fn exact_accuracy(scene: &Scene, (w, h): (u32, u32)) -> (f64, AngleStats) {
+    let per_pixel = par_pixels(w, h, "exact accuracy", |x, y| {
+        let ray = scene.camera.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
+        let (hit, sp) = scene.first_hit(&ray)?;
+        let Prim::Patch { index, uv } = sp.prim else {
+            return None;
+        };
+        let patch = &scene.world.patches()?.patches()[index as usize];
+        let (p, _, _) = patch.evaluate(uv[0], uv[1]);
+        let on_ray = ray.origin.as_dvec3() + hit.t() as f64 * ray.direction.as_dvec3();
+        let truth = patch.normal(uv[0], uv[1]).as_vec3();
+        let n = if sp.front_face {
+            sp.shading_normal
+        } else {
+            -sp.shading_normal
+        };
+        Some(((p - on_ray).length(), angle_deg(n, truth)))
+    });
+    let hits: Vec<(f64, f64)> = per_pixel.into_iter().flatten().collect();
+    let distance = hits.iter().map(|h| h.0).fold(0.0, f64::max);
+    let angles: Vec<f64> = hits.iter().map(|h| h.1).collect();
+    (distance, AngleStats::of(&angles))
+}
+
+/// The teapot's height (its exact bounds' y extent).
+fn teapot_height(scene: &Scene) -> f64 {
+    let bounds = scene.mesh().surface.exact_bounds();
+    bounds.map_or(1.0, |b| b.extent().y as f64)
+}
+
+/// Nanoseconds per primary ray through the pixel centres, nearest hit only.
+fn ns_per_primary_ray(scene: &Scene, (w, h): (u32, u32)) -> f64 {
+    let rays: Vec<_> = (0..w * h)
+        .map(|p| {
+            let (x, y) = ((p % w) as f32 + 0.5, (p / w) as f32 + 0.5);
+            scene.camera.ray(x, y, w, h)
+        })
+        .collect();
+    let (seconds, hits) = median_time(TIMING_REPS, || {
+        rays.iter()
+            .filter(|r| scene.world.intersect(r, 0.0, f32::INFINITY, None).is_some())
+            .count()
+    });
+    std::hint::black_box(hits);
+    round(seconds * 1e9 / rays.len().max(1) as f64, 1)
+}
+
+/// `x` rounded to `digits` decimals (figures that noise would churn).
+fn round(x: f64, digits: i32) -> f64 {
+    let k = 10f64.powi(digits);
+    (x * k).round() / k
+}
+
+/// `x` to three significant digits.
+fn significant(x: f64) -> f64 {
+    format!("{x:.2e}").parse().unwrap_or(x)
+}
+
+/// The table: every rung at every tessellation in `tessellations`, then the exact surface.
+pub fn table(tessellations: &[u32], refine: u32, size: (u32, u32)) -> Result<Vec<Row>> {
+    let reference = reference_scene()?;
+    let exact = world_mask(&reference.world, &reference.camera, size.0, size.1);
+    let mut rows = Vec::new();
+    for &n in tessellations {
+        for rung in RUNGS {
+            let start = Instant::now();
+            let scene = rung_scene(&reference, rung, n, refine)?;
+            let build_ms = elapsed_ms(start);
+            rows.push(Row {
+                build_ms,
+                ..measure(&scene, rung, n, refine, &exact, size)
+            });
+        }
+    }
+    let start = Instant::now();
+    let scene = rung_scene(&reference, Rung::EXACT, FRAMING_TESSELLATION, refine)?;
+    let build_ms = elapsed_ms(start);
+    rows.push(Row {
+        build_ms,
+        ..measure(
+            &scene,
+            Rung::EXACT,
+            FRAMING_TESSELLATION,
+            refine,
+            &exact,
+            size,
+        )
+    });
+    Ok(rows)
+}
+
+/// The table for people.
+pub fn table_text(rows: &[Row]) -> String {
+    let mut out = format!(
+        "  {:<6} {:<7} {:>2} {:>2} {:>9} {:>7} {:>8} {:>9} {:>7} {:>7} {:>6} {:>9} {:>7}\n",
+        "geom",
+        "shading",
+        "n",
+        "k",
+        "triangles",
+        "sil_px",
+        "sil_‰",
+        "pos_err",
+        "mean°",
+        "p95°",
+        "term%",
+        "build_ms",
+        "ns/ray"
+    );
+    for r in rows {
+        let g = serde_json::to_value(r.geometry).unwrap_or_default();
+        let opt = |x: Option<u32>| x.map_or("-".into(), |v| v.to_string());
+        out += &format!(
+            "  {:<6} {:<7} {:>2} {:>2} {:>9} {:>7} {:>8.2} {:>9.2e} {:>7.3} {:>7.3} {:>6.2} {:>9.1} {:>7.0}\n",
+            g.as_str().unwrap_or(""),
+            r.shading,
+            opt(r.tessellation),
+            opt(r.refine),
+            r.triangles.map_or("-".into(), |t| t.to_string()),
+            r.silhouette_pixels,
+            r.silhouette_per_mille,
+            r.max_position_error,
+            r.mean_deg,
+            r.p95_deg,
+            r.terminator_percent,
+            r.build_ms,
+            r.ns_per_ray
+        );
+    }
+    out
+}
+
+/// The exact intersector's figures: cost, memory and the stability counts.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ExactFigures {
+    /// Nanoseconds per primary ray on the exact teapot.
+    pub ns_per_ray: f64,
+    /// The same for the n = 8 smooth mesh, measured in the same run.
+    pub mesh_n8_ns_per_ray: f64,
+    /// `ns_per_ray / mesh_n8_ns_per_ray` (the target is at most 5).
+    pub ratio_to_mesh_n8: f64,
+    /// Bytes of the 32 patches and their quadtrees (the target is under 1 MB).
+    pub memory_bytes: usize,
+    /// Rays aimed at every patch, at the origin and moved 1e3 away.
+    pub stability: Vec<StabilityCounts>,
+}
+
+/// Measures the exact intersector: `rows` must hold the exact row and the n = 8 smooth mesh's.
+pub fn exact_figures(rows: &[Row]) -> ExactFigures {
+    let exact = rows.iter().find(|r| r.geometry == Geometry::Exact);
+    let mesh = rows.iter().find(|r| {
+        r.geometry == Geometry::Mesh && r.shading == "smooth" && r.tessellation == Some(8)
+    });
+    let (e, m) = (
+        exact.map_or(f64::NAN, |r| r.ns_per_ray),
+        mesh.map_or(f64::NAN, |r| r.ns_per_ray),
+    );
+    let patches = teapot_patches();
+    ExactFigures {
+        ns_per_ray: e,
+        mesh_n8_ns_per_ray: m,
+        ratio_to_mesh_n8: round(e / m, 2),
+        memory_bytes: exact.map_or(0, |r| r.tracer_bytes),
+        stability: STABILITY_OFFSETS
+            .iter()
+            .map(|&o| aimed_ray_counts(&patches, o))
+            .collect(),
+    }
+}
+
+/// The golden of one panel of the strip: rung `rung` at the picture's tessellation.
+fn panel_golden_scene(rung: Rung) -> Result<Scene> {
+    let reference = reference_scene()?;
+    rung_scene(
+        &reference,
+        rung,
+        PICTURE_TESSELLATION,
+        crate::io::cli::DEFAULT_REFINE,
+    )
+}
+
+/// A marked panel at the golden size.
+fn golden_panel(scene: &Scene) -> RgbImage {
+    marked_panel(scene, GOLDEN_SIZE, GOLDEN_SAMPLES)
+}
+
+macro_rules! panel_golden {
+    ($name:literal, $rung:expr) => {
+        Golden {
+            name: $name,
+            scene: || panel_golden_scene($rung),
+            picture: golden_panel,
+            tolerance: TOLERANCE,
+        }
+    };
+}
+
+/// The flat n = 2 teapot, its outline's difference from the exact one marked.
+pub const FLAT: Golden = panel_golden!("ch10_flat", RUNGS[0]);
+/// The smooth n = 2 teapot: smooth shading, the same polygonal outline.
+pub const SMOOTH: Golden = panel_golden!("ch10_smooth", RUNGS[1]);
+/// The n = 2 teapot curved by Phong tessellation.
+pub const PHONG: Golden = panel_golden!("ch10_phong", RUNGS[2]);
+/// The n = 2 teapot curved as PN triangles.
+pub const PN: Golden = panel_golden!("ch10_pn", RUNGS[3]);
+/// The exact teapot (nothing to mark).
+pub const EXACT: Golden = panel_golden!("ch10_exact", Rung::EXACT);
+
+/// Runs chapter 10: the table (measured at `measured_size`, or the image size), the exact
+/// intersector's figures, and the strip (five panels, each half the image size).
+pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figures> {
+    let mut f = Figures::new("ch10_curved_silhouettes");
+    let size = measured_size.unwrap_or((args.width, args.height));
+    let panel = ((args.width / 2).max(1), (args.height / 2).max(1));
+    eprintln!(
+        "chapter 10: {} rungs x {} tessellations and the exact surface, at {}x{}",
+        RUNGS.len(),
+        TESSELLATIONS.len(),
+        size.0,
+        size.1
+    );
+    let rows = table(&TESSELLATIONS, args.refine, size)?;
+    let exact = exact_figures(&rows);
+    let reference = reference_scene()?;
+    let mut panels = Vec::new();
+    for rung in RUNGS.into_iter().chain([Rung::EXACT]) {
+        let scene = rung_scene(&reference, rung, PICTURE_TESSELLATION, args.refine)?;
+        panels.push(marked_panel(&scene, panel, args.samples));
+    }
+    let path = args.out_path("ch10_curved_silhouettes");
+    write_image(&path, &strip(&panels))?;
+    let chart_path = beside(&path, "silhouette_vs_cost", "png");
+    picture::silhouette_chart(&rows, exact.ns_per_ray, &chart_path)?;
+    f.set_with_table("rows", &rows, table_text(&rows))
+        .set("exact", &exact)
+        .set("refine", args.refine)
+        .set("picture_tessellation", PICTURE_TESSELLATION)
+        .set("terminator_radius_of_height", TERMINATOR_RADIUS)
+        .set("measured_width", size.0)
+        .set("measured_height", size.1)
+        .set("image", path.display().to_string())
+        .set("chart", chart_path.display().to_string());
+    Ok(f)
+}

@@ -1,6 +1,7 @@
 //! Chapter 7 — speed charted against accuracy: every shading method at every tessellation,
-//! its cost (render time, ns per normal) against its error (angle to the exact normal, image
-//! distance from a reference), the Pareto front, and the cheapest point that meets a budget.
+//! the curved meshes (Phong, PN) and the exact surface of chapter 10, their cost (render
+//! time, ns per normal) against their error (angle to the exact normal, image distance from
+//! the exact render, silhouette pixels), the Pareto front, and the cheapest point in budget.
 
 use super::common::load_named;
 use crate::error::{Error, Result};
@@ -12,10 +13,12 @@ use crate::io::files::{beside, write_csv, write_image};
 use crate::io::progress::Progress;
 use crate::measure::cost::{median, ns_per_normal};
 use crate::measure::image_diff::compare;
-use crate::measure::normal_error::normal_error;
+use crate::measure::normal_error::{exact_surface_error, normal_error};
+use crate::measure::silhouette::{silhouette_error, world_mask};
 use crate::render::camera::render;
 use crate::render::scene::Scene;
 use crate::render::surface_point::{Interpolation, ShadingNormals};
+use crate::trace::world::Geometry;
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -28,16 +31,24 @@ pub const TESSELLATIONS: [u32; 7] = [1, 2, 4, 8, 16, 32, 64];
 /// The surfaces swept: both know their exact normals.
 pub const SURFACES: [&str; 2] = ["teapot", "sphere"];
 
-/// The reference render: this tessellation, shaded with the exact surface normal.
+/// The mesh that frames the reference (its camera, lights and ground frame every render); the
+/// reference itself is the exact surface.
 pub const REFERENCE_TESSELLATION: u32 = 64;
+/// Curved meshes are swept up to this tessellation: refined 4 × 4, n = 16 is already 260k
+/// triangles on the teapot, and finer ones add nothing the smooth mesh does not.
+pub const CURVED_MAX_TESSELLATION: u32 = 16;
+/// Sub-triangles per triangle edge for the curved rungs (`--refine`'s default).
+pub const CURVED_REFINE: u32 = crate::io::cli::DEFAULT_REFINE;
 
 /// Renders timed per point; the median is reported.
 pub const DEFAULT_REPS: usize = 3;
 
-/// A recipe for a scene's shading normals: flat, or corner normals by a weighting blended by
-/// an interpolation.
+/// A recipe for a scene: its geometry (the mesh, a curved mesh, the exact surface) and its
+/// shading normals (flat, or corner normals by a weighting blended by an interpolation).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ShadingMethod {
+    /// What the mesh is traced as.
+    pub geometry: Geometry,
     /// How corner normals are summed; `None` is flat shading.
     pub weighting: Option<Weighting>,
     /// How they are blended across a triangle.
@@ -45,18 +56,18 @@ pub struct ShadingMethod {
 }
 
 impl ShadingMethod {
-    /// Every method the chapter sweeps: flat, the tutorial's u/v (area weights, as the
-    /// tutorial), and true barycentrics with each of chapter 3's weightings.
+    /// Every method the chapter sweeps: on the mesh, flat, the tutorial's u/v (area weights,
+    /// as the tutorial), and true barycentrics with each of chapter 3's weightings; then Phong
+    /// tessellation and PN triangles (area weights, barycentrics), and the exact surface.
     pub fn all() -> Vec<ShadingMethod> {
+        let mesh = |weighting, interpolation| ShadingMethod {
+            geometry: Geometry::Mesh,
+            weighting,
+            interpolation,
+        };
         let mut methods = vec![
-            ShadingMethod {
-                weighting: None,
-                interpolation: Interpolation::Barycentric,
-            },
-            ShadingMethod {
-                weighting: Some(Weighting::Area),
-                interpolation: Interpolation::Article,
-            },
+            mesh(None, Interpolation::Barycentric),
+            mesh(Some(Weighting::Area), Interpolation::Article),
         ];
         for w in [
             Weighting::Uniform,
@@ -64,16 +75,36 @@ impl ShadingMethod {
             Weighting::Angle,
             Weighting::Max,
         ] {
+            methods.push(mesh(Some(w), Interpolation::Barycentric));
+        }
+        for geometry in [Geometry::Phong, Geometry::Pn, Geometry::Exact] {
             methods.push(ShadingMethod {
-                weighting: Some(w),
+                geometry,
+                weighting: Some(Weighting::Area),
                 interpolation: Interpolation::Barycentric,
             });
         }
         methods
     }
 
-    /// A stable name: `flat`, `article_uv_area`, `barycentric_angle`, …
+    /// Whether the sweep measures this method at tessellation `n` (the exact surface is
+    /// measured once per surface, apart from the tessellations).
+    pub fn swept_at(&self, n: u32) -> bool {
+        match self.geometry {
+            Geometry::Mesh => true,
+            Geometry::Phong | Geometry::Pn => n <= CURVED_MAX_TESSELLATION,
+            Geometry::Exact => false,
+        }
+    }
+
+    /// A stable name: `flat`, `article_uv_area`, `barycentric_angle`, …, `phong`, `pn`, `exact`.
     pub fn name(&self) -> String {
+        match self.geometry {
+            Geometry::Mesh => {}
+            Geometry::Phong => return "phong".into(),
+            Geometry::Pn => return "pn".into(),
+            Geometry::Exact => return "exact".into(),
+        }
         let Some(w) = self.weighting else {
             return "flat".into();
         };
@@ -103,9 +134,9 @@ pub struct Point {
     pub surface: String,
     /// The method's name (see `ShadingMethod::name`).
     pub method: String,
-    /// Mesh tessellation.
+    /// Mesh tessellation (0 for the exact surface, which has none).
     pub tessellation: u32,
-    /// Triangles in the mesh.
+    /// Triangles traced (0 for the exact surface).
     pub triangles: usize,
     /// Median wall time of one render at the sweep's size, all threads, in milliseconds.
     pub render_ms: f64,
@@ -123,16 +154,22 @@ pub struct Point {
     pub image_ssim: f64,
     /// Mean FLIP (perceptual error, 0 = identical) of the image against the reference.
     pub image_flip: f64,
+    /// Pixels whose centre ray's hit or miss differs from the exact surface's (chapter 10).
+    pub silhouette_pixels: usize,
+    /// `silhouette_pixels` per 1000 object pixels of the exact surface.
+    pub silhouette_per_mille: f64,
     /// No other point of this surface is both cheaper (render_ms) and more accurate (mean_deg).
     pub pareto: bool,
 }
 
-/// `base` shaded by `method` (sharing its hierarchy, camera and lights).
-fn method_scene(base: &Scene, method: ShadingMethod) -> Scene {
+/// `base` shaded by `method` and traced as its geometry (the mesh's hierarchy shared; curved
+/// meshes refined `CURVED_REFINE` times), with its camera and lights.
+fn method_scene(base: &Scene, method: ShadingMethod) -> Result<Scene> {
     Scene {
         normals: method.normals(base.mesh()),
         ..base.clone()
     }
+    .with_geometry(method.geometry, CURVED_REFINE)
 }
 
 /// What the sweep renders and how often.
@@ -150,13 +187,14 @@ pub struct SweepConfig {
     pub reps: usize,
 }
 
-/// The reference scene for `surface`: the finest tessellation, exact normals. Its camera,
-/// lights and ground frame every render of that surface (see `frame_like`).
+/// The reference scene for `surface`: the exact surface, framed by the finest mesh. Its
+/// camera, lights and ground frame every render of that surface (see `frame_like`).
 pub fn reference_scene(surface: &str) -> Result<Scene> {
-    Ok(Scene {
+    Scene {
         normals: ShadingNormals::Exact,
         ..Scene::standard(load_named(surface, REFERENCE_TESSELLATION)?)
-    })
+    }
+    .with_geometry(Geometry::Exact, 1)
 }
 
 /// Gives `scene` the camera, lights and ground of `reference`, so images of one surface at
@@ -172,18 +210,39 @@ fn frame_like(scene: &mut Scene, reference: &Scene) {
 /// Measures every method at every tessellation of every surface, with a progress bar.
 /// Each surface's camera and lights come from its finest mesh, so all images are comparable.
 pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
-    let methods = ShadingMethod::all();
-    let total = config.surfaces.len() * config.tessellations.len() * methods.len();
-    let progress = Progress::new(total as u64, "sweep");
+    let all = ShadingMethod::all();
+    let per_surface: usize = config
+        .tessellations
+        .iter()
+        .map(|&n| all.iter().filter(|m| m.swept_at(n)).count())
+        .sum::<usize>()
+        + 1;
+    let progress = Progress::new((config.surfaces.len() * per_surface) as u64, "sweep");
     let (w, h) = config.size;
     let mut points = Vec::new();
     for surface in &config.surfaces {
         let reference_scene = reference_scene(surface)?;
         let reference = render(&reference_scene, w, h, config.samples).to_rgb8();
+        let exact_mask = world_mask(&reference_scene.world, &reference_scene.camera, w, h);
+        // The exact surface once, then every other method at every tessellation.
+        let exact_method = *all
+            .iter()
+            .find(|m| m.geometry == Geometry::Exact)
+            .expect("the exact surface is a method");
+        let mut rounds: Vec<(u32, Vec<ShadingMethod>, Vec<Scene>)> =
+            vec![(0, vec![exact_method], vec![reference_scene.clone()])];
         for &n in &config.tessellations {
             let mut base = Scene::standard(load_named(surface, n)?);
             frame_like(&mut base, &reference_scene);
-            let scenes: Vec<Scene> = methods.iter().map(|&m| method_scene(&base, m)).collect();
+            let methods: Vec<ShadingMethod> =
+                all.iter().copied().filter(|m| m.swept_at(n)).collect();
+            let scenes = methods
+                .iter()
+                .map(|&m| method_scene(&base, m))
+                .collect::<Result<Vec<Scene>>>()?;
+            rounds.push((n, methods, scenes));
+        }
+        for (n, methods, scenes) in rounds {
             // Round-robin over the methods, so that drift in the machine's speed (another
             // process, clock changes) falls on every method alike rather than on a few.
             let mut times = vec![Vec::new(); scenes.len()];
@@ -202,9 +261,16 @@ pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
                 .zip(&images)
                 .map(|(scene, image)| {
                     let image = image.as_ref().expect("at least one render");
+                    let error = if scene.world.is_exact() {
+                        exact_surface_error(scene, w, h).1
+                    } else {
+                        normal_error(scene, w, h, &scene.normals)
+                    };
+                    let mask = world_mask(&scene.world, &scene.camera, w, h);
                     Ok((
-                        normal_error(scene, w, h, &scene.normals),
+                        error,
                         compare(&reference, image)?,
+                        silhouette_error(&exact_mask, &mask),
                     ))
                 })
                 .collect();
@@ -213,20 +279,33 @@ pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
                 .zip(&methods)
                 .zip(times.into_iter().zip(accuracy))
             {
-                let (error, metrics) = accuracy?;
+                let (error, metrics, silhouette) = accuracy?;
+                let exact = scene.world.is_exact();
+                // The exact surface's normal costs what ShadingNormals::Exact costs on a mesh.
+                let normals = if exact {
+                    &ShadingNormals::Exact
+                } else {
+                    &scene.normals
+                };
                 points.push(Point {
                     surface: surface.clone(),
                     method: method.name(),
                     tessellation: n,
-                    triangles: scene.mesh().triangles.len(),
+                    triangles: if exact {
+                        0
+                    } else {
+                        scene.mesh().triangles.len()
+                    },
                     render_ms: median(&mut times),
-                    ns_per_normal: ns_per_normal(scene.mesh(), &scene.normals),
+                    ns_per_normal: ns_per_normal(scene.mesh(), normals),
                     mean_deg: error.mean_deg,
                     p95_deg: error.p95_deg,
                     max_deg: error.max_deg,
                     image_rms: metrics.rms,
                     image_ssim: metrics.ssim,
                     image_flip: metrics.flip_mean,
+                    silhouette_pixels: silhouette.silhouette_pixels,
+                    silhouette_per_mille: (silhouette.silhouette_per_mille * 1e3).round() / 1e3,
                     pareto: false,
                 });
                 progress.inc();
@@ -269,6 +348,11 @@ pub fn cheapest_within<'a>(points: &'a [Point], surface: &str, max_deg: f64) -> 
 /// the cheapest point within budget, rendered at the chapter's size.
 pub fn run(args: &CommonArgs, max_error_deg: Option<f64>, reps: usize) -> Result<Figures> {
     let mut f = Figures::new("ch07_speed_vs_accuracy");
+    if args.geometry != Geometry::Mesh {
+        return Err(Error::new(
+            "--geometry: chapter 7 sweeps every geometry (mesh, phong, pn, exact) itself",
+        ));
+    }
     let surface = args.mesh_or("teapot");
     if !SURFACES.contains(&surface) {
         return Err(Error::new(format!(
@@ -298,6 +382,7 @@ pub fn run(args: &CommonArgs, max_error_deg: Option<f64>, reps: usize) -> Result
         for (axis, name) in [
             (ErrorAxis::AngleDeg, "angle"),
             (ErrorAxis::ImageRms, "image"),
+            (ErrorAxis::Silhouette, "silhouette"),
         ] {
             let png = beside(&path, &format!("{s}_{name}"), "png");
             crate::io::chart::write_chart(&chart(&points, s, axis), &png)?;
@@ -335,9 +420,14 @@ pub fn run(args: &CommonArgs, max_error_deg: Option<f64>, reps: usize) -> Result
         .into_iter()
         .find(|m| m.name() == shown.method)
         .expect("points name swept methods");
-    let mesh = load_named(surface, shown.tessellation)?;
-    let mut scene = method_scene(&Scene::standard(mesh), method);
-    frame_like(&mut scene, &reference_scene(surface)?);
+    let reference = reference_scene(surface)?;
+    let scene = if method.geometry == Geometry::Exact {
+        reference
+    } else {
+        let mut base = Scene::standard(load_named(surface, shown.tessellation)?);
+        frame_like(&mut base, &reference);
+        method_scene(&base, method)?
+    };
     write_image(
         &path,
         &render(&scene, args.width, args.height, args.samples).to_rgb8(),
@@ -354,8 +444,10 @@ pub fn run(args: &CommonArgs, max_error_deg: Option<f64>, reps: usize) -> Result
         .set("criterion_ns_per_normal", criterion_ns_per_normal())
         .set(
             "reference",
-            format!("tessellation {REFERENCE_TESSELLATION}, exact normals"),
+            format!("the exact surface, framed by tessellation {REFERENCE_TESSELLATION}"),
         )
+        .set("curved_refine", CURVED_REFINE)
+        .set("curved_max_tessellation", CURVED_MAX_TESSELLATION)
         .set("sweep_width", args.width)
         .set("sweep_height", args.height)
         .set("samples_per_pixel", args.samples * args.samples)

@@ -16,13 +16,11 @@ use crate::io::figures::Figures;
 use crate::io::files::{beside, write_image};
 use crate::measure::cost::{elapsed_ms, median_time};
 use crate::measure::exact_stability::{aimed_ray_counts, StabilityCounts};
-use crate::measure::normal_error::normal_error;
+use crate::measure::normal_error::{exact_surface_error, normal_error};
 use crate::measure::position_error::max_distance_to_patches;
 use crate::measure::silhouette::{silhouette_error, world_mask, Mask};
-use crate::measure::stats::{angle_deg, AngleStats};
-use crate::render::camera::par_pixels;
 use crate::render::scene::Scene;
-use crate::render::surface_point::{Interpolation, Prim};
+use crate::render::surface_point::Interpolation;
 use crate::trace::world::Geometry;
 use image::RgbImage;
 use std::time::Instant;
@@ -162,7 +160,7 @@ fn measure(scene: &Scene, rung: Rung, n: u32, refine: u32, exact: &Mask, size: (
     let silhouette = silhouette_error(exact, &world_mask(&scene.world, &scene.camera, w, h));
     let is_exact = scene.world.is_exact();
     let (position, normals) = if is_exact {
-        exact_accuracy(scene, size)
+        exact_surface_error(scene, size.0, size.1)
     } else {
         let position = max_distance_to_patches(scene.mesh()).unwrap_or(f64::NAN);
         (position, normal_error(scene, w, h, &scene.normals))
@@ -188,33 +186,6 @@ fn measure(scene: &Scene, rung: Rung, n: u32, refine: u32, exact: &Mask, size: (
         ns_per_ray: ns_per_primary_ray(scene, size),
         tracer_bytes: scene.world.tracer_bytes(),
     }
-}
-
-/// The exact surface's own errors, measured rather than assumed: per hit pixel, the distance
-/// from the patch point S(u, v) to the ray, and the angle between the rendered normal (f32)
-/// and the patch's analytic normal (f64).
-fn exact_accuracy(scene: &Scene, (w, h): (u32, u32)) -> (f64, AngleStats) {
-    let per_pixel = par_pixels(w, h, "exact accuracy", |x, y| {
-        let ray = scene.camera.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
-        let (hit, sp) = scene.first_hit(&ray)?;
-        let Prim::Patch { index, uv } = sp.prim else {
-            return None;
-        };
-        let patch = &scene.world.patches()?.patches()[index as usize];
-        let (p, _, _) = patch.evaluate(uv[0], uv[1]);
-        let on_ray = ray.origin.as_dvec3() + hit.t() as f64 * ray.direction.as_dvec3();
-        let truth = patch.normal(uv[0], uv[1]).as_vec3();
-        let n = if sp.front_face {
-            sp.shading_normal
-        } else {
-            -sp.shading_normal
-        };
-        Some(((p - on_ray).length(), angle_deg(n, truth)))
-    });
-    let hits: Vec<(f64, f64)> = per_pixel.into_iter().flatten().collect();
-    let distance = hits.iter().map(|h| h.0).fold(0.0, f64::max);
-    let angles: Vec<f64> = hits.iter().map(|h| h.1).collect();
-    (distance, AngleStats::of(&angles))
 }
 
 /// The teapot's height (its exact bounds' y extent).

@@ -1,5 +1,6 @@
 //! Per hit pixel, a shading normal against the exact surface's: the measurement chapters 4, 5
-//! and 7 make, written once. One ray through each pixel centre; props and ground are ignored.
+//! and 7 make, written once; and the exact surface's own errors (chapters 7 and 10). One ray
+//! through each pixel centre; props and ground are ignored.
 
 use crate::measure::stats::{angle_deg, AngleStats};
 use crate::render::camera::par_pixels;
@@ -72,4 +73,39 @@ pub fn normal_error(
         .map(|[e]| e)
         .collect();
     AngleStats::of(&errors)
+}
+
+/// The exact surface's own errors, measured rather than assumed: per hit pixel, the distance
+/// from the surface point the intersector names (a patch's S(u, v), a formula's point) to the
+/// ray, and the angle between the rendered normal (rounded to f32) and the analytic one (in
+/// f64). Zero hits (a world of triangles) give zeros.
+pub fn exact_surface_error(scene: &Scene, width: u32, height: u32) -> (f64, AngleStats) {
+    let per_pixel = par_pixels(width, height, "exact accuracy", |x, y| {
+        let ray = scene
+            .camera
+            .ray(x as f32 + 0.5, y as f32 + 0.5, width, height);
+        let (hit, sp) = scene.first_hit(&ray)?;
+        let (point, truth) = match hit {
+            WorldHit::Patch(h) => {
+                let patch = &scene.world.patches()?.patches()[h.patch as usize];
+                (patch.evaluate(h.u, h.v).0, patch.normal(h.u, h.v))
+            }
+            WorldHit::Shape(h) => (h.point, h.normal),
+            WorldHit::Triangle(_) => return None,
+        };
+        let on_ray = ray.origin.as_dvec3() + hit.t() as f64 * ray.direction.as_dvec3();
+        let n = if sp.front_face {
+            sp.shading_normal
+        } else {
+            -sp.shading_normal
+        };
+        // In f64, so that the f32 rounding of the rendered normal is what is measured.
+        let n = n.as_dvec3();
+        let angle = n.cross(truth).length().atan2(n.dot(truth)).to_degrees();
+        Some(((point - on_ray).length(), angle))
+    });
+    let hits: Vec<(f64, f64)> = per_pixel.into_iter().flatten().collect();
+    let distance = hits.iter().map(|h| h.0).fold(0.0, f64::max);
+    let angles: Vec<f64> = hits.iter().map(|h| h.1).collect();
+    (distance, AngleStats::of(&angles))
 }

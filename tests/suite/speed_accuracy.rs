@@ -25,10 +25,43 @@ fn find<'a>(points: &'a [Point], method: &str, n: u32) -> &'a Point {
         .unwrap_or_else(|| panic!("no point {method} n={n}"))
 }
 
+/// The new rungs: curved meshes have a smaller silhouette error than the mesh they curve,
+/// every rung's outline converges to the exact one, and the exact render is the reference
+/// (no image or silhouette error) at the highest cost per image.
+#[test]
+fn curved_rungs_and_the_exact_reference_take_their_place() {
+    let points = small_sweep();
+    let exact = find(&points, "exact", 0);
+    assert_eq!((exact.image_rms, exact.silhouette_pixels), (0.0, 0));
+    assert!(exact.mean_deg < 1e-3, "{exact:?}");
+    for n in [4, 16] {
+        let mesh = find(&points, "barycentric_area", n);
+        for curved in ["phong", "pn"] {
+            let c = find(&points, curved, n);
+            assert!(
+                c.silhouette_pixels < mesh.silhouette_pixels,
+                "{c:?} vs {mesh:?}"
+            );
+            assert!(c.image_rms < mesh.image_rms, "{c:?} vs {mesh:?}");
+            assert_eq!(c.triangles, mesh.triangles * 16);
+        }
+    }
+    for method in ["flat", "phong", "pn"] {
+        let s: Vec<usize> = [1, 4, 16]
+            .map(|n| find(&points, method, n).silhouette_pixels)
+            .into();
+        assert!(s.windows(2).all(|w| w[1] < w[0]), "{method}: {s:?}");
+    }
+}
+
 #[test]
 fn accuracy_improves_with_tessellation_and_barycentrics_beat_the_tutorial() {
     let points = small_sweep();
-    assert_eq!(points.len(), 3 * 6, "3 tessellations × 6 methods");
+    assert_eq!(
+        points.len(),
+        3 * 8 + 1,
+        "3 tessellations × (6 mesh methods, Phong, PN), and the exact surface once"
+    );
     for method in ["flat", "article_uv_area", "barycentric_area"] {
         let errors: Vec<f64> = [1, 4, 16].map(|n| find(&points, method, n).mean_deg).into();
         assert!(
@@ -72,12 +105,19 @@ fn the_charts_plot_each_points_measured_cost_and_error() {
     let methods = ShadingMethod::all();
     assert_eq!(c.series.len(), methods.len());
     for (series, method) in c.series.iter().zip(&methods) {
-        let expected: Vec<(f64, f64)> = [1, 4, 16]
-            .map(|n| {
+        // The exact surface is one point, apart from the tessellations (n = 0).
+        let tessellations: &[u32] = if method.name() == "exact" {
+            &[0]
+        } else {
+            &[1, 4, 16]
+        };
+        let expected: Vec<(f64, f64)> = tessellations
+            .iter()
+            .map(|&n| {
                 let p = find(&points, &method.name(), n);
                 (p.render_ms, p.mean_deg.max(1e-4))
             })
-            .into();
+            .collect();
         assert_eq!(series.name, method.name());
         assert_eq!(series.points, expected, "{}", series.name);
     }
@@ -148,6 +188,8 @@ fn point(surface: &str, render_ms: f64, mean_deg: f64) -> Point {
         image_rms: 0.1,
         image_ssim: 0.9,
         image_flip: 0.1,
+        silhouette_pixels: 0,
+        silhouette_per_mille: 0.0,
         pareto: false,
     }
 }

@@ -12,6 +12,8 @@ pub enum ErrorAxis {
     AngleDeg,
     /// RMS distance from the reference image.
     ImageRms,
+    /// Silhouette pixels per 1000 object pixels (chapter 10's measure).
+    Silhouette,
 }
 
 /// The cost–error chart of one surface: a series per method (tessellation grows along it),
@@ -20,6 +22,8 @@ pub fn chart(points: &[Point], surface: &str, axis: ErrorAxis) -> Chart {
     let y = |p: &Point| match axis {
         ErrorAxis::AngleDeg => p.mean_deg.max(1e-4),
         ErrorAxis::ImageRms => p.image_rms.max(1e-5),
+        // The exact surface has no silhouette error: it sits on the axis's floor.
+        ErrorAxis::Silhouette => p.silhouette_per_mille.max(1e-2),
     };
     let of_surface: Vec<&Point> = points.iter().filter(|p| p.surface == surface).collect();
     let series = ShadingMethod::all()
@@ -45,7 +49,11 @@ pub fn chart(points: &[Point], surface: &str, axis: ErrorAxis) -> Chart {
     }
     let (what, unit) = match axis {
         ErrorAxis::AngleDeg => ("normal error", "mean angle to the exact normal, degrees"),
-        ErrorAxis::ImageRms => ("image error", "RMS distance from the reference (0-1)"),
+        ErrorAxis::ImageRms => ("image error", "RMS distance from the exact render (0-1)"),
+        ErrorAxis::Silhouette => (
+            "silhouette error",
+            "pixels whose hit differs from the exact surface's, per 1000",
+        ),
     };
     Chart {
         title: format!("{surface}: render time against {what}"),
@@ -87,12 +95,12 @@ pub fn criterion_ns_per_normal() -> serde_json::Value {
 /// The sweep for people: one line per point, the front starred.
 pub fn points_text(points: &[Point]) -> String {
     let mut out = format!(
-        "  {:<7} {:<19} {:>4} {:>8} {:>9} {:>7} {:>8} {:>8} {:>9}\n",
-        "surface", "method", "n", "tris", "ms", "ns/nrm", "mean°", "p95°", "img_rms"
+        "  {:<7} {:<19} {:>4} {:>8} {:>9} {:>7} {:>8} {:>8} {:>9} {:>7}\n",
+        "surface", "method", "n", "tris", "ms", "ns/nrm", "mean°", "p95°", "img_rms", "sil_‰"
     );
     for p in points {
         out += &format!(
-            "  {:<7} {:<19} {:>4} {:>8} {:>9.2} {:>7.1} {:>8.3} {:>8.3} {:>9.5}{}\n",
+            "  {:<7} {:<19} {:>4} {:>8} {:>9.2} {:>7.1} {:>8.3} {:>8.3} {:>9.5} {:>7.2}{}\n",
             p.surface,
             p.method,
             p.tessellation,
@@ -102,6 +110,7 @@ pub fn points_text(points: &[Point]) -> String {
             p.mean_deg,
             p.p95_deg,
             p.image_rms,
+            p.silhouette_per_mille,
             if p.pareto { " *" } else { "" }
         );
     }

@@ -49,14 +49,17 @@ impl BicubicPatch {
     pub fn evaluate(&self, u: f64, v: f64) -> (DVec3, DVec3, DVec3) {
         let (bu, du) = bernstein(u);
         let (bv, dv) = bernstein(v);
+        // Each row (fixed i) as a curve in v and its v-derivative, then those along u: 44
+        // vector multiply-adds instead of 48 and as many scalar products (the intersector's
+        // Newton steps spend most of their time here).
         let (mut p, mut su, mut sv) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
         for i in 0..4 {
-            for j in 0..4 {
-                let c = self.points[i][j];
-                p += bu[i] * bv[j] * c;
-                su += du[i] * bv[j] * c;
-                sv += bu[i] * dv[j] * c;
-            }
+            let row = &self.points[i];
+            let at_v = row[0] * bv[0] + row[1] * bv[1] + row[2] * bv[2] + row[3] * bv[3];
+            let along_v = row[0] * dv[0] + row[1] * dv[1] + row[2] * dv[2] + row[3] * dv[3];
+            p += bu[i] * at_v;
+            su += du[i] * at_v;
+            sv += bu[i] * along_v;
         }
         (p, su, sv)
     }

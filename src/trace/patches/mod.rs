@@ -17,7 +17,7 @@ mod domain;
 mod newton;
 mod poles;
 use domain::{Bounds, Box32, Domain, Ray64};
-use newton::{cone_sine, newton};
+use newton::{cone, newton, Cone};
 use poles::collapsed_edges;
 
 /// Quadtree levels kept per patch below its root: 4⁴ = 256 leaves.
@@ -68,9 +68,9 @@ pub struct ExactPatches {
     bounds: Vec<Box32>,
     /// Each patch's size, for its convergence tolerance.
     scales: Vec<f64>,
-    /// Per leaf (patch-major, `i·2ᴸ + j`): the sine of the angle its normals may turn from
-    /// their mean. A ray steeper than that to the surface crosses the leaf at most once.
-    cone_sines: Vec<f64>,
+    /// Per leaf (patch-major, `i·2ᴸ + j`): the cone that holds its normals. A ray steeper
+    /// than the cone to its axis's plane crosses the leaf at most once.
+    cones: Vec<Cone>,
     /// Per patch, which of its edges u = 0, u = 1, v = 0, v = 1 collapse to a point (a pole).
     poles: Vec<[bool; 4]>,
     /// The bounds of every patch, tested first: most rays miss the teapot altogether.
@@ -122,11 +122,11 @@ impl ExactPatches {
             }
         }
         let leaves = 1usize << LEVELS;
-        let mut cone_sines = Vec::with_capacity(patches.len() * leaves * leaves);
+        let mut cones = Vec::with_capacity(patches.len() * leaves * leaves);
         for patch in patches.iter() {
             for i in 0..leaves {
                 for j in 0..leaves {
-                    cone_sines.push(cone_sine(patch, i, j, leaves));
+                    cones.push(cone(patch, i, j, leaves));
                 }
             }
         }
@@ -149,7 +149,7 @@ impl ExactPatches {
             patches,
             bounds: bounds.iter().map(Box32::around).collect(),
             scales,
-            cone_sines,
+            cones,
             poles,
             all,
             groups,
@@ -166,7 +166,7 @@ impl ExactPatches {
         self.patches.len() * std::mem::size_of::<BicubicPatch>()
             + self.bounds.len() * std::mem::size_of::<Box32>()
             + self.groups.len() * std::mem::size_of::<Box32>()
-            + self.cone_sines.len() * 8
+            + self.cones.len() * std::mem::size_of::<Cone>()
             + self.poles.len() * 4
             + self.scales.len() * 8
     }
@@ -237,8 +237,8 @@ impl ExactPatches {
         t_max: f64,
     ) {
         if level == LEVELS {
-            let cone = self.cone_sines[(p << (2 * LEVELS)) + (i << LEVELS) + j];
-            self.solve(ray, p, domain, None, cone, 0, t_min, best, t_max);
+            let steep = self.cones[(p << (2 * LEVELS)) + (i << LEVELS) + j].is_steep(ray);
+            self.solve(ray, p, domain, None, steep, 0, t_min, best, t_max);
             return;
         }
         let children = domain.quarters();
@@ -274,7 +274,7 @@ impl ExactPatches {
         p: usize,
         domain: Domain,
         piece: Option<&BicubicPatch>,
-        cone_sine: f64,
+        steep: bool,
         extra: u32,
         t_min: f64,
         best: &mut Option<PatchHit>,
@@ -288,19 +288,15 @@ impl ExactPatches {
                 *best = Some(PatchHit { patch, u, v, t });
             }
         };
-        // Whether the ray crosses the surface at (u, v) steeply enough to cross this small
-        // piece only once. A collapsed edge has no normal to judge by; the pole is one point.
+        // A collapsed edge has no normal to judge by; the pole is one point.
         if let Some(pole) = self.pole_hit(ray, p, &domain) {
             accept(pole, best);
         }
         let tolerance = self.scales[p] * TOLERANCE;
         let root = newton(patch, ray, &domain, (0.5, 0.5), tolerance);
-        // Steep enough when the ray's angle to the surface exceeds how far the normals turn.
-        let steep = |n: DVec3| {
-            let len = n.length() * ray.direction.length();
-            len == 0.0 || (n.dot(ray.direction) / len).abs() > cone_sine
-        };
-        let root = root.map(|(u, v, t, n)| ((u, v, t), steep(n)));
+        // `steep`: the ray is steeper than the leaf's normal cone, so it crosses this piece (a
+        // part of the leaf, whose normals lie in the same cone) at most once.
+        let root = root.map(|(u, v, t, _)| ((u, v, t), steep));
         // Near a pole the patch's polynomial continues past the collapsed edge as a mirror image
         // of the surface, and a ray passing within rounding of the pole can converge there. That
         // point is the pole itself, as far as the ray can tell: it is taken at the pole.
@@ -355,15 +351,14 @@ impl ExactPatches {
             if best.is_some_and(|b| b.t < entry) {
                 break;
             }
-            // A quarter's normals turn less than its parent's: half as far is a safe guess
-            // only for smooth patches, so the parent's bound is kept.
+            // A quarter's normals lie in its leaf's cone: the leaf's judgement holds.
             let q = domains[k];
             self.solve(
                 ray,
                 p,
                 q,
                 Some(&pieces[k]),
-                cone_sine,
+                steep,
                 extra + 1,
                 t_min,
                 best,

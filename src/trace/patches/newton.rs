@@ -3,11 +3,34 @@
 
 use super::{Domain, Ray64, CONE_SAMPLES, CONE_WIDENING, MAX_ITERATIONS};
 use crate::geometry::bezier::BicubicPatch;
-use glam::DVec3;
+use glam::{DVec3, Vec3};
 
-/// The sine of the largest angle between the normals sampled on leaf `(i, j)` of a patch cut
-/// into `n × n` leaves and their mean, widened to bound the unsampled ones (capped at 1).
-pub(super) fn cone_sine(patch: &BicubicPatch, i: usize, j: usize, n: usize) -> f64 {
+/// The cone that holds a leaf's normals: its axis and the sine of its half-angle.
+///
+/// A ray steeper than the half-angle to the axis's plane crosses the leaf at most once: over
+/// that plane the leaf is a graph whose slope is below the ray's, so the ray's height above
+/// the leaf only grows (or only falls) along it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Cone {
+    /// The mean of the leaf's sampled normals, unit (rounded to f32; the widening covers it).
+    axis: Vec3,
+    /// The sine of the half-angle: the largest angle of a sampled normal from the axis,
+    /// widened to bound the unsampled ones (1 where the normals do not fit in a half-space).
+    sine: f32,
+}
+
+impl Cone {
+    /// Whether `ray` is steep enough to cross the leaf at most once.
+    #[inline]
+    pub(super) fn is_steep(&self, ray: &Ray64) -> bool {
+        let d = ray.direction;
+        let len = d.length();
+        len > 0.0 && (self.axis.as_dvec3().dot(d) / len).abs() > self.sine as f64
+    }
+}
+
+/// The cone of the normals sampled on leaf `(i, j)` of a patch cut into `n × n` leaves.
+pub(super) fn cone(patch: &BicubicPatch, i: usize, j: usize, n: usize) -> Cone {
     let mut normals = Vec::with_capacity(CONE_SAMPLES * CONE_SAMPLES);
     for a in 0..CONE_SAMPLES {
         for b in 0..CONE_SAMPLES {
@@ -18,16 +41,21 @@ pub(super) fn cone_sine(patch: &BicubicPatch, i: usize, j: usize, n: usize) -> f
     }
     let mean = normals.iter().sum::<DVec3>().normalize_or_zero();
     if mean == DVec3::ZERO {
-        return 1.0;
+        return Cone {
+            axis: Vec3::Z,
+            sine: 1.0,
+        };
     }
     let spread = normals
         .iter()
         .map(|n| n.dot(mean).clamp(-1.0, 1.0).acos())
         .fold(0.0, f64::max);
-    // Two normals up to 2·spread apart: a ray must be that steep to cross only once.
-    (2.0 * (spread * CONE_WIDENING.0 + CONE_WIDENING.1))
-        .min(std::f64::consts::FRAC_PI_2)
-        .sin()
+    let half_angle = (spread * CONE_WIDENING.0 + CONE_WIDENING.1).min(std::f64::consts::FRAC_PI_2);
+    Cone {
+        axis: mean.as_vec3(),
+        // Rounded up, so the test stays on the safe side.
+        sine: (half_angle.sin() as f32).min(1.0) * (1.0 + f32::EPSILON),
+    }
 }
 
 /// Newton's method (Gauss–Newton, lightly damped for the poles where ∂S/∂v vanishes) on

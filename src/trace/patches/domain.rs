@@ -3,7 +3,7 @@
 
 use super::DOMAIN_MARGIN;
 use crate::trace::ray::Ray;
-use glam::{DVec3, Vec3A};
+use glam::{DVec3, Vec3A, Vec4};
 
 /// An axis-aligned box in f64.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,6 +49,45 @@ impl Box32 {
         Bounds {
             min: self.min.as_dvec3(),
             max: self.max.as_dvec3(),
+        }
+    }
+}
+
+/// Four stored boxes side by side, one SIMD lane each (x, y and z of the four minima, then of
+/// the maxima): a quadtree node's four children, or four patches, tested in one go.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Box4 {
+    min: [Vec4; 3],
+    max: [Vec4; 3],
+    /// How many of the four lanes hold a box (the rest are never entered: a slab test cannot
+    /// tell an inverted box from a whole one).
+    lanes: usize,
+}
+
+impl Box4 {
+    /// Up to four boxes; lanes past them are never entered.
+    pub(super) fn pack(boxes: &[Box32]) -> Box4 {
+        let lane = |k: usize, axis: usize, max: bool| match boxes.get(k) {
+            Some(b) if max => b.max[axis],
+            Some(b) => b.min[axis],
+            None => 0.0,
+        };
+        let side = |max: bool| {
+            std::array::from_fn(|a| Vec4::from_array([0, 1, 2, 3].map(|k| lane(k, a, max))))
+        };
+        Box4 {
+            min: side(false),
+            max: side(true),
+            lanes: boxes.len().min(4),
+        }
+    }
+
+    /// Box `k` of the four.
+    fn bounds(&self, k: usize) -> Bounds {
+        let at = |v: &[Vec4; 3]| DVec3::new(v[0][k] as f64, v[1][k] as f64, v[2][k] as f64);
+        Bounds {
+            min: at(&self.min),
+            max: at(&self.max),
         }
     }
 }
@@ -107,6 +146,43 @@ impl Ray64 {
         let (near, far) = (near as f64 * (1.0 - ENTRY_SLACK), far as f64);
         let (near, far) = (near.max(t_min), far.min(t_max));
         (near <= far).then_some(near)
+    }
+
+    /// The entry distances into the four boxes of `b` (infinite where the ray does not meet a
+    /// box within `[t_min, t_max]`; never later than the true entry).
+    #[inline]
+    pub(super) fn enters4(&self, b: &Box4, t_min: f64, t_max: f64) -> [f64; 4] {
+        if self.axis_parallel {
+            return std::array::from_fn(|k| match k < b.lanes {
+                true => self
+                    .enters(&b.bounds(k), t_min, t_max)
+                    .unwrap_or(f64::INFINITY),
+                false => f64::INFINITY,
+            });
+        }
+        let (mut near, mut far) = (Vec4::NEG_INFINITY, Vec4::INFINITY);
+        for a in 0..3 {
+            let (o, inv) = (
+                Vec4::splat(self.origin32[a]),
+                Vec4::splat(self.inverse32[a]),
+            );
+            let t0 = (b.min[a] - o) * inv;
+            let t1 = (b.max[a] - o) * inv;
+            near = near.max(t0.min(t1));
+            far = far.min(t0.max(t1));
+        }
+        let far = far * FAR_WIDENING;
+        std::array::from_fn(|k| {
+            let (n, f) = (
+                (near[k] as f64 * (1.0 - ENTRY_SLACK)).max(t_min),
+                (far[k] as f64).min(t_max),
+            );
+            if k < b.lanes && n <= f {
+                n
+            } else {
+                f64::INFINITY
+            }
+        })
     }
 
     /// The entry distance into `b` if the ray meets it within `[t_min, t_max]`.

@@ -16,7 +16,7 @@ use std::sync::Arc;
 mod domain;
 mod newton;
 mod poles;
-use domain::{Bounds, Box32, Domain, Ray64};
+use domain::{Bounds, Box32, Box4, Domain, Ray64};
 use newton::{cone, newton, Cone};
 use poles::collapsed_edges;
 
@@ -24,9 +24,11 @@ use poles::collapsed_edges;
 const LEVELS: u32 = 4;
 /// Boxes kept per patch: 1 + 4 + … + 4⁴.
 const NODES: usize = (4usize.pow(LEVELS + 1) - 1) / 3;
+/// Inner nodes per patch (1 + 4 + … + 4³), each holding its four children's boxes.
+const INNER: usize = (4usize.pow(LEVELS) - 1) / 3;
 /// Further levels a leaf is split into when its Newton solve cannot be trusted.
 const EXTRA_LEVELS: u32 = 4;
-/// Patches per group of the top level.
+/// Patches per group of the top level: one SIMD test of their four boxes.
 const GROUP: usize = 4;
 /// A leaf's normals are sampled on this grid (per side) to bound how far they turn.
 const CONE_SAMPLES: usize = 5;
@@ -63,9 +65,10 @@ pub struct PatchHit {
 #[derive(Debug, Clone)]
 pub struct ExactPatches {
     patches: Arc<Vec<BicubicPatch>>,
-    /// `NODES` boxes per patch, level by level; in level `l` the box of sub-patch `(i, j)`
-    /// (i along u) is at `(4ˡ − 1) / 3 + i·2ˡ + j`.
-    bounds: Vec<Box32>,
+    /// `INNER` nodes per patch, level by level, each the boxes of its four children side by
+    /// side (child `c` is sub-patch `(2i + c / 2, 2j + c % 2)` of the next level); in level
+    /// `l` the node of sub-patch `(i, j)` (i along u) is at `(4ˡ − 1) / 3 + i·2ˡ + j`.
+    children: Vec<Box4>,
     /// Each patch's size, for its convergence tolerance.
     scales: Vec<f64>,
     /// Per leaf (patch-major, `i·2ᴸ + j`): the cone that holds its normals. A ray steeper
@@ -75,9 +78,8 @@ pub struct ExactPatches {
     poles: Vec<[bool; 4]>,
     /// The bounds of every patch, tested first: most rays miss the teapot altogether.
     all: Box32,
-    /// The bounds of each run of `GROUP` consecutive patches (Newell's patches come in fours
-    /// that lie together: rim, body, handle, spout, lid, bottom): tested before their patches.
-    groups: Vec<Box32>,
+    /// The root boxes of each run of `GROUP` consecutive patches, side by side.
+    roots: Vec<Box4>,
 }
 
 /// Index of sub-patch `(i, j)` of quadtree level `level` among a patch's boxes.
@@ -139,20 +141,33 @@ impl ExactPatches {
             min: a.min.min(b.min),
             max: a.max.max(b.max),
         };
-        let roots: Vec<Bounds> = bounds.iter().step_by(NODES).copied().collect();
-        let groups = roots
-            .chunks(GROUP)
-            .map(|c| Box32::around(&c.iter().fold(c[0], union)))
-            .collect();
-        let all = Box32::around(&roots.iter().fold(roots[0], union));
+        let boxes: Vec<Box32> = bounds.iter().map(Box32::around).collect();
+        let root_bounds: Vec<Bounds> = bounds.iter().step_by(NODES).copied().collect();
+        let all = Box32::around(&root_bounds.iter().fold(root_bounds[0], union));
+        let root_boxes: Vec<Box32> = boxes.iter().step_by(NODES).copied().collect();
+        let roots = root_boxes.chunks(GROUP).map(Box4::pack).collect();
+        let mut children = Vec::with_capacity(patches.len() * INNER);
+        for own in boxes.chunks(NODES) {
+            for level in 0..LEVELS {
+                let n = 1usize << level;
+                for i in 0..n {
+                    for j in 0..n {
+                        let kids: Vec<Box32> = (0..4)
+                            .map(|c| own[node(level + 1, 2 * i + c / 2, 2 * j + c % 2)])
+                            .collect();
+                        children.push(Box4::pack(&kids));
+                    }
+                }
+            }
+        }
         ExactPatches {
             patches,
-            bounds: bounds.iter().map(Box32::around).collect(),
+            children,
             scales,
             cones,
             poles,
             all,
-            groups,
+            roots,
         }
     }
 
@@ -164,8 +179,9 @@ impl ExactPatches {
     /// Bytes held: control points, boxes and scales.
     pub fn memory_bytes(&self) -> usize {
         self.patches.len() * std::mem::size_of::<BicubicPatch>()
-            + self.bounds.len() * std::mem::size_of::<Box32>()
-            + self.groups.len() * std::mem::size_of::<Box32>()
+            + self.children.len() * std::mem::size_of::<Box4>()
+            + self.roots.len() * std::mem::size_of::<Box4>()
+            + std::mem::size_of::<Box32>()
             + self.cones.len() * std::mem::size_of::<Cone>()
             + self.poles.len() * 4
             + self.scales.len() * 8
@@ -181,14 +197,12 @@ impl ExactPatches {
         let mut on_stack = [(f64::INFINITY, 0usize); 64];
         let mut on_heap = Vec::new();
         let mut count = 0;
-        let candidates = self
-            .groups
-            .iter()
-            .enumerate()
-            .filter(|(_, g)| ray.enters32(g, t_min, t_max).is_some())
-            .flat_map(|(g, _)| g * GROUP..((g + 1) * GROUP).min(self.patches.len()));
-        for p in candidates {
-            if let Some(entry) = ray.enters32(&self.bounds[p * NODES], t_min, t_max) {
+        for (g, group) in self.roots.iter().enumerate() {
+            for (k, entry) in ray.enters4(group, t_min, t_max).into_iter().enumerate() {
+                if entry == f64::INFINITY {
+                    continue;
+                }
+                let p = g * GROUP + k;
                 if count < on_stack.len() {
                     on_stack[count] = (entry, p);
                 } else {
@@ -245,10 +259,9 @@ impl ExactPatches {
         let limit = best.map_or(t_max, |b| b.t);
         let mut hit = [(f64::INFINITY, 0usize); 4];
         let mut count = 0;
-        for c in 0..4 {
-            let (ci, cj) = (2 * i + c / 2, 2 * j + c % 2);
-            let box_ = &self.bounds[p * NODES + node(level + 1, ci, cj)];
-            if let Some(entry) = ray.enters32(box_, t_min, limit) {
+        let entries = ray.enters4(&self.children[p * INNER + node(level, i, j)], t_min, limit);
+        for (c, entry) in entries.into_iter().enumerate() {
+            if entry != f64::INFINITY {
                 hit[count] = (entry, c);
                 count += 1;
             }

@@ -17,7 +17,7 @@ mod domain;
 mod newton;
 mod poles;
 use domain::{Bounds, Box32, Box4, Domain, Ray64};
-use newton::{cone, newton, Cone};
+use newton::{cone, newton, Cone, Tangent};
 use poles::collapsed_edges;
 
 /// Quadtree levels kept per patch below its root: 4⁴ = 256 leaves.
@@ -74,6 +74,8 @@ pub struct ExactPatches {
     /// Per leaf (patch-major, `i·2ᴸ + j`): the cone that holds its normals. A ray steeper
     /// than the cone to its axis's plane crosses the leaf at most once.
     cones: Vec<Cone>,
+    /// Per leaf (as `cones`): its tangent plane at its centre, for Newton's first step.
+    tangents: Vec<Tangent>,
     /// Per patch, which of its edges u = 0, u = 1, v = 0, v = 1 collapse to a point (a pole).
     poles: Vec<[bool; 4]>,
     /// The bounds of every patch, tested first: most rays miss the teapot altogether.
@@ -125,10 +127,13 @@ impl ExactPatches {
         }
         let leaves = 1usize << LEVELS;
         let mut cones = Vec::with_capacity(patches.len() * leaves * leaves);
+        let mut tangents = Vec::with_capacity(patches.len() * leaves * leaves);
         for patch in patches.iter() {
             for i in 0..leaves {
                 for j in 0..leaves {
                     cones.push(cone(patch, i, j, leaves));
+                    let centre = |k: usize| (k as f64 + 0.5) / leaves as f64;
+                    tangents.push(Tangent::at(patch, centre(i), centre(j)));
                 }
             }
         }
@@ -165,6 +170,7 @@ impl ExactPatches {
             children,
             scales,
             cones,
+            tangents,
             poles,
             all,
             roots,
@@ -183,6 +189,7 @@ impl ExactPatches {
             + self.roots.len() * std::mem::size_of::<Box4>()
             + std::mem::size_of::<Box32>()
             + self.cones.len() * std::mem::size_of::<Cone>()
+            + self.tangents.len() * std::mem::size_of::<Tangent>()
             + self.poles.len() * 4
             + self.scales.len() * 8
     }
@@ -251,8 +258,14 @@ impl ExactPatches {
         t_max: f64,
     ) {
         if level == LEVELS {
-            let steep = self.cones[(p << (2 * LEVELS)) + (i << LEVELS) + j].is_steep(ray);
-            self.solve(ray, p, domain, None, steep, 0, t_min, best, t_max);
+            let leaf = (p << (2 * LEVELS)) + (i << LEVELS) + j;
+            let steep = self.cones[leaf].is_steep(ray);
+            // Newton's first step from the stored tangent plane, kept inside the leaf.
+            let guess = self.tangents[leaf].step(ray).map(|(du, dv, t)| {
+                let centre = |r: [f64; 2], x: f64| (0.5 * (r[0] + r[1]) + x).clamp(r[0], r[1]);
+                (centre(domain.u, du), centre(domain.v, dv), t)
+            });
+            self.solve(ray, p, domain, None, (steep, guess), 0, t_min, best, t_max);
             return;
         }
         let children = domain.quarters();
@@ -287,7 +300,7 @@ impl ExactPatches {
         p: usize,
         domain: Domain,
         piece: Option<&BicubicPatch>,
-        steep: bool,
+        (steep, guess): (bool, Option<(f64, f64, f64)>),
         extra: u32,
         t_min: f64,
         best: &mut Option<PatchHit>,
@@ -306,7 +319,7 @@ impl ExactPatches {
             accept(pole, best);
         }
         let tolerance = self.scales[p] * TOLERANCE;
-        let root = newton(patch, ray, &domain, (0.5, 0.5), tolerance);
+        let root = newton(patch, ray, &domain, (0.5, 0.5), guess, tolerance);
         // `steep`: the ray is steeper than the leaf's normal cone, so it crosses this piece (a
         // part of the leaf, whose normals lie in the same cone) at most once.
         let root = root.map(|(u, v, t, _)| ((u, v, t), steep));
@@ -329,7 +342,7 @@ impl ExactPatches {
                 let starts = [(0.25, 0.25), (0.25, 0.75), (0.75, 0.25), (0.75, 0.75)];
                 let others = starts
                     .iter()
-                    .filter_map(|&s| newton(patch, ray, &domain, s, tolerance))
+                    .filter_map(|&s| newton(patch, ray, &domain, s, None, tolerance))
                     .map(|(u, v, t, _)| self.onto_pole(p, &domain, u, v, t));
                 for (u, v, t) in std::iter::once(root).chain(others) {
                     if domain.contains(u, v) {
@@ -371,7 +384,7 @@ impl ExactPatches {
                 p,
                 q,
                 Some(&pieces[k]),
-                steep,
+                (steep, None),
                 extra + 1,
                 t_min,
                 best,

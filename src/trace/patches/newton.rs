@@ -58,8 +58,48 @@ pub(super) fn cone(patch: &BicubicPatch, i: usize, j: usize, n: usize) -> Cone {
     }
 }
 
+/// A leaf's tangent plane at its centre: the point and the two partial derivatives there (in
+/// f32: it only gives Newton's method its start).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Tangent {
+    centre: Vec3,
+    su: Vec3,
+    sv: Vec3,
+}
+
+impl Tangent {
+    /// The tangent plane of `patch` at `(u, v)`.
+    pub(super) fn at(patch: &BicubicPatch, u: f64, v: f64) -> Tangent {
+        let (p, su, sv) = patch.evaluate(u, v);
+        Tangent {
+            centre: p.as_vec3(),
+            su: su.as_vec3(),
+            sv: sv.as_vec3(),
+        }
+    }
+
+    /// Where `ray` meets the plane, as `(Δu, Δv, t)` from the centre: the first Newton step,
+    /// with no evaluation of the patch. `None` when the ray runs along the plane.
+    #[inline]
+    pub(super) fn step(&self, ray: &Ray64) -> Option<(f64, f64, f64)> {
+        let (su, sv, d) = (self.su.as_dvec3(), self.sv.as_dvec3(), ray.direction);
+        let g = ray.origin - self.centre.as_dvec3();
+        // su·Δu + sv·Δv − d·t = o − c, by Cramer's rule.
+        let m = sv.cross(-d);
+        let det = su.dot(m);
+        if det.abs() <= 1e-9 * su.length() * sv.length() * d.length() {
+            return None;
+        }
+        Some((
+            g.dot(m) / det,
+            su.dot(g.cross(-d)) / det,
+            su.dot(sv.cross(g)) / det,
+        ))
+    }
+}
+
 /// Newton's method (Gauss–Newton, lightly damped for the poles where ∂S/∂v vanishes) on
-/// S(u, v) − o − t·d = 0 from `start` in `domain`. Returns `(u, v, t)` when the point is
+/// S(u, v) − o − t·d = 0 from `start` in `domain` (or from `guess`, an absolute `(u, v, t)`). Returns `(u, v, t)` when the point is
 /// within `tolerance` of the ray, inside the domain or near it (the caller checks which), with
 /// the unnormalised normal ∂S/∂v × ∂S/∂u there.
 pub(super) fn newton(
@@ -67,16 +107,26 @@ pub(super) fn newton(
     ray: &Ray64,
     domain: &Domain,
     start: (f64, f64),
+    guess: Option<(f64, f64, f64)>,
     tolerance: f64,
 ) -> Option<(f64, f64, f64, DVec3)> {
     let (o, d) = (ray.origin, ray.direction);
-    // `start` is a place in the domain, (0, 0) to (1, 1).
-    let (mut u, mut v) = (
-        domain.u[0] + start.0 * (domain.u[1] - domain.u[0]),
-        domain.v[0] + start.1 * (domain.v[1] - domain.v[0]),
-    );
     let width = (domain.u[1] - domain.u[0]).max(domain.v[1] - domain.v[0]);
-    let mut t = (patch.evaluate(u, v).0 - o).dot(d) / d.length_squared();
+    let (mut u, mut v, mut t) = match guess {
+        Some(g) => g,
+        None => {
+            // `start` is a place in the domain, (0, 0) to (1, 1).
+            let (u, v) = (
+                domain.u[0] + start.0 * (domain.u[1] - domain.u[0]),
+                domain.v[0] + start.1 * (domain.v[1] - domain.v[0]),
+            );
+            (
+                u,
+                v,
+                (patch.evaluate(u, v).0 - o).dot(d) / d.length_squared(),
+            )
+        }
+    };
     for _ in 0..MAX_ITERATIONS {
         let (s, su, sv) = patch.evaluate(u, v);
         let f = s - (o + t * d);

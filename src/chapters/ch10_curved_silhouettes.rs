@@ -14,7 +14,7 @@ use crate::geometry::teapot::{teapot, teapot_patches};
 use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
 use crate::io::files::{beside, write_image};
-use crate::measure::cost::{elapsed_ms, median_time};
+use crate::measure::cost::{elapsed_ms, median, median_time};
 use crate::measure::exact_stability::{aimed_ray_counts, StabilityCounts};
 use crate::measure::normal_error::{exact_surface_error, normal_error};
 use crate::measure::position_error::max_distance_to_patches;
@@ -301,9 +301,9 @@ pub fn table_text(rows: &[Row]) -> String {
 pub struct ExactFigures {
     /// Nanoseconds per primary ray on the exact teapot.
     pub ns_per_ray: f64,
-    /// The same for the n = 8 smooth mesh, measured in the same run.
+    /// The same for the n = 8 smooth mesh, timed alternately with it.
     pub mesh_n8_ns_per_ray: f64,
-    /// `ns_per_ray / mesh_n8_ns_per_ray` (the target is at most 5).
+    /// The median over the rounds of exact / mesh time per ray (the target is at most 5).
     pub ratio_to_mesh_n8: f64,
     /// Bytes of the 32 patches and their quadtrees (the target is under 1 MB).
     pub memory_bytes: usize,
@@ -311,27 +311,36 @@ pub struct ExactFigures {
     pub stability: Vec<StabilityCounts>,
 }
 
-/// Measures the exact intersector: `rows` must hold the exact row and the n = 8 smooth mesh's.
-pub fn exact_figures(rows: &[Row]) -> ExactFigures {
-    let exact = rows.iter().find(|r| r.geometry == Geometry::Exact);
-    let mesh = rows.iter().find(|r| {
-        r.geometry == Geometry::Mesh && r.shading == "smooth" && r.tessellation == Some(8)
-    });
-    let (e, m) = (
-        exact.map_or(f64::NAN, |r| r.ns_per_ray),
-        mesh.map_or(f64::NAN, |r| r.ns_per_ray),
-    );
+/// Timing rounds of the exact surface against the n = 8 mesh, alternating, for the ratio.
+const RATIO_ROUNDS: usize = 7;
+
+/// Measures the exact intersector at `size`: its cost per primary ray against the n = 8 smooth
+/// mesh's, timed alternately in `RATIO_ROUNDS` rounds (the median of each, and of their
+/// ratios: a shared machine's drift falls on both alike), its memory and stability counts.
+pub fn exact_figures(size: (u32, u32)) -> Result<ExactFigures> {
+    let exact = reference_scene()?;
+    let mesh = rung_scene(&exact, RUNGS[1], 8, 1)?;
+    let (mut e, mut m, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..RATIO_ROUNDS {
+        let (a, b) = (
+            ns_per_primary_ray(&exact, size),
+            ns_per_primary_ray(&mesh, size),
+        );
+        e.push(a);
+        m.push(b);
+        ratios.push(a / b);
+    }
     let patches = teapot_patches();
-    ExactFigures {
-        ns_per_ray: e,
-        mesh_n8_ns_per_ray: m,
-        ratio_to_mesh_n8: round(e / m, 2),
-        memory_bytes: exact.map_or(0, |r| r.tracer_bytes),
+    Ok(ExactFigures {
+        ns_per_ray: median(&mut e),
+        mesh_n8_ns_per_ray: median(&mut m),
+        ratio_to_mesh_n8: round(median(&mut ratios), 2),
+        memory_bytes: exact.world.tracer_bytes(),
         stability: STABILITY_OFFSETS
             .iter()
             .map(|&o| aimed_ray_counts(&patches, o))
             .collect(),
-    }
+    })
 }
 
 /// The golden of one panel of the strip: rung `rung` at the picture's tessellation.
@@ -386,7 +395,7 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
         size.1
     );
     let rows = table(&TESSELLATIONS, args.refine, size)?;
-    let exact = exact_figures(&rows);
+    let exact = exact_figures(size)?;
     let reference = reference_scene()?;
     let mut panels = Vec::new();
     for rung in RUNGS.into_iter().chain([Rung::EXACT]) {

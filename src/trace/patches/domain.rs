@@ -171,14 +171,20 @@ impl Ray64 {
             near = near.max(t0.min(t1));
             far = far.min(t0.max(t1));
         }
+        // The whole test in f32 lanes: the entry moved earlier by ENTRY_SLACK (far above an
+        // f32 ulp), the range widened outwards by two ulps, so no box is culled by a rounding.
+        let near = near * (1.0 - ENTRY_SLACK as f32);
         let far = far * FAR_WIDENING;
+        let widen = 1.0 + 2.0 * f32::EPSILON;
+        let (lo, hi) = (
+            Vec4::splat(t_min as f32 / widen),
+            Vec4::splat(t_max as f32 * widen),
+        );
+        let entered = near.max(lo).cmple(far.min(hi)).bitmask() & ((1u32 << b.lanes) - 1);
+        let near = near.max(lo);
         std::array::from_fn(|k| {
-            let (n, f) = (
-                (near[k] as f64 * (1.0 - ENTRY_SLACK)).max(t_min),
-                (far[k] as f64).min(t_max),
-            );
-            if k < b.lanes && n <= f {
-                n
+            if entered & (1 << k) != 0 {
+                (near[k] as f64).max(t_min)
             } else {
                 f64::INFINITY
             }

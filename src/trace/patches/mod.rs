@@ -84,6 +84,18 @@ pub struct ExactPatches {
     roots: Vec<Box4>,
 }
 
+/// Sorts up to four `(entry, child)` pairs by entry: insertion sort, cheaper than the
+/// library's at this size.
+fn nearest_first(hits: &mut [(f64, usize)]) {
+    for a in 1..hits.len() {
+        let mut b = a;
+        while b > 0 && hits[b].0 < hits[b - 1].0 {
+            hits.swap(b, b - 1);
+            b -= 1;
+        }
+    }
+}
+
 /// Index of sub-patch `(i, j)` of quadtree level `level` among a patch's boxes.
 fn node(level: u32, i: usize, j: usize) -> usize {
     (4usize.pow(level) - 1) / 3 + (i << level) + j
@@ -200,8 +212,8 @@ impl ExactPatches {
         self.patches.first()?;
         ray.enters32(&self.all, t_min, t_max)?;
         // Patches nearest first, by where the ray enters their hulls.
-        // On the stack for up to 64 patches (the teapot has 32): no allocation per ray.
-        let mut on_stack = [(f64::INFINITY, 0usize); 64];
+        // On the stack for up to 32 patches (the teapot's): no allocation per ray.
+        let mut on_stack = [(f64::INFINITY, 0u32); 32];
         let mut on_heap = Vec::new();
         let mut count = 0;
         for (g, group) in self.roots.iter().enumerate() {
@@ -209,7 +221,7 @@ impl ExactPatches {
                 if entry == f64::INFINITY {
                     continue;
                 }
-                let p = g * GROUP + k;
+                let p = (g * GROUP + k) as u32;
                 if count < on_stack.len() {
                     on_stack[count] = (entry, p);
                 } else {
@@ -218,7 +230,7 @@ impl ExactPatches {
                 count += 1;
             }
         }
-        let order: &mut [(f64, usize)] = if on_heap.is_empty() {
+        let order: &mut [(f64, u32)] = if on_heap.is_empty() {
             &mut on_stack[..count]
         } else {
             on_heap.extend_from_slice(&on_stack);
@@ -234,7 +246,7 @@ impl ExactPatches {
                 u: [0.0, 1.0],
                 v: [0.0, 1.0],
             };
-            self.visit_node(&ray, p, 0, (0, 0), domain, t_min, &mut best, t_max);
+            self.visit_node(&ray, p as usize, 0, (0, 0), domain, t_min, &mut best, t_max);
         }
         best
     }
@@ -280,7 +292,7 @@ impl ExactPatches {
             }
         }
         let hit = &mut hit[..count];
-        hit.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        nearest_first(hit);
         for &(entry, c) in hit.iter() {
             if best.is_some_and(|b| b.t < entry) {
                 break;
@@ -357,9 +369,13 @@ impl ExactPatches {
         // The quarters' control points, split from this piece's (itself restricted once, at
         // the first split), and their hulls.
         let scale = self.scales[p];
+        let restricted;
         let own = match piece {
-            Some(piece) => *piece,
-            None => patch.sub_patch(domain.u, domain.v),
+            Some(piece) => piece,
+            None => {
+                restricted = patch.sub_patch(domain.u, domain.v);
+                &restricted
+            }
         };
         let pieces = own.quarters();
         let mut quarters = [(f64::INFINITY, 0usize); 4];
@@ -371,7 +387,7 @@ impl ExactPatches {
             }
         }
         let quarters = &mut quarters[..count];
-        quarters.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        nearest_first(quarters);
         let domains = domain.quarters();
         for &(entry, k) in quarters.iter() {
             if best.is_some_and(|b| b.t < entry) {

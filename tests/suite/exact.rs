@@ -163,7 +163,7 @@ fn the_exact_teapot_fits_in_a_megabyte() {
 /// Rays aimed at a 9 × 9 grid of points on every patch (edges, collapsed poles and seams
 /// included) along the normal, tilted up to 80° and grazing 2° below the tangent plane, judged
 /// against a reference root on the f32 ray as traced: at the origin and moved 1e3 away, none
-/// misses, none is non-finite, and no steep ray returns a root beyond the nearest.
+/// misses, none is non-finite, and none returns a root beyond the nearest.
 #[test]
 fn aimed_and_grazing_rays_find_the_nearest_root() {
     use smoothray::measure::exact_stability::aimed_ray_counts;
@@ -174,12 +174,9 @@ fn aimed_and_grazing_rays_find_the_nearest_root() {
             c.rays, 24480,
             "every grid point of every patch, open edges left out"
         );
-        assert_eq!((c.misses, c.non_finite), (0, 0), "{c:?}");
-        // A grazing ray can dip into a curved piece and out again within a thousandth of its
-        // length (at the spout's seam, 2 rays at the origin); there the far root is returned.
-        // Known and bounded: only grazing rays, never past the dip.
-        assert_eq!(c.wrong_roots, c.grazing_wrong_roots, "{c:?}");
-        assert!(c.grazing_wrong_roots <= 2 && c.worst_excess < 2e-3, "{c:?}");
+        // Two grazing rays along the spout's seam dip in at a leaf's corner and out 8e-4 later
+        // in t: they found the exit until the finest pieces tried Newton from their corners.
+        assert_eq!((c.misses, c.wrong_roots, c.non_finite), (0, 0, 0), "{c:?}");
         // The reference must judge nearly every ray, or the counts say little.
         assert!(c.unjudged * 50 < c.rays, "{c:?}");
     }

@@ -169,17 +169,22 @@ impl Scene {
     /// nearest distance it may hit the world at, and a triangle it may not hit. A flat triangle
     /// cannot truly be met again, so it is excluded whole; a curved exact surface can (a
     /// concave patch, the spout where it meets the body), so only the start's own
-    /// neighbourhood is: `OWN_NEIGHBOURHOOD` of the object's size, plus a few ulps of the start.
+    /// neighbourhood on its own patch is: `OWN_NEIGHBOURHOOD` of the object's size, plus a
+    /// few ulps of the start (other patches are never excluded).
     fn own_exclusion(&self, origin: Vec3, leaving: Option<Prim>) -> (f32, Option<u32>) {
         if !self.integrator.exclude_own {
             return (0.0, None);
         }
         match leaving {
             Some(Prim::Triangle { index, .. }) => (0.0, Some(index)),
-            Some(Prim::Patch { .. } | Prim::Shape) => {
+            Some(prim @ (Prim::Patch { .. } | Prim::Shape)) => {
                 let size = self.mesh().bounds().extent().length();
-                let ulps = 8.0 * f32::EPSILON * origin.abs().max_element();
-                (OWN_NEIGHBOURHOOD * size + ulps, None)
+                let ulps = 2.0 * f32::EPSILON * origin.abs().max_element();
+                let patch = match prim {
+                    Prim::Patch { index, .. } => Some(index),
+                    _ => None,
+                };
+                (OWN_NEIGHBOURHOOD * size + ulps, patch)
             }
             _ => (0.0, None),
         }

@@ -132,8 +132,9 @@ impl World {
     }
 
     /// The nearest hit with `t_min < t < t_max`. Triangles ignore `t_min` (their hits are
-    /// trusted from zero: the offset keeps secondary rays off their own face); `exclude`, a
-    /// triangle's index, is never hit (chapter 6's oracle).
+    /// trusted from zero: the offset keeps secondary rays off their own face). `exclude` is
+    /// what the ray leaves, for chapter 6's oracle: a triangle's index is never hit; a patch's
+    /// index is hit only beyond `t_min`, and then every other patch from zero.
     pub fn intersect(
         &self,
         ray: &Ray,
@@ -147,9 +148,13 @@ impl World {
                 None => bvh.intersect(ray, t_max),
             }
             .map(WorldHit::Triangle),
-            Tracer::Patches(p) => p
-                .intersect(ray, t_min as f64, t_max as f64)
-                .map(WorldHit::Patch),
+            Tracer::Patches(p) => match exclude {
+                Some(own) => {
+                    p.intersect_excluding(ray, 0.0, t_max as f64, Some((own, t_min as f64)))
+                }
+                None => p.intersect(ray, t_min as f64, t_max as f64),
+            }
+            .map(WorldHit::Patch),
             Tracer::Shape(s) => s
                 .intersect(ray, t_min as f64, t_max as f64)
                 .map(WorldHit::Shape),
@@ -163,7 +168,12 @@ impl World {
                 Some(t) => bvh.occluded_excluding(ray, t_max, t),
                 None => bvh.occluded(ray, t_max),
             },
-            Tracer::Patches(p) => p.occluded(ray, t_min as f64, t_max as f64),
+            Tracer::Patches(p) => match exclude {
+                Some(own) => p
+                    .intersect_excluding(ray, 0.0, t_max as f64, Some((own, t_min as f64)))
+                    .is_some(),
+                None => p.occluded(ray, t_min as f64, t_max as f64),
+            },
             Tracer::Shape(s) => s.intersect(ray, t_min as f64, t_max as f64).is_some(),
         }
     }

@@ -284,26 +284,31 @@ fn chapter_10_rungs_converge_to_the_exact_outline() {
     assert!(find(Geometry::Mesh, "smooth", 2).terminator_percent > exact.terminator_percent + 1.0);
 }
 
-/// Chapter 6's mirror on the exact surface: no acne against the oracle at the origin and at
-/// 1e3, with either robust offset.
+/// Chapter 6's mirror on the exact surface: no acne against the oracle at the origin, 1e3 and
+/// 1e5 with either robust offset; the naive offset's acne at 1e5 shows the oracle can fail.
 #[test]
 fn the_exact_mirror_has_no_acne() {
     use smoothray::chapters::ch06_reflective::acne_row;
     use smoothray::render::integrator::RayOffset;
     use smoothray::trace::world::Geometry;
     let mesh = teapot(8).unwrap();
+    let row = |offset, translation| {
+        acne_row(
+            &mesh,
+            true,
+            (Geometry::Exact, 1),
+            offset,
+            translation,
+            (96, 72),
+        )
+        .unwrap()
+    };
     for offset in [RayOffset::ErrorBound, RayOffset::WaechterBinder] {
-        for translation in [0.0, 1e3] {
-            let row = acne_row(
-                &mesh,
-                true,
-                (Geometry::Exact, 1),
-                offset,
-                translation,
-                (96, 72),
-            )
-            .unwrap();
-            assert_eq!(row.acne_pixels, 0, "{row:?}");
+        for translation in [0.0, 1e3, 1e5] {
+            let r = row(offset, translation);
+            assert_eq!(r.acne_pixels, 0, "{r:?}");
         }
     }
+    let naive = row(RayOffset::Naive, 1e5);
+    assert!(naive.acne_pixels > 100, "{naive:?}");
 }

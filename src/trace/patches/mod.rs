@@ -211,6 +211,19 @@ impl ExactPatches {
 
     /// The nearest hit with `t_min < t < t_max`.
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<PatchHit> {
+        self.intersect_excluding(ray, t_min, t_max, None)
+    }
+
+    /// The nearest hit with `t_min < t < t_max`, where patch `own.0` (the one a ray leaves)
+    /// counts only beyond `own.1`: its own neighbourhood is skipped, the rest of it and every
+    /// other patch are not (chapter 6's oracle on the exact surface).
+    pub fn intersect_excluding(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        own: Option<(u32, f64)>,
+    ) -> Option<PatchHit> {
         let ray = Ray64::new(ray);
         self.patches.first()?;
         ray.enters32(&self.all, t_min, t_max)?;
@@ -248,6 +261,10 @@ impl ExactPatches {
             let domain = Domain {
                 u: [0.0, 1.0],
                 v: [0.0, 1.0],
+            };
+            let t_min = match own {
+                Some((q, near)) if q == p => t_min.max(near),
+                _ => t_min,
             };
             self.visit_node(&ray, p as usize, 0, (0, 0), domain, t_min, &mut best, t_max);
         }

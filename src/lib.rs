@@ -4,11 +4,12 @@
 //!
 //! - [`geometry`]: what the surfaces are: meshes, the teapot's patches, shapes, OBJ files,
 //!   face and vertex normals, and the exact surface behind each mesh.
-//! - [`trace`]: rays meeting geometry: the triangle tests, the hierarchy, and the world that
-//!   owns a mesh and its hierarchy together.
+//! - [`trace`]: rays meeting geometry: the triangle tests, the hierarchy, the exact patches and
+//!   shapes, and the world that owns a mesh and what traces it together.
 //! - [`render`]: from a camera ray to a pixel's colour: camera, scene, integrator, surface
 //!   points and their normals, materials, props.
-//! - [`measure`]: the figures: angle statistics, per-pixel normal errors, image metrics, cost.
+//! - [`measure`]: the figures: angle statistics, per-pixel normal errors, image metrics,
+//!   silhouettes, distances to the exact surface, the exact intersector's failures, cost.
 //! - [`io`]: what goes in and out: flags, figures as tables or JSON, images, charts, CSV.
 //! - [`chapters`]: the chapters, each a module with its scenes, figures and goldens.
 //! - [`tools`]: the reader's tools over every chapter: golden checks, compare, the report.

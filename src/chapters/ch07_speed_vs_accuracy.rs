@@ -222,7 +222,8 @@ pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
     let mut points = Vec::new();
     for surface in &config.surfaces {
         let reference_scene = reference_scene(surface)?;
-        let reference = render(&reference_scene, w, h, config.samples).to_rgb8();
+        // The reference image is the exact surface's own timed render (its round comes first).
+        let mut reference: Option<image::RgbImage> = None;
         let exact_mask = world_mask(&reference_scene.world, &reference_scene.camera, w, h);
         // The exact surface once, then every other method at every tessellation.
         let exact_method = *all
@@ -254,6 +255,10 @@ pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
                     times[k].push(start.elapsed().as_secs_f64() * 1e3);
                 }
             }
+            let reference: &image::RgbImage = match &reference {
+                Some(r) => r,
+                None => reference.insert(images[0].clone().expect("at least one render")),
+            };
             // The accuracy figures need no quiet machine: one method per thread. The cost
             // figures were timed above, and ns per normal is timed below, one thread at a time.
             let accuracy: Vec<Result<_>> = scenes
@@ -269,7 +274,7 @@ pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
                     let mask = world_mask(&scene.world, &scene.camera, w, h);
                     Ok((
                         error,
-                        compare(&reference, image)?,
+                        compare(reference, image)?,
                         silhouette_error(&exact_mask, &mask),
                     ))
                 })

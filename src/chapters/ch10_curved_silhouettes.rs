@@ -408,6 +408,7 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
     picture::silhouette_chart(&rows, exact.ns_per_ray, &chart_path)?;
     f.set_with_table("rows", &rows, table_text(&rows))
         .set("exact", &exact)
+        .set("exact_ratio_to_mesh_n8", exact.ratio_to_mesh_n8)
         .set("refine", args.refine)
         .set("picture_tessellation", PICTURE_TESSELLATION)
         .set("terminator_radius_of_height", TERMINATOR_RADIUS)

@@ -140,7 +140,7 @@ pub const CHAPTERS: &[Chapter] = &[
         // The tour measures at 320 × 240 so that it stays quick; the chapter alone measures at
         // its image size.
         run: |a| ch10_curved_silhouettes::run(a, Some((320, 240))),
-        key_figure: "exact",
+        key_figure: "exact_ratio_to_mesh_n8",
         idea: "The exact teapot traced directly, and meshes curved by Phong tessellation and PN triangles: the outline measured against the truth.",
         goldens: &[
             &ch10_curved_silhouettes::FLAT,

@@ -5,7 +5,8 @@
 //! - [`bvh`]: the bounding volume hierarchy: node layout, binned SAH build, traversal.
 //! - [`exact_shapes`]: the exact sphere and torus, traced as formulas.
 //! - [`patches`]: the exact Bézier patches, traced directly: hull quadtrees and Newton.
-//! - [`world`]: a mesh and its hierarchy, built together so they can never disagree.
+//! - [`world`]: a mesh and what traces it (its hierarchy, or the exact surface behind it), built
+//!   together so they can never disagree; `Geometry`, the `--geometry` choice.
 
 pub mod bvh;
 pub mod exact_shapes;

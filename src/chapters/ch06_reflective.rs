@@ -21,7 +21,6 @@ use crate::render::material::Phong;
 use crate::render::props::Sphere;
 use crate::render::scene::{framing_camera, Light, Scene};
 use crate::render::surface_point::Interpolation;
-use crate::trace::world::Geometry;
 use glam::Vec3;
 use image::RgbImage;
 
@@ -324,10 +323,7 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
         .set("depth", depth)
         .set("naive_epsilon", NAIVE_EPSILON)
         .set("geometry", args.geometry)
-        .set(
-            "refine",
-            matches!(args.geometry, Geometry::Phong | Geometry::Pn).then_some(args.refine),
-        )
+        .set("refine", args.geometry.curving().map(|_| args.refine))
         .set_with_table("acne", &acne, acne_text(&acne))
         .set_with_table(
             "below_surface",

@@ -167,7 +167,7 @@ fn measure(scene: &Scene, rung: Rung, n: u32, refine: u32, exact: &Mask, size: (
     };
     let near = super::ch06_reflective::Near::Distance(TERMINATOR_RADIUS * height as f32);
     let terminator = super::ch06_reflective::terminator_row(scene, n, size, near);
-    let curved = matches!(rung.geometry, Geometry::Phong | Geometry::Pn);
+    let curved = rung.geometry.curving().is_some();
     Row {
         geometry: rung.geometry,
         shading: rung.shading(),

@@ -2,9 +2,8 @@
 //! loader's warnings), render and write its image, and say where the mesh's colour came from.
 
 use crate::error::{Error, Result};
-use crate::geometry::curved::{self, Curving, DEFAULT_ALPHA};
+use crate::geometry::curved;
 use crate::geometry::mesh::Mesh;
-use crate::geometry::normals::{corner_normals, Weighting};
 use crate::geometry::registry;
 use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
@@ -59,27 +58,22 @@ pub fn with_geometry(scene: Scene, args: &CommonArgs) -> Result<Scene> {
 /// curved (by its angle-weighted vertex normals) for phong and pn; exact is an error naming
 /// `chapter`, whose measurement needs triangles.
 pub fn curved_mesh(mesh: Mesh, args: &CommonArgs, chapter: &str) -> Result<Mesh> {
-    let curving = match args.geometry {
-        Geometry::Mesh => return Ok(mesh),
-        Geometry::Exact => {
-            return Err(Error::new(format!(
-                "--geometry exact: {chapter} measures triangles, and the exact surface has none \
-                 (use mesh, phong or pn; chapter 10 measures the exact surface)"
-            )))
-        }
-        Geometry::Phong => Curving::Phong {
-            alpha: DEFAULT_ALPHA,
-        },
-        Geometry::Pn => Curving::PnTriangles,
-    };
-    let corners = corner_normals(&mesh, Weighting::Angle, None).normals;
-    Ok(curved::refine(&mesh, &corners, curving, args.refine)?.mesh)
+    if args.geometry == Geometry::Exact {
+        return Err(Error::new(format!(
+            "--geometry exact: {chapter} measures triangles, and the exact surface has none \
+             (use mesh, phong or pn; chapter 10 measures the exact surface)"
+        )));
+    }
+    match args.geometry.curving() {
+        Some(curving) => Ok(curved::refine_by_vertex_normals(&mesh, curving, args.refine)?.mesh),
+        None => Ok(mesh),
+    }
 }
 
 /// Records what the mesh was traced as: the geometry, the refinement (curved meshes only) and
 /// the triangles traced (none on the exact surface).
 pub fn note_geometry(figures: &mut Figures, args: &CommonArgs, scene: &Scene) {
-    let curved = matches!(args.geometry, Geometry::Phong | Geometry::Pn);
+    let curved = args.geometry.curving().is_some();
     let traced = (!scene.world.is_exact()).then(|| scene.mesh().triangles.len());
     figures
         .set("geometry", args.geometry)

@@ -15,6 +15,7 @@
 
 use crate::error::{Error, Result};
 use crate::geometry::mesh::Mesh;
+use crate::geometry::normals::{corner_normals, Weighting};
 use crate::geometry::surface::Surface;
 use glam::{Vec2, Vec3};
 use std::collections::HashMap;
@@ -173,6 +174,13 @@ impl Patch {
 /// Two corner normals are the same normal (both sides of a smooth edge) when they agree to
 /// this cosine; anything less is a crease.
 const SAME_NORMAL_COS: f32 = 0.999_999;
+
+/// `refine` from the mesh's own angle-weighted vertex normals, with no crease: for meshes that
+/// come without corner normals (flat-shaded scenes, the chapters that measure triangles).
+pub fn refine_by_vertex_normals(mesh: &Mesh, curving: Curving, k: u32) -> Result<Curved> {
+    let corners = corner_normals(mesh, Weighting::Angle, None).normals;
+    refine(mesh, &corners, curving, k)
+}
 
 /// Refines every triangle of `mesh` into `k × k` sub-triangles on its `curving` patch, with
 /// `corners[t][i]` the normal at corner `i` of triangle `t` (chapter 3's corner normals; a

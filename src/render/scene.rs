@@ -3,9 +3,9 @@
 //! How a ray's radiance is found is the integrator's (`render::integrator`).
 
 use crate::error::Result;
-use crate::geometry::curved::{self, Curving, DEFAULT_ALPHA};
+use crate::geometry::curved;
 use crate::geometry::mesh::{Bounds, Mesh};
-use crate::geometry::normals::{corner_normals, Weighting};
+use crate::geometry::normals::Weighting;
 use crate::render::camera::Camera;
 use crate::render::integrator::Integrator;
 use crate::render::material::Phong;
@@ -129,24 +129,17 @@ impl Scene {
     /// PN triangles, from the scene's own corner normals (a flat scene curves by its
     /// angle-weighted vertex normals, and stays flat-shaded); or the exact surface behind it.
     pub fn with_geometry(self, geometry: Geometry, refine: u32) -> Result<Scene> {
-        let curving = match geometry {
-            Geometry::Mesh => return Ok(self),
-            Geometry::Exact => {
-                let world = World::exact(self.world.into_mesh())?;
-                return Ok(Scene { world, ..self });
-            }
-            Geometry::Phong => Curving::Phong {
-                alpha: DEFAULT_ALPHA,
-            },
-            Geometry::Pn => Curving::PnTriangles,
+        if geometry == Geometry::Exact {
+            let world = World::exact(self.world.into_mesh())?;
+            return Ok(Scene { world, ..self });
+        }
+        let Some(curving) = geometry.curving() else {
+            return Ok(self);
         };
         let mesh = self.world.mesh();
         let curved = match self.normals.corners() {
             Some(corners) => curved::refine(mesh, corners, curving, refine)?,
-            None => {
-                let corners = corner_normals(mesh, Weighting::Angle, None).normals;
-                curved::refine(mesh, &corners, curving, refine)?
-            }
+            None => curved::refine_by_vertex_normals(mesh, curving, refine)?,
         };
         let normals = match &self.normals {
             ShadingNormals::Smooth { interpolation, .. } => ShadingNormals::Smooth {

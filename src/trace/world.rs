@@ -5,6 +5,7 @@
 //! Here too is the orientation check that needs a mesh and its hierarchy (chapter 1).
 
 use crate::error::{Error, Result};
+use crate::geometry::curved::{Curving, DEFAULT_ALPHA};
 use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::face_normals;
 use crate::geometry::surface::Surface;
@@ -29,6 +30,19 @@ pub enum Geometry {
     Pn,
     /// The exact surface the mesh approximates, traced directly (teapot, sphere, torus).
     Exact,
+}
+
+impl Geometry {
+    /// The curved patch each triangle becomes, for phong and pn.
+    pub fn curving(self) -> Option<Curving> {
+        match self {
+            Geometry::Phong => Some(Curving::Phong {
+                alpha: DEFAULT_ALPHA,
+            }),
+            Geometry::Pn => Some(Curving::PnTriangles),
+            Geometry::Mesh | Geometry::Exact => None,
+        }
+    }
 }
 
 /// What traces the world's rays.

@@ -136,9 +136,11 @@ fn torus_hit(
     t_min: f64,
     t_max: f64,
 ) -> Option<(f64, DVec3, DVec3)> {
-    // The part of the ray inside the bounding box.
+    // The part of the ray inside the bounding box. The samples start there (or at the origin),
+    // never at `t_min`: a ray judged with a different `t_min` (chapter 6's oracle) must see
+    // the same samples, and so the same roots.
     let extent = DVec3::new(major + minor, minor, major + minor) * (1.0 + 1e-9);
-    let (mut near, mut far) = (t_min.max(0.0), t_max);
+    let (mut near, mut far) = (0.0f64, t_max);
     for k in 0..3 {
         if d[k] == 0.0 {
             if o[k].abs() > extent[k] {

@@ -104,8 +104,8 @@ impl World {
                 Some(shape) => Tracer::Shape(shape),
                 None => {
                     return Err(Error::new(format!(
-                        "--geometry exact: mesh '{}' has no exact surface (only teapot, sphere \
-                         and torus do)",
+                        "--geometry exact: mesh '{}' has no exact surface (only teapot, sphere, \
+                         icosphere and torus do)",
                         mesh.name
                     )))
                 }

@@ -31,7 +31,7 @@ struct Args {
 fn main() {
     let args: Args = cli::parse();
     cli::run(|| {
-        run(&args.common, args.max_error, args.reps as usize)?.print(args.common.json);
+        run(&args.common, args.max_error, args.reps as usize, None)?.print(args.common.json);
         Ok(())
     });
 }

@@ -349,9 +349,14 @@ pub fn cheapest_within<'a>(points: &'a [Point], surface: &str, max_deg: f64) -> 
         .min_by(|a, b| a.render_ms.total_cmp(&b.render_ms))
 }
 
-/// Runs chapter 7: the sweep, its CSV and four charts, the table, and with `max_error_deg`
-/// the cheapest point within budget, rendered at the chapter's size.
-pub fn run(args: &CommonArgs, max_error_deg: Option<f64>, reps: usize) -> Result<Figures> {
+/// Runs chapter 7: the sweep (at `sweep_size`, or the image size), its CSV and six charts, the
+/// table, and with `max_error_deg` the cheapest point within budget, rendered at the image size.
+pub fn run(
+    args: &CommonArgs,
+    max_error_deg: Option<f64>,
+    reps: usize,
+    sweep_size: Option<(u32, u32)>,
+) -> Result<Figures> {
     let mut f = Figures::new("ch07_speed_vs_accuracy");
     if args.geometry != Geometry::Mesh {
         return Err(Error::new(
@@ -374,7 +379,7 @@ pub fn run(args: &CommonArgs, max_error_deg: Option<f64>, reps: usize) -> Result
     let config = SweepConfig {
         surfaces: SURFACES.iter().map(|s| s.to_string()).collect(),
         tessellations: TESSELLATIONS.to_vec(),
-        size: (args.width, args.height),
+        size: sweep_size.unwrap_or((args.width, args.height)),
         samples: args.samples,
         reps,
     };
@@ -453,8 +458,8 @@ pub fn run(args: &CommonArgs, max_error_deg: Option<f64>, reps: usize) -> Result
         )
         .set("curved_refine", CURVED_REFINE)
         .set("curved_max_tessellation", CURVED_MAX_TESSELLATION)
-        .set("sweep_width", args.width)
-        .set("sweep_height", args.height)
+        .set("sweep_width", config.size.0)
+        .set("sweep_height", config.size.1)
         .set("samples_per_pixel", args.samples * args.samples)
         .set("reps", reps)
         .set_with_table("points", &points, points_text(&points))

@@ -110,9 +110,10 @@ pub const CHAPTERS: &[Chapter] = &[
     Chapter {
         number: 7,
         name: "ch07_speed_vs_accuracy",
-        // The tour times each point once, so that it stays quick; the chapter alone takes the
-        // median of DEFAULT_REPS (or --reps) renders. Every sweep point is kept.
-        run: |a| ch07_speed_vs_accuracy::run(a, None, 1),
+        // The tour times each point once at 320 × 240, so that it stays quick; the chapter
+        // alone sweeps at its image size and takes the median of DEFAULT_REPS (or --reps)
+        // renders. Every sweep point is kept.
+        run: |a| ch07_speed_vs_accuracy::run(a, None, 1, Some((320, 240))),
         key_figure: "cheapest_within_1_deg",
         idea: "Every method at every tessellation, cost against error, the Pareto front and the cheapest point within a budget.",
         goldens: &[],

@@ -3,6 +3,7 @@
 //! - [`mesh`]: indexed triangle meshes, their bounds, and the welder that shares seam vertices.
 //! - [`registry`]: every `--mesh` name (and OBJ paths) resolved in one place, with warnings.
 //! - [`teapot`]: Newell's 32 Bézier patches, tessellated on demand.
+//! - [`adaptive`]: the teapot at a rate of its own per patch and direction, crack-free.
 //! - [`bezier`]: one bicubic Bézier patch: position, partial derivatives, normal, area.
 //! - [`shapes`]: spheres, the torus, the cube and the Embree benchmark's meshes.
 //! - [`obj`]: Wavefront OBJ files, every error naming its line.
@@ -11,6 +12,7 @@
 //! - [`normals`]: face normals by the cross product, vertex normals by four weightings.
 //! - [`barycentric`]: true barycentrics and the tutorial's u/v projection.
 
+pub mod adaptive;
 pub mod barycentric;
 pub mod bezier;
 pub mod curved;

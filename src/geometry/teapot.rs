@@ -109,34 +109,66 @@ pub fn teapot(n: u32) -> Result<Mesh> {
     if n == 0 {
         return Err(Error::new("teapot: tessellation must be at least 1"));
     }
-    let patches = teapot_patches();
     let n = n as usize;
+    teapot_from_samples(|_| uniform_grid(n, n))
+}
+
+/// A patch's `nu × nv` grid: the (u, v) samples, u-major, and two triangles per quad, wound so
+/// that the face normal is ∂S/∂v × ∂S/∂u (outward): clockwise in the (u, v) plane.
+pub fn uniform_grid(nu: usize, nv: usize) -> PatchSamples {
+    let mut samples = Vec::with_capacity((nu + 1) * (nv + 1));
+    for i in 0..=nu {
+        for j in 0..=nv {
+            samples.push((i as f64 / nu as f64, j as f64 / nv as f64));
+        }
+    }
+    let mut triangles = Vec::with_capacity(nu * nv * 2);
+    for i in 0..nu {
+        for j in 0..nv {
+            let at = |di: usize, dj: usize| (i + di) * (nv + 1) + j + dj;
+            let (a, b, c, d) = (at(0, 0), at(1, 0), at(1, 1), at(0, 1));
+            triangles.extend([[a, c, b], [a, d, c]]);
+        }
+    }
+    PatchSamples { samples, triangles }
+}
+
+/// One patch's share of a teapot mesh: points in its parameters, and triangles over them
+/// (indices into `samples`, wound outward).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PatchSamples {
+    /// (u, v) of each point.
+    pub samples: Vec<(f64, f64)>,
+    /// Triangles, by index into `samples`.
+    pub triangles: Vec<[usize; 3]>,
+}
+
+/// The teapot mesh from each patch's samples (`of(patch)`): points evaluated on the patches
+/// and welded across seams within each part, zero-area triangles dropped, each vertex with its
+/// exact normal and each triangle with its patch and corner (u, v). Patches that sample a
+/// shared edge at the same parameters share its vertices, so the mesh has no cracks there.
+pub fn teapot_from_samples(of: impl Fn(usize) -> PatchSamples) -> Result<Mesh> {
+    let patches = teapot_patches();
     let mut welder = Welder::new(WELD_TOLERANCE);
-    let mut triangles = Vec::with_capacity(patches.len() * n * n * 2);
-    let mut triangle_patch = Vec::with_capacity(triangles.capacity());
-    let mut corner_uv = Vec::with_capacity(triangles.capacity());
+    let (mut triangles, mut triangle_patch, mut corner_uv) = (Vec::new(), Vec::new(), Vec::new());
     for (pi, patch) in patches.iter().enumerate() {
-        // Sample the (n+1)² grid and weld it into the shared vertex list.
-        let mut grid = Vec::with_capacity((n + 1) * (n + 1));
-        for i in 0..=n {
-            for j in 0..=n {
-                let (u, v) = (i as f64 / n as f64, j as f64 / n as f64);
+        let PatchSamples {
+            samples,
+            triangles: local,
+        } = of(pi);
+        let ids: Vec<(u32, Vec2)> = samples
+            .iter()
+            .map(|&(u, v)| {
                 let (p, _, _) = patch.evaluate(u, v);
                 let id = welder.vertex_in(part_of_patch(pi), p, patch.normal(u, v).as_vec3());
-                grid.push((id, Vec2::new(u as f32, v as f32)));
-            }
-        }
-        // Two triangles per quad, wound so that the face normal is ∂S/∂v × ∂S/∂u (outward).
-        for i in 0..n {
-            for j in 0..n {
-                let at = |di: usize, dj: usize| grid[(i + di) * (n + 1) + j + dj];
-                let (a, b, c, d) = (at(0, 0), at(1, 0), at(1, 1), at(0, 1));
-                for tri in [[a, c, b], [a, d, c]] {
-                    triangles.push(tri.map(|(id, _)| id));
-                    corner_uv.push(tri.map(|(_, uv)| uv));
-                    triangle_patch.push(pi as u16);
-                }
-            }
+                (id, Vec2::new(u as f32, v as f32))
+            })
+            .collect();
+        for tri in local {
+            let tri = tri.map(|k| ids[k]);
+            triangles.push(tri.map(|(id, _)| id));
+            corner_uv.push(tri.map(|(_, uv)| uv));
+            triangle_patch.push(pi as u16);
         }
     }
     let mut mesh = Mesh::new("teapot", welder.positions, Vec::new())?;

@@ -2,6 +2,7 @@
 //! minutes on two cores. Each module is one part of the project, named for it.
 
 mod acceleration;
+mod adaptive;
 mod cli;
 mod curved;
 mod exact;

@@ -1,0 +1,125 @@
+//! The adaptive teapot (chapter 11's mesh): uniform rates give the uniform teapot exactly, and
+//! mixed rates leave no crack: the only open edges are the ones the uniform teapot has, and
+//! chapter 9's watertight rays find no leak.
+
+use smoothray::chapters::ch09_stability::{leak_row, TRANSFORMS};
+use smoothray::geometry::adaptive::{teapot_adaptive, Rates};
+use smoothray::geometry::mesh::Mesh;
+use smoothray::geometry::surface::Surface;
+use smoothray::geometry::teapot::teapot;
+use smoothray::trace::triangle::TriangleTest;
+use std::collections::{HashMap, HashSet};
+
+#[test]
+fn uniform_rates_give_the_uniform_teapot() {
+    for n in [1, 3, 8] {
+        let adaptive = teapot_adaptive(&[Rates { u: n, v: n }; 32]).unwrap();
+        let uniform = teapot(n).unwrap();
+        assert_eq!(adaptive.positions, uniform.positions, "n = {n}");
+        assert_eq!(adaptive.triangles, uniform.triangles, "n = {n}");
+    }
+}
+
+/// Where a mesh's open edges (used by one triangle) lie: the set of patch edges (patch, and
+/// u = 0, u = 1, v = 0 or v = 1) they run along, and how many run inside a patch instead.
+fn open_patch_edges(mesh: &Mesh) -> (HashSet<(u16, u8)>, usize) {
+    let Surface::Patches {
+        triangle_patch,
+        corner_uv,
+        ..
+    } = &mesh.surface
+    else {
+        panic!("the teapot knows its patches");
+    };
+    let mut uses: HashMap<(u32, u32), (u32, usize, usize)> = HashMap::new();
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (tri[k], tri[(k + 1) % 3]);
+            uses.entry((a.min(b), a.max(b))).or_insert((0, t, k)).0 += 1;
+        }
+    }
+    let (mut on_edges, mut inside) = (HashSet::new(), 0);
+    for &(n, t, k) in uses.values() {
+        if n != 1 {
+            continue;
+        }
+        let (p, q) = (corner_uv[t][k], corner_uv[t][(k + 1) % 3]);
+        let edge = if p.x == q.x && (p.x == 0.0 || p.x == 1.0) {
+            Some(p.x as u8)
+        } else if p.y == q.y && (p.y == 0.0 || p.y == 1.0) {
+            Some(2 + p.y as u8)
+        } else {
+            None
+        };
+        match edge {
+            Some(e) => {
+                on_edges.insert((triangle_patch[t], e));
+            }
+            None => inside += 1,
+        }
+    }
+    (on_edges, inside)
+}
+
+/// Cracks: open edges inside a patch, or along a patch edge that the uniform teapot closes
+/// (one shared with a neighbour of the same part).
+fn cracks(mesh: &Mesh, open_in_uniform: &HashSet<(u16, u8)>) -> usize {
+    let (on_edges, inside) = open_patch_edges(mesh);
+    inside + on_edges.difference(open_in_uniform).count()
+}
+
+#[test]
+fn mixed_rates_leave_no_cracks() {
+    let (open_in_uniform, inside) = open_patch_edges(&teapot(4).unwrap());
+    assert_eq!(inside, 0);
+    assert_eq!(open_patch_edges(&teapot(3).unwrap()).0, open_in_uniform);
+    // Rates from a small linear congruential generator: every patch different, in 1 to 9.
+    let mut state = 12345u32;
+    let mut next = || {
+        state = state.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+        1 + (state >> 16) % 9
+    };
+    for round in 0..3 {
+        let rates: Vec<Rates> = (0..32)
+            .map(|_| Rates {
+                u: next(),
+                v: next(),
+            })
+            .collect();
+        let mesh = teapot_adaptive(&rates).unwrap();
+        assert_eq!(
+            cracks(&mesh, &open_in_uniform),
+            0,
+            "round {round}: {rates:?}"
+        );
+        // Chapter 9's rays aimed at every shared edge and vertex: none slips through.
+        let leaks = leak_row(&mesh, &TRANSFORMS[0], TriangleTest::Watertight);
+        assert!(
+            leaks.rays > 1000 && leaks.leaks == 0,
+            "round {round}: {leaks:?}"
+        );
+    }
+    // The check can fail: without matching edge rates (each patch at its own grid), the body
+    // and the bottom cut at different rates leave their seam open.
+    let mut rates = vec![Rates { u: 2, v: 2 }; 32];
+    for r in &mut rates[28..32] {
+        *r = Rates { u: 4, v: 4 };
+    }
+    let unmatched = smoothray::geometry::teapot::teapot_from_samples(|k| {
+        smoothray::geometry::teapot::uniform_grid(rates[k].u as usize, rates[k].v as usize)
+    })
+    .unwrap();
+    assert!(cracks(&unmatched, &open_in_uniform) > 0);
+    assert_eq!(
+        cracks(&teapot_adaptive(&rates).unwrap(), &open_in_uniform),
+        0
+    );
+}
+
+#[test]
+fn bad_rates_are_an_error() {
+    assert!(teapot_adaptive(&[Rates { u: 2, v: 2 }; 31]).is_err());
+    let mut rates = vec![Rates { u: 2, v: 2 }; 32];
+    rates[5].u = 0;
+    assert!(teapot_adaptive(&rates).is_err());
+}

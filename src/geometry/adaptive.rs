@@ -209,3 +209,46 @@ fn clockwise(t: [(f64, f64); 3]) -> [(f64, f64); 3] {
         t
     }
 }
+
+/// Lines across a patch along which the interpolation error is sampled, per direction.
+const ERROR_LINES: usize = 9;
+
+/// The rates at which a patch's normals, interpolated linearly between samples along each
+/// direction, stay within `budget_deg` of the exact normal at every midpoint between samples
+/// (on `ERROR_LINES` lines across the patch): the smallest such rate per direction, up to
+/// `MAX_RATE`. A flat patch gets rate 1; a smaller budget never gets a smaller rate. This is
+/// each patch held to the budget on its own, from exact vertex normals: an estimate of what
+/// smooth shading then shows, not yet the measured error.
+pub fn rates_for_budget(patch: &BicubicPatch, budget_deg: f64) -> Rates {
+    let budget = budget_deg.to_radians();
+    // The worst midpoint error at rate n along u (along v when `along_u` is false).
+    let error = |n: u32, along_u: bool| -> f64 {
+        let mut worst = 0.0f64;
+        for line in 0..ERROR_LINES {
+            let across = line as f64 / (ERROR_LINES - 1) as f64;
+            let at = |x: f64| {
+                if along_u {
+                    patch.normal(x, across)
+                } else {
+                    patch.normal(across, x)
+                }
+            };
+            for k in 0..n {
+                let (a, b) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
+                let blend = (at(a) + at(b)).normalize_or_zero();
+                let truth = at(0.5 * (a + b));
+                worst = worst.max(blend.dot(truth).clamp(-1.0, 1.0).acos());
+            }
+        }
+        worst
+    };
+    let rate = |along_u: bool| {
+        (1..=MAX_RATE)
+            .find(|&n| error(n, along_u) <= budget)
+            .unwrap_or(MAX_RATE)
+    };
+    Rates {
+        u: rate(true),
+        v: rate(false),
+    }
+}

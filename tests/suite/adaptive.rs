@@ -123,3 +123,43 @@ fn bad_rates_are_an_error() {
     rates[5].u = 0;
     assert!(teapot_adaptive(&rates).is_err());
 }
+
+/// Rates from a budget: a flat (bilinear) patch needs rate 1 at any budget; on the teapot a
+/// smaller budget never gives a smaller rate, and curved patches need more than flat ones.
+#[test]
+fn rates_follow_the_curvature_and_the_budget() {
+    use glam::DVec3;
+    use smoothray::geometry::adaptive::rates_for_budget;
+    use smoothray::geometry::bezier::BicubicPatch;
+    use smoothray::geometry::teapot::teapot_patches;
+    let flat = BicubicPatch {
+        points: std::array::from_fn(|i| {
+            std::array::from_fn(|j| DVec3::new(i as f64, 0.3 * j as f64, 0.1 * (i + j) as f64))
+        }),
+    };
+    for budget in [4.0, 1.0, 0.1] {
+        assert_eq!(rates_for_budget(&flat, budget), Rates { u: 1, v: 1 });
+    }
+    let patches = teapot_patches();
+    let total = |budget: f64| -> u32 {
+        patches
+            .iter()
+            .map(|p| {
+                let r = rates_for_budget(p, budget);
+                r.u * r.v
+            })
+            .sum()
+    };
+    for p in patches.iter() {
+        let (coarse, fine) = (rates_for_budget(p, 4.0), rates_for_budget(p, 1.0));
+        assert!(
+            fine.u >= coarse.u && fine.v >= coarse.v,
+            "{coarse:?} {fine:?}"
+        );
+    }
+    // Halving the budget about doubles the rate in each curved direction (the error of a
+    // linear blend is quadratic in the step): quads grow 2× (patches curved one way) to 4×
+    // (both ways) per halving. Measured: 932 quads at 4°, 2042 at 2°.
+    let (q4, q2) = (total(4.0) as f64, total(2.0) as f64);
+    assert!((2.0..4.5).contains(&(q2 / q4)), "{q4} -> {q2} quads");
+}

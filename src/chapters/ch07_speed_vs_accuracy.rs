@@ -5,8 +5,6 @@
 
 use super::common::load_named;
 use crate::error::{Error, Result};
-use crate::geometry::mesh::Mesh;
-use crate::geometry::normals::Weighting;
 use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
 use crate::io::files::{beside, write_csv, write_image};
@@ -17,13 +15,15 @@ use crate::measure::normal_error::{exact_surface_error, normal_error};
 use crate::measure::silhouette::{silhouette_error, world_mask};
 use crate::render::camera::render;
 use crate::render::scene::Scene;
-use crate::render::surface_point::{Interpolation, ShadingNormals};
+use crate::render::surface_point::ShadingNormals;
 use crate::trace::world::Geometry;
 use rayon::prelude::*;
 use std::time::Instant;
 
 pub mod charts;
+mod methods;
 pub use charts::{chart, criterion_ns_per_normal, points_text, ErrorAxis};
+pub use methods::ShadingMethod;
 
 /// Teapot (and sphere) tessellations swept.
 pub const TESSELLATIONS: [u32; 7] = [1, 2, 4, 8, 16, 32, 64];
@@ -42,90 +42,6 @@ pub const CURVED_REFINE: u32 = crate::io::cli::DEFAULT_REFINE;
 
 /// Renders timed per point; the median is reported.
 pub const DEFAULT_REPS: usize = 3;
-
-/// A recipe for a scene: its geometry (the mesh, a curved mesh, the exact surface) and its
-/// shading normals (flat, or corner normals by a weighting blended by an interpolation).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct ShadingMethod {
-    /// What the mesh is traced as.
-    pub geometry: Geometry,
-    /// How corner normals are summed; `None` is flat shading.
-    pub weighting: Option<Weighting>,
-    /// How they are blended across a triangle.
-    pub interpolation: Interpolation,
-}
-
-impl ShadingMethod {
-    /// Every method the chapter sweeps: on the mesh, flat, the tutorial's u/v (area weights,
-    /// as the tutorial), and true barycentrics with each of chapter 3's weightings; then Phong
-    /// tessellation and PN triangles (area weights, barycentrics), and the exact surface.
-    pub fn all() -> Vec<ShadingMethod> {
-        let mesh = |weighting, interpolation| ShadingMethod {
-            geometry: Geometry::Mesh,
-            weighting,
-            interpolation,
-        };
-        let mut methods = vec![
-            mesh(None, Interpolation::Barycentric),
-            mesh(Some(Weighting::Area), Interpolation::Article),
-        ];
-        for w in [
-            Weighting::Uniform,
-            Weighting::Area,
-            Weighting::Angle,
-            Weighting::Max,
-        ] {
-            methods.push(mesh(Some(w), Interpolation::Barycentric));
-        }
-        for geometry in [Geometry::Phong, Geometry::Pn, Geometry::Exact] {
-            methods.push(ShadingMethod {
-                geometry,
-                weighting: Some(Weighting::Area),
-                interpolation: Interpolation::Barycentric,
-            });
-        }
-        methods
-    }
-
-    /// Whether the sweep measures this method at tessellation `n` (the exact surface is
-    /// measured once per surface, apart from the tessellations).
-    pub fn swept_at(&self, n: u32) -> bool {
-        match self.geometry {
-            Geometry::Mesh => true,
-            Geometry::Phong | Geometry::Pn => n <= CURVED_MAX_TESSELLATION,
-            Geometry::Exact => false,
-        }
-    }
-
-    /// A stable name: `flat`, `article_uv_area`, `barycentric_angle`, …, `phong`, `pn`, `exact`.
-    pub fn name(&self) -> String {
-        match self.geometry {
-            Geometry::Mesh => {}
-            Geometry::Phong => return "phong".into(),
-            Geometry::Pn => return "pn".into(),
-            Geometry::Exact => return "exact".into(),
-        }
-        let Some(w) = self.weighting else {
-            return "flat".into();
-        };
-        let w = serde_json::to_value(w)
-            .ok()
-            .and_then(|v| v.as_str().map(str::to_owned))
-            .unwrap_or_default();
-        match self.interpolation {
-            Interpolation::Article => format!("article_uv_{w}"),
-            Interpolation::Barycentric => format!("barycentric_{w}"),
-        }
-    }
-
-    /// The shading normals this recipe gives `mesh`.
-    pub fn normals(&self, mesh: &Mesh) -> ShadingNormals {
-        match self.weighting {
-            None => ShadingNormals::Flat,
-            Some(w) => ShadingNormals::smooth(mesh, w, None, self.interpolation),
-        }
-    }
-}
 
 /// One measured point of the sweep.
 #[derive(Debug, Clone, serde::Serialize)]

@@ -10,12 +10,11 @@
 use super::goldens::{Golden, GOLDEN_SAMPLES, GOLDEN_SIZE, TOLERANCE};
 use crate::error::Result;
 use crate::geometry::normals::Weighting;
-use crate::geometry::teapot::{teapot, teapot_patches};
+use crate::geometry::teapot::teapot;
 use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
 use crate::io::files::{beside, write_image};
-use crate::measure::cost::{elapsed_ms, median, median_time};
-use crate::measure::exact_stability::{aimed_ray_counts, StabilityCounts};
+use crate::measure::cost::elapsed_ms;
 use crate::measure::normal_error::{exact_surface_error, normal_error};
 use crate::measure::position_error::max_distance_to_patches;
 use crate::measure::silhouette::{silhouette_error, world_mask, Mask};
@@ -25,7 +24,10 @@ use crate::trace::world::Geometry;
 use image::RgbImage;
 use std::time::Instant;
 
+mod cost;
 mod picture;
+use cost::ns_per_primary_ray;
+pub use cost::{exact_figures, ExactFigures};
 pub use picture::{marked_panel, strip};
 
 /// Teapot tessellations measured.
@@ -194,23 +196,6 @@ fn teapot_height(scene: &Scene) -> f64 {
     bounds.map_or(1.0, |b| b.extent().y as f64)
 }
 
-/// Nanoseconds per primary ray through the pixel centres, nearest hit only.
-fn ns_per_primary_ray(scene: &Scene, (w, h): (u32, u32)) -> f64 {
-    let rays: Vec<_> = (0..w * h)
-        .map(|p| {
-            let (x, y) = ((p % w) as f32 + 0.5, (p / w) as f32 + 0.5);
-            scene.camera.ray(x, y, w, h)
-        })
-        .collect();
-    let (seconds, hits) = median_time(TIMING_REPS, || {
-        rays.iter()
-            .filter(|r| scene.world.intersect(r, 0.0, f32::INFINITY, None).is_some())
-            .count()
-    });
-    std::hint::black_box(hits);
-    round(seconds * 1e9 / rays.len().max(1) as f64, 1)
-}
-
 /// `x` rounded to `digits` decimals (figures that noise would churn).
 fn round(x: f64, digits: i32) -> f64 {
     let k = 10f64.powi(digits);
@@ -294,53 +279,6 @@ pub fn table_text(rows: &[Row]) -> String {
         );
     }
     out
-}
-
-/// The exact intersector's figures: cost, memory and the stability counts.
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct ExactFigures {
-    /// Nanoseconds per primary ray on the exact teapot.
-    pub ns_per_ray: f64,
-    /// The same for the n = 8 smooth mesh, timed alternately with it.
-    pub mesh_n8_ns_per_ray: f64,
-    /// The median over the rounds of exact / mesh time per ray (the target is at most 5).
-    pub ratio_to_mesh_n8: f64,
-    /// Bytes of the 32 patches and their quadtrees (the target is under 1 MB).
-    pub memory_bytes: usize,
-    /// Rays aimed at every patch, at the origin and moved 1e3 away.
-    pub stability: Vec<StabilityCounts>,
-}
-
-/// Timing rounds of the exact surface against the n = 8 mesh, alternating, for the ratio.
-const RATIO_ROUNDS: usize = 7;
-
-/// Measures the exact intersector at `size`: its cost per primary ray against the n = 8 smooth
-/// mesh's, timed alternately in `RATIO_ROUNDS` rounds (the median of each, and of their
-/// ratios: a shared machine's drift falls on both alike), its memory and stability counts.
-pub fn exact_figures(size: (u32, u32)) -> Result<ExactFigures> {
-    let exact = reference_scene()?;
-    let mesh = rung_scene(&exact, RUNGS[1], 8, 1)?;
-    let (mut e, mut m, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
-    for _ in 0..RATIO_ROUNDS {
-        let (a, b) = (
-            ns_per_primary_ray(&exact, size),
-            ns_per_primary_ray(&mesh, size),
-        );
-        e.push(a);
-        m.push(b);
-        ratios.push(a / b);
-    }
-    let patches = teapot_patches();
-    Ok(ExactFigures {
-        ns_per_ray: median(&mut e),
-        mesh_n8_ns_per_ray: median(&mut m),
-        ratio_to_mesh_n8: round(median(&mut ratios), 2),
-        memory_bytes: exact.world.tracer_bytes(),
-        stability: STABILITY_OFFSETS
-            .iter()
-            .map(|&o| aimed_ray_counts(&patches, o))
-            .collect(),
-    })
 }
 
 /// The golden of one panel of the strip: rung `rung` at the picture's tessellation.

@@ -3,7 +3,7 @@
 //! counted and fixed: acne (rays that hit the triangle they leave), reflections that point
 //! into the surface, and the shadow terminator of coarse smooth meshes.
 
-use super::common::{load, with_geometry, DEFAULT_MESH};
+use super::common::{load, note_geometry, with_geometry, DEFAULT_MESH};
 use super::goldens::{golden_render, golden_teapot, Golden, TOLERANCE};
 use crate::error::Result;
 use crate::geometry::mesh::{Bounds, Mesh};
@@ -315,6 +315,7 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
         &side_by_side(&[&jagged, &lifted, &difference_heatmap(&jagged, &lifted)]),
     )?;
 
+    note_geometry(&mut f, args, &smooth);
     f.set("robust_acne_pixels", acne_of(true))
         .set("naive_acne_pixels", acne_of(false))
         .set("mesh", &mesh.name)
@@ -322,8 +323,6 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
         .set("reflectance", reflectance)
         .set("depth", depth)
         .set("naive_epsilon", NAIVE_EPSILON)
-        .set("geometry", args.geometry)
-        .set("refine", args.geometry.curving().map(|_| args.refine))
         .set_with_table("acne", &acne, acne_text(&acne))
         .set_with_table(
             "below_surface",

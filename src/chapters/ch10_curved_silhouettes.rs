@@ -155,10 +155,17 @@ pub struct Row {
     pub tracer_bytes: usize,
 }
 
-/// Measures `scene` (rung `rung` at tessellation `n`) against the exact mask `exact`.
-fn measure(scene: &Scene, rung: Rung, n: u32, refine: u32, exact: &Mask, size: (u32, u32)) -> Row {
+/// The reference's figures every rung is measured against: its hit mask and the teapot's
+/// height, computed once.
+struct Truth {
+    mask: Mask,
+    height: f64,
+}
+
+/// Measures `scene` (rung `rung` at tessellation `n`) against the exact surface.
+fn measure(scene: &Scene, rung: Rung, n: u32, refine: u32, truth: &Truth, size: (u32, u32)) -> Row {
     let (w, h) = size;
-    let height = teapot_height(scene);
+    let (exact, height) = (&truth.mask, truth.height);
     let silhouette = silhouette_error(exact, &world_mask(&scene.world, &scene.camera, w, h));
     let is_exact = scene.world.is_exact();
     let (position, normals) = if is_exact {
@@ -207,15 +214,23 @@ fn significant(x: f64) -> f64 {
     format!("{x:.2e}").parse().unwrap_or(x)
 }
 
-/// The table: every rung at every tessellation in `tessellations`, then the exact surface.
-pub fn table(tessellations: &[u32], refine: u32, size: (u32, u32)) -> Result<Vec<Row>> {
-    let reference = reference_scene()?;
-    let exact = world_mask(&reference.world, &reference.camera, size.0, size.1);
+/// The table: every rung at every tessellation in `tessellations`, then the exact surface, all
+/// framed and measured against `reference` (`reference_scene`).
+pub fn table(
+    reference: &Scene,
+    tessellations: &[u32],
+    refine: u32,
+    size: (u32, u32),
+) -> Result<Vec<Row>> {
+    let exact = Truth {
+        mask: world_mask(&reference.world, &reference.camera, size.0, size.1),
+        height: teapot_height(reference),
+    };
     let mut rows = Vec::new();
     for &n in tessellations {
         for rung in RUNGS {
             let start = Instant::now();
-            let scene = rung_scene(&reference, rung, n, refine)?;
+            let scene = rung_scene(reference, rung, n, refine)?;
             let build_ms = elapsed_ms(start);
             rows.push(Row {
                 build_ms,
@@ -224,7 +239,7 @@ pub fn table(tessellations: &[u32], refine: u32, size: (u32, u32)) -> Result<Vec
         }
     }
     let start = Instant::now();
-    let scene = rung_scene(&reference, Rung::EXACT, FRAMING_TESSELLATION, refine)?;
+    let scene = rung_scene(reference, Rung::EXACT, FRAMING_TESSELLATION, refine)?;
     let build_ms = elapsed_ms(start);
     rows.push(Row {
         build_ms,
@@ -332,9 +347,9 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
         size.0,
         size.1
     );
-    let rows = table(&TESSELLATIONS, args.refine, size)?;
-    let exact = exact_figures(size)?;
     let reference = reference_scene()?;
+    let rows = table(&reference, &TESSELLATIONS, args.refine, size)?;
+    let exact = exact_figures(&reference, size)?;
     let mut panels = Vec::new();
     for rung in RUNGS.into_iter().chain([Rung::EXACT]) {
         let scene = rung_scene(&reference, rung, PICTURE_TESSELLATION, args.refine)?;

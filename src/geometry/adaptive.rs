@@ -4,10 +4,9 @@
 //! ring of triangles (a zipper along each side), so no vertex lies on another triangle's edge.
 
 use crate::error::{Error, Result};
-use crate::geometry::bezier::BicubicPatch;
+use crate::geometry::bezier::{shared_edges, BicubicPatch};
 use crate::geometry::mesh::Mesh;
 use crate::geometry::teapot::{teapot_from_samples, teapot_patches, uniform_grid, PatchSamples};
-use glam::DVec3;
 use std::collections::HashMap;
 
 /// Points in a patch's (u, v) parameters, in order along a line.
@@ -38,16 +37,6 @@ enum Edge {
 }
 
 impl Edge {
-    /// The point at `x` along the edge.
-    fn at(self, x: f64) -> (f64, f64) {
-        match self {
-            Edge::U0 => (0.0, x),
-            Edge::U1 => (1.0, x),
-            Edge::V0 => (x, 0.0),
-            Edge::V1 => (x, 1.0),
-        }
-    }
-
     /// The patch's rate along this edge: u = const edges run along v.
     fn rate(self, r: Rates) -> u32 {
         match self {
@@ -61,30 +50,15 @@ impl Edge {
 /// along it of the patches that share it (found by position: an edge shared by two patches
 /// passes through the same points, in one direction or the other).
 pub fn edge_rates(patches: &[BicubicPatch], rates: &[Rates]) -> Vec<[u32; 4]> {
-    let probe = |p: &BicubicPatch, e: Edge| -> [DVec3; 3] {
-        [0.25, 0.5, 0.75].map(|x| {
-            let (u, v) = e.at(x);
-            p.evaluate(u, v).0
-        })
-    };
-    let probes: Vec<[[DVec3; 3]; 4]> = patches.iter().map(|p| EDGES.map(|e| probe(p, e))).collect();
-    let near = |a: DVec3, b: DVec3| (a - b).length() <= 1e-9 * (1.0 + a.length());
-    let same = |a: &[DVec3; 3], b: &[DVec3; 3]| {
-        (near(a[0], b[0]) && near(a[1], b[1]) && near(a[2], b[2]))
-            || (near(a[0], b[2]) && near(a[1], b[1]) && near(a[2], b[0]))
-    };
-    (0..patches.len())
-        .map(|k| {
+    shared_edges(patches)
+        .iter()
+        .enumerate()
+        .map(|(k, seams)| {
             std::array::from_fn(|e| {
-                let mut rate = EDGES[e].rate(rates[k]);
-                for (other, their) in probes.iter().enumerate() {
-                    for (f, theirs) in their.iter().enumerate() {
-                        if (other, f) != (k, e) && same(&probes[k][e], theirs) {
-                            rate = rate.max(EDGES[f].rate(rates[other]));
-                        }
-                    }
-                }
-                rate
+                seams[e]
+                    .iter()
+                    .map(|&(other, f)| EDGES[f].rate(rates[other]))
+                    .fold(EDGES[e].rate(rates[k]), u32::max)
             })
         })
         .collect()

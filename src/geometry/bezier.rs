@@ -178,3 +178,39 @@ impl BicubicPatch {
         sum * h * h
     }
 }
+
+/// The point at `x` along edge `e` of a patch, edges in the order u = 0, u = 1, v = 0, v = 1.
+pub fn edge_point(patch: &BicubicPatch, e: usize, x: f64) -> DVec3 {
+    let (u, v) = [(0.0, x), (1.0, x), (x, 0.0), (x, 1.0)][e];
+    patch.evaluate(u, v).0
+}
+
+/// For each patch and each of its edges (u = 0, u = 1, v = 0, v = 1), the other patches' edges
+/// `(patch, edge)` that run through the same points, in either direction: the seams. Found by
+/// position, at a quarter, half and three quarters along.
+pub fn shared_edges(patches: &[BicubicPatch]) -> Vec<[Vec<(usize, usize)>; 4]> {
+    let probes: Vec<[[DVec3; 3]; 4]> = patches
+        .iter()
+        .map(|p| std::array::from_fn(|e| [0.25, 0.5, 0.75].map(|x| edge_point(p, e, x))))
+        .collect();
+    let near = |a: DVec3, b: DVec3| (a - b).length() <= 1e-9 * (1.0 + a.length());
+    let same = |a: &[DVec3; 3], b: &[DVec3; 3]| {
+        (near(a[0], b[0]) && near(a[1], b[1]) && near(a[2], b[2]))
+            || (near(a[0], b[2]) && near(a[1], b[1]) && near(a[2], b[0]))
+    };
+    (0..patches.len())
+        .map(|k| {
+            std::array::from_fn(|e| {
+                let mut with = Vec::new();
+                for (other, theirs) in probes.iter().enumerate() {
+                    for (f, edge) in theirs.iter().enumerate() {
+                        if (other, f) != (k, e) && same(&probes[k][e], edge) {
+                            with.push((other, f));
+                        }
+                    }
+                }
+                with
+            })
+        })
+        .collect()
+}

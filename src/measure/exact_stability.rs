@@ -8,7 +8,7 @@
 //! rightly miss or meet the surface elsewhere; the reference sees exactly the ray the
 //! intersector saw, so every count is a fault of the intersector.
 
-use crate::geometry::bezier::BicubicPatch;
+use crate::geometry::bezier::{edge_point, shared_edges, BicubicPatch};
 use crate::trace::patches::ExactPatches;
 use crate::trace::ray::Ray;
 use glam::{DMat3, DVec3};
@@ -189,22 +189,13 @@ fn newton_on_ray(patch: &BicubicPatch, ray: &Ray, (u, v): (f64, f64)) -> Option<
 /// open boundary); a collapsed edge (a pole) is not open.
 fn open_edges(patches: &[BicubicPatch]) -> Vec<[bool; 4]> {
     let near = |a: DVec3, b: DVec3| (a - b).length() < 1e-9 * (1.0 + a.length());
-    let edge_point = |q: &BicubicPatch, e: usize, x: f64| {
-        let (u, v) = [(0.0, x), (1.0, x), (x, 0.0), (x, 1.0)][e];
-        q.evaluate(u, v).0
-    };
-    (0..patches.len())
-        .map(|k| {
+    shared_edges(patches)
+        .iter()
+        .zip(patches)
+        .map(|(seams, p)| {
             std::array::from_fn(|e| {
-                let mid = edge_point(&patches[k], e, 0.5);
-                let shared = (0..patches.len()).any(|other| {
-                    other != k
-                        && (0..4).any(|f| {
-                            (0..=8)
-                                .any(|m| near(edge_point(&patches[other], f, m as f64 / 8.0), mid))
-                        })
-                });
-                !shared && !near(edge_point(&patches[k], e, 0.0), mid)
+                let collapsed = near(edge_point(p, e, 0.0), edge_point(p, e, 0.5));
+                seams[e].is_empty() && !collapsed
             })
         })
         .collect()

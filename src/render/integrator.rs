@@ -178,7 +178,7 @@ impl Scene {
         match leaving {
             Some(Prim::Triangle { index, .. }) => (0.0, Some(index)),
             Some(prim @ (Prim::Patch { .. } | Prim::Shape)) => {
-                let size = self.mesh().bounds().extent().length();
+                let size = self.world.size();
                 let ulps = 2.0 * f32::EPSILON * origin.abs().max_element();
                 let patch = match prim {
                     Prim::Patch { index, .. } => Some(index),

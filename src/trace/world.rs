@@ -83,16 +83,21 @@ impl WorldHit {
 pub struct World {
     mesh: Mesh,
     tracer: Tracer,
+    /// The diagonal of the mesh's bounds, kept for what secondary rays ask per ray.
+    size: f32,
 }
 
 impl World {
     /// Builds the hierarchy over `mesh` and keeps both.
     pub fn new(mesh: Mesh) -> World {
         let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
-        World {
-            mesh,
-            tracer: Tracer::Triangles(bvh),
-        }
+        World::with(mesh, Tracer::Triangles(bvh))
+    }
+
+    /// `mesh` traced by `tracer`.
+    fn with(mesh: Mesh, tracer: Tracer) -> World {
+        let size = mesh.bounds().extent().length();
+        World { mesh, tracer, size }
     }
 
     /// The exact surface behind `mesh`, traced directly; the mesh is kept to frame the scene.
@@ -111,12 +116,17 @@ impl World {
                 }
             },
         };
-        Ok(World { mesh, tracer })
+        Ok(World::with(mesh, tracer))
     }
 
     /// The mesh.
     pub fn mesh(&self) -> &Mesh {
         &self.mesh
+    }
+
+    /// The diagonal of the mesh's bounds: the object's size.
+    pub fn size(&self) -> f32 {
+        self.size
     }
 
     /// Its hierarchy, when the triangles are traced.

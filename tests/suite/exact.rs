@@ -234,9 +234,9 @@ fn the_exact_sphere_and_torus_are_traced_as_formulas() {
 /// surface's hits are on the surface.
 #[test]
 fn chapter_10_rungs_converge_to_the_exact_outline() {
-    use smoothray::chapters::ch10_curved_silhouettes::table;
+    use smoothray::chapters::ch10_curved_silhouettes::{reference_scene, table};
     use smoothray::trace::world::Geometry;
-    let rows = table(&[2, 4, 8], 4, (160, 120)).unwrap();
+    let rows = table(&reference_scene().unwrap(), &[2, 4, 8], 4, (160, 120)).unwrap();
     let find = |g: Geometry, shading: &str, n: u32| {
         rows.iter()
             .find(|r| r.geometry == g && r.shading == shading && r.tessellation == Some(n))

@@ -1,7 +1,7 @@
 //! What the exact surface costs beside the meshes (chapter 10): time per primary ray, timed
 //! alternately with the n = 8 mesh; memory; and the stability counts.
 
-use super::{reference_scene, round, rung_scene, RUNGS, STABILITY_OFFSETS, TIMING_REPS};
+use super::{round, rung_scene, RUNGS, STABILITY_OFFSETS, TIMING_REPS};
 use crate::error::Result;
 use crate::geometry::teapot::teapot_patches;
 use crate::measure::cost::{median, median_time};
@@ -43,16 +43,15 @@ pub struct ExactFigures {
 /// Timing rounds of the exact surface against the n = 8 mesh, alternating, for the ratio.
 const RATIO_ROUNDS: usize = 7;
 
-/// Measures the exact intersector at `size`: its cost per primary ray against the n = 8 smooth
+/// Measures the exact intersector (`reference`, chapter 10's exact scene) at `size`: its cost per primary ray against the n = 8 smooth
 /// mesh's, timed alternately in `RATIO_ROUNDS` rounds (the median of each, and of their
 /// ratios: a shared machine's drift falls on both alike), its memory and stability counts.
-pub fn exact_figures(size: (u32, u32)) -> Result<ExactFigures> {
-    let exact = reference_scene()?;
-    let mesh = rung_scene(&exact, RUNGS[1], 8, 1)?;
+pub fn exact_figures(exact: &Scene, size: (u32, u32)) -> Result<ExactFigures> {
+    let mesh = rung_scene(exact, RUNGS[1], 8, 1)?;
     let (mut e, mut m, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..RATIO_ROUNDS {
         let (a, b) = (
-            ns_per_primary_ray(&exact, size),
+            ns_per_primary_ray(exact, size),
             ns_per_primary_ray(&mesh, size),
         );
         e.push(a);

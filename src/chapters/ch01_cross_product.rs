@@ -66,7 +66,10 @@ pub const GOLDEN: Golden = Golden {
 pub fn run(args: &CommonArgs) -> Result<Figures> {
     let scene = with_geometry(scene(load(args, DEFAULT_MESH)?), args)?;
     let mut f = figures(&scene.world);
-    f.set("tessellation", args.tessellation_or(DEFAULT_MESH.1));
+    f.set(
+        "tessellation",
+        super::common::tessellation_figure(args, DEFAULT_MESH.1),
+    );
     note_geometry(&mut f, args, &scene);
     render_and_write(&scene, args, "ch01_cross_product", &mut f)?;
     Ok(f)

@@ -33,7 +33,10 @@ pub fn run(args: &CommonArgs) -> Result<Figures> {
     let build_ms = elapsed_ms(start);
     let mut f = Figures::new("ch02_flat_shading");
     f.set("mesh", &scene.mesh().name)
-        .set("tessellation", args.tessellation_or(DEFAULT_MESH.1))
+        .set(
+            "tessellation",
+            super::common::tessellation_figure(args, DEFAULT_MESH.1),
+        )
         .set("triangles", scene.mesh().triangles.len())
         .set("shading", "flat")
         .set("bvh_build_ms", build_ms);

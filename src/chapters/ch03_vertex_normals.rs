@@ -182,8 +182,8 @@ pub fn run(args: &CommonArgs, crease_deg: f32) -> Result<Figures> {
     f.set("image", path.display().to_string());
 
     // The chosen mesh, when it is not the default sweep's: its own errors.
-    if let Some(name) = &args.mesh {
-        let mesh = load_named(name, args.tessellation_or(8))?;
+    if args.mesh.is_some() || args.adaptive.is_some() {
+        let mesh = super::common::load(args, ("teapot", 8))?;
         let own: Vec<_> = Weighting::ALL
             .iter()
             .filter_map(|&w| vertex_errors(&mesh, w).map(|(e, i, fb)| (w, e, i, fb)))

@@ -184,15 +184,18 @@ pub fn run(args: &CommonArgs) -> Result<Figures> {
     let (_, right_summary) = difference_map(&right, args.width, args.height);
     let rows = angle_table();
     note_geometry(&mut f, args, &scene);
-    f.set("tessellation", args.tessellation_or(DEFAULT_MESH.1))
-        .set("teapot_mean_deg", teapot.difference.mean_deg)
-        .set("surfaces", [&teapot, &right_summary])
-        .set(
-            "exact_when",
-            "the triangle's angle at vb is 90 degrees (U and V perpendicular)",
-        )
-        .set_with_table("error_by_angle_at_vb", &rows, angle_table_text(&rows))
-        .set("image", path.display().to_string())
-        .set("heatmap_max_deg", HEATMAP_MAX_DEG);
+    f.set(
+        "tessellation",
+        super::common::tessellation_figure(args, DEFAULT_MESH.1),
+    )
+    .set("teapot_mean_deg", teapot.difference.mean_deg)
+    .set("surfaces", [&teapot, &right_summary])
+    .set(
+        "exact_when",
+        "the triangle's angle at vb is 90 degrees (U and V perpendicular)",
+    )
+    .set_with_table("error_by_angle_at_vb", &rows, angle_table_text(&rows))
+    .set("image", path.display().to_string())
+    .set("heatmap_max_deg", HEATMAP_MAX_DEG);
     Ok(f)
 }

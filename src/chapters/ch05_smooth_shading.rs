@@ -141,7 +141,10 @@ pub fn run(
     note_color(&mut f, &smooth);
     note_geometry(&mut f, args, &smooth);
     f.set("mesh", &smooth.mesh().name)
-        .set("tessellation", args.tessellation_or(DEFAULT_MESH.1))
+        .set(
+            "tessellation",
+            super::common::tessellation_figure(args, DEFAULT_MESH.1),
+        )
         .set("weighting", weighting)
         .set("interpolation", interpolation)
         .set(

@@ -319,7 +319,10 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
     f.set("robust_acne_pixels", acne_of(true))
         .set("naive_acne_pixels", acne_of(false))
         .set("mesh", &mesh.name)
-        .set("tessellation", args.tessellation_or(DEFAULT_MESH.1))
+        .set(
+            "tessellation",
+            super::common::tessellation_figure(args, DEFAULT_MESH.1),
+        )
         .set("reflectance", reflectance)
         .set("depth", depth)
         .set("naive_epsilon", NAIVE_EPSILON)

@@ -279,6 +279,11 @@ pub fn run(
             "--geometry: chapter 7 sweeps every geometry (mesh, phong, pn, exact) itself",
         ));
     }
+    super::common::refuse_adaptive(
+        args,
+        "chapter 7",
+        "sweeps uniform and adaptive teapots itself",
+    )?;
     let surface = args.mesh_or("teapot");
     if !SURFACES.contains(&surface) {
         return Err(Error::new(format!(

@@ -311,9 +311,15 @@ pub fn leak_table(meshes: &[Mesh]) -> Vec<LeakRow> {
 pub fn run(args: &crate::io::cli::CommonArgs) -> Result<Figures> {
     let mut f = Figures::new("ch09_stability");
     let n = args.tessellation_or(8);
-    let meshes = match args.mesh.as_deref() {
-        Some(name) => vec![super::common::load_named(name, n)?],
-        None => leak_meshes(n)?,
+    let meshes = match (args.mesh.as_deref(), args.adaptive) {
+        // The adaptive teapot in place of the uniform one, beside the same icosphere and cube.
+        (None, Some(_)) => {
+            let mut meshes = leak_meshes(n)?;
+            meshes[0] = super::common::load(args, ("teapot", n))?;
+            meshes
+        }
+        (Some(_), _) => vec![super::common::load(args, ("teapot", n))?],
+        (None, None) => leak_meshes(n)?,
     };
     let meshes = meshes
         .into_iter()
@@ -349,7 +355,7 @@ pub fn run(args: &crate::io::cli::CommonArgs) -> Result<Figures> {
     );
     let path = args.out_path("ch09_stability");
     crate::io::files::write_image(&path, &image)?;
-    f.set("tessellation", n)
+    f.set("tessellation", super::common::tessellation_figure(args, 8))
         .set("geometry", args.geometry)
         .set("image", path.display().to_string())
         .set_with_table("leaks", &rows, table)

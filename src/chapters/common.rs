@@ -2,12 +2,16 @@
 //! loader's warnings), render and write its image, and say where the mesh's colour came from.
 
 use crate::error::{Error, Result};
+use crate::geometry::adaptive::Rates;
 use crate::geometry::curved;
 use crate::geometry::mesh::Mesh;
-use crate::geometry::registry;
+use crate::geometry::registry::{self, MeshName};
 use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
 use crate::io::files::write_image;
+use crate::measure::adaptive_rates::{
+    adaptive_teapot, standard_view, RatePlanner, ADAPTIVE_WEIGHTING,
+};
 use crate::measure::cost::elapsed_ms;
 use crate::render::camera::render;
 use crate::render::scene::Scene;
@@ -70,24 +74,67 @@ pub fn curved_mesh(mesh: Mesh, args: &CommonArgs, chapter: &str) -> Result<Mesh>
     }
 }
 
-/// Records what the mesh was traced as: the geometry, the refinement (curved meshes only) and
-/// the triangles traced (none on the exact surface).
+/// Records what the mesh was traced as: the geometry, the refinement (curved meshes only),
+/// the triangles traced (none on the exact surface) and the adaptive budget, if any.
 pub fn note_geometry(figures: &mut Figures, args: &CommonArgs, scene: &Scene) {
     let curved = args.geometry.curving().is_some();
     let traced = (!scene.world.is_exact()).then(|| scene.mesh().triangles.len());
     figures
         .set("geometry", args.geometry)
         .set("refine", curved.then_some(args.refine))
-        .set("triangles_traced", traced);
+        .set("triangles_traced", traced)
+        .set("adaptive_deg", args.adaptive)
+        .set("adaptive_px", args.adaptive_px);
+}
+
+/// The tessellation a chapter's figures report: `--tessellation` or the default, none when
+/// `--adaptive` chose rates per patch instead.
+pub fn tessellation_figure(args: &CommonArgs, default: u32) -> Option<u32> {
+    args.adaptive
+        .is_none()
+        .then(|| args.tessellation_or(default))
+}
+
+/// An error for chapters that sweep tessellations themselves (7 and 10) when given `--adaptive`.
+pub fn refuse_adaptive(args: &CommonArgs, chapter: &str, why: &str) -> Result<()> {
+    match args.adaptive {
+        Some(_) => Err(Error::new(format!("--adaptive: {chapter} {why}"))),
+        None => Ok(()),
+    }
 }
 
 /// The teapot at tessellation 8: the mesh most chapters use unless told otherwise.
 pub const DEFAULT_MESH: (&str, u32) = ("teapot", 8);
 
 /// Loads the mesh `args` name (or `default`) through the registry, printing the loader's
-/// warnings to stderr.
+/// warnings to stderr; with `--adaptive`, the adaptive teapot for that budget.
 pub fn load(args: &CommonArgs, default: (&str, u32)) -> Result<Mesh> {
-    load_named(args.mesh_or(default.0), args.tessellation_or(default.1))
+    match args.adaptive {
+        Some(deg) => Ok(adaptive_mesh(args, default.0, deg)?.0),
+        None => load_named(args.mesh_or(default.0), args.tessellation_or(default.1)),
+    }
+}
+
+/// The adaptive teapot `--adaptive DEG` (and `--adaptive-px`) ask for, planned at the
+/// standard camera and the chapter's image size, and its rates per patch.
+pub fn adaptive_mesh(args: &CommonArgs, default: &str, deg: f64) -> Result<(Mesh, Vec<Rates>)> {
+    let name = args.mesh_or(default);
+    if MeshName::parse(name)? != MeshName::Teapot {
+        return Err(Error::new(format!(
+            "--adaptive: only the teapot has patches to tessellate adaptively, not '{name}'"
+        )));
+    }
+    let view = standard_view(args.width, args.height)?;
+    let mut planner = RatePlanner::new(view, ADAPTIVE_WEIGHTING);
+    let (mesh, rates, step) = adaptive_teapot(&mut planner, deg, args.adaptive_px)?;
+    eprintln!(
+        "adaptive: {} triangles for {deg}° (measured p95 {:.3}° at {}×{})",
+        mesh.triangles.len(),
+        step.measured.p95_deg,
+        args.width,
+        args.height
+    );
+    Ok((mesh, rates))
 }
 
 /// Loads mesh `name` at tessellation `n` through the registry, printing its warnings.

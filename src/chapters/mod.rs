@@ -13,6 +13,7 @@ pub mod ch07_speed_vs_accuracy;
 pub mod ch08_acceleration;
 pub mod ch09_stability;
 pub mod ch10_curved_silhouettes;
+pub mod ch11_adaptive;
 pub mod common;
 pub mod goldens;
 
@@ -150,5 +151,15 @@ pub const CHAPTERS: &[Chapter] = &[
             &ch10_curved_silhouettes::PN,
             &ch10_curved_silhouettes::EXACT,
         ],
+    },
+    Chapter {
+        number: 11,
+        name: "ch11_adaptive",
+        // The tour measures at 320 × 240 so that it stays quick; the chapter alone measures at
+        // its image size.
+        run: |a| ch11_adaptive::run(a, Some((320, 240))),
+        key_figure: "min_triangle_ratio",
+        idea: "Each patch at its own rates, chosen to meet a measured normal-error budget with fewer triangles than any uniform n.",
+        goldens: &[&ch11_adaptive::ADAPTIVE_WIRE, &ch11_adaptive::UNIFORM_WIRE],
     },
 ];

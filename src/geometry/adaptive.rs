@@ -148,20 +148,17 @@ pub fn patch_samples(r: Rates, edges: [u32; 4]) -> PatchSamples {
 
 /// Triangles joining polyline `outer` (m + 1 points) to polyline `inner` (n + 1 points), both
 /// running the same way along one side: each step advances whichever line's next point comes
-/// first by its share of its own length, so the triangles stay as even as the two rates allow.
+/// first along the side, so each triangle joins points that are near each other on the patch
+/// (a skewed triangle's face normal would tilt the vertex normals around it).
 fn zipper(outer: &[(f64, f64)], inner: &[(f64, f64)]) -> Vec<[(f64, f64); 3]> {
     let (m, n) = (outer.len() - 1, inner.len() - 1);
-    let at = |k: usize, count: usize| {
-        if count == 0 {
-            0.5
-        } else {
-            k as f64 / count as f64
-        }
-    };
+    // The side runs along u when its ends differ in u more than in v.
+    let along_u = (outer[m].0 - outer[0].0).abs() > (outer[m].1 - outer[0].1).abs();
+    let along = |p: (f64, f64)| if along_u { p.0 } else { p.1 };
     let (mut i, mut j) = (0, 0);
     let mut out = Vec::with_capacity(m + n);
     while i < m || j < n {
-        let advance_outer = j == n || (i < m && at(i + 1, m) <= at(j + 1, n));
+        let advance_outer = j == n || (i < m && along(outer[i + 1]) <= along(inner[j + 1]));
         if advance_outer {
             out.push([outer[i], outer[i + 1], inner[j]]);
             i += 1;

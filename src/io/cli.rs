@@ -2,11 +2,13 @@
 
 use crate::error::Result;
 use crate::io::files::image_format;
+use crate::measure::adaptive_rates::MIN_BUDGET_DEG;
 use crate::trace::world::Geometry;
 use clap::Parser;
 use std::path::PathBuf;
 
-/// `--width --height --out --mesh --tessellation --json --samples --geometry --refine`, shared
+/// `--width --height --out --mesh --tessellation --adaptive --adaptive-px --json --samples
+/// --geometry --refine`, shared
 /// by every chapter.
 #[derive(clap::Args, Debug, Clone)]
 pub struct CommonArgs {
@@ -27,6 +29,15 @@ pub struct CommonArgs {
     /// face; icosphere about as fine as the sphere (1 to 256) [default: the chapter's, usually 8].
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=256))]
     pub tessellation: Option<u32>,
+    /// Teapot only, instead of --tessellation: each patch at its own rates along u and v,
+    /// chosen so that smooth shading's 95th-percentile normal error at the standard camera
+    /// and this image size meets DEG degrees (0.25 or more; chapter 11).
+    #[arg(long, value_name = "DEG", conflicts_with = "tessellation", value_parser = budget_deg)]
+    pub adaptive: Option<f64>,
+    /// With --adaptive: also keep every patch's chords within PX pixels of the surface at the
+    /// standard camera, which bounds how far the outline moves.
+    #[arg(long, value_name = "PX", requires = "adaptive", value_parser = positive_px)]
+    pub adaptive_px: Option<f64>,
     /// Print exactly one JSON object on stdout instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -66,6 +77,28 @@ impl CommonArgs {
     }
 }
 
+/// `--adaptive`: a finite budget of at least 0.25°.
+fn budget_deg(s: &str) -> std::result::Result<f64, String> {
+    let deg: f64 = s
+        .parse()
+        .map_err(|_| format!("'{s}' is not a number of degrees"))?;
+    if deg.is_finite() && deg >= MIN_BUDGET_DEG {
+        Ok(deg)
+    } else {
+        Err(format!(
+            "the budget must be at least {MIN_BUDGET_DEG}°, not {s}"
+        ))
+    }
+}
+
+/// `--adaptive-px`: a finite positive number of pixels.
+fn positive_px(s: &str) -> std::result::Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(px) if px.is_finite() && px > 0.0 => Ok(px),
+        _ => Err(format!("'{s}' is not a positive number of pixels")),
+    }
+}
+
 /// `--out`: a path whose extension names a format smoothray writes.
 fn image_path(s: &str) -> std::result::Result<PathBuf, String> {
     let path = PathBuf::from(s);
@@ -78,8 +111,18 @@ pub fn parse<T: Parser>() -> T {
         Ok(args) => args,
         Err(e) if !e.use_stderr() => e.exit(), // --help, --version
         Err(e) => {
+            // clap's first paragraph, on one line (a missing argument is named on the next).
             let text = e.render().to_string();
-            let line = text.lines().next().unwrap_or("error: bad arguments");
+            let first: Vec<&str> = text
+                .lines()
+                .take_while(|l| !l.trim().is_empty())
+                .map(str::trim)
+                .collect();
+            let line = if first.is_empty() {
+                "error: bad arguments".to_string()
+            } else {
+                first.join(" ")
+            };
             eprintln!("{line} (see --help)");
             std::process::exit(1);
         }

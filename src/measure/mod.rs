@@ -6,8 +6,10 @@
 //! - [`silhouette`]: which pixels meet the object, and how two outlines disagree.
 //! - [`position_error`]: how far a mesh lies from its exact patches.
 //! - [`exact_stability`]: where the exact intersector misses or finds the wrong root.
+//! - [`adaptive_rates`]: chapter 11's rates per patch, measured to meet a budget.
 //! - [`cost`]: median timings, thread pools of a given size, peak memory.
 
+pub mod adaptive_rates;
 pub mod cost;
 pub mod exact_stability;
 pub mod image_diff;

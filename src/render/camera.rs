@@ -69,6 +69,13 @@ impl Camera {
         ))
     }
 
+    /// How many pixels one unit of length spans at `p`, across the line of sight, in an image
+    /// `height` pixels tall; `None` behind the camera.
+    pub fn pixels_per_unit(&self, p: Vec3, height: u32) -> Option<f32> {
+        let z = (p - self.eye).dot(self.forward);
+        (z > 0.0).then(|| height as f32 / (2.0 * self.tan_half_fov * z))
+    }
+
     /// The ray through image position (`x`, `y`) in pixels, `y = 0` at the top; pixel centres
     /// sit at half-integers. The direction is unit length.
     pub fn ray(&self, x: f32, y: f32, width: u32, height: u32) -> Ray {

@@ -166,10 +166,18 @@ impl Scene {
 
 /// The standard camera for a mesh with these bounds: in front, slightly right and above.
 pub fn framing_camera(bounds: Bounds) -> Camera {
+    framing_camera_from(bounds, STANDARD_DIRECTION)
+}
+
+/// Where the standard camera looks from, seen from the mesh's centre.
+pub const STANDARD_DIRECTION: Vec3 = Vec3::new(0.25, 0.5, 1.0);
+
+/// A camera framing a mesh with these bounds from `direction` (from the centre to the eye).
+pub fn framing_camera_from(bounds: Bounds, direction: Vec3) -> Camera {
     let (center, radius) = (bounds.center(), (bounds.extent().length() * 0.5).max(1e-6));
     // Back off until the bounding sphere nearly fits the field of view: a box's corners
     // are never all in view at once, so 0.8 of the sphere's distance still frames it.
     let distance = radius / (FOV_DEG.to_radians() * 0.5).sin() * 0.8;
-    let eye = center + Vec3::new(0.25, 0.5, 1.0).normalize() * distance;
+    let eye = center + direction.normalize() * distance;
     Camera::look_at(eye, center, Vec3::Y, FOV_DEG)
 }

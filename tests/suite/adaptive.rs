@@ -2,13 +2,22 @@
 //! mixed rates leave no crack: the only open edges are the ones the uniform teapot has, and
 //! chapter 9's watertight rays find no leak.
 
+use glam::DVec3;
+use proptest::prelude::*;
 use smoothray::chapters::ch09_stability::{leak_row, TRANSFORMS};
 use smoothray::geometry::adaptive::{teapot_adaptive, Rates};
+use smoothray::geometry::bezier::BicubicPatch;
 use smoothray::geometry::mesh::Mesh;
 use smoothray::geometry::surface::Surface;
 use smoothray::geometry::teapot::teapot;
+use smoothray::geometry::teapot::teapot_patches;
+use smoothray::measure::adaptive_rates::{
+    adaptive_teapot, measure, rates_alone, rates_for_pixels, standard_view, RatePlanner,
+    ADAPTIVE_WEIGHTING,
+};
 use smoothray::trace::triangle::TriangleTest;
 use std::collections::{HashMap, HashSet};
+use std::sync::{Mutex, OnceLock};
 
 #[test]
 fn uniform_rates_give_the_uniform_teapot() {
@@ -122,4 +131,79 @@ fn bad_rates_are_an_error() {
     let mut rates = vec![Rates { u: 2, v: 2 }; 32];
     rates[5].u = 0;
     assert!(teapot_adaptive(&rates).is_err());
+}
+
+/// The planner at one small view, shared by the tests below (its rungs are kept).
+fn planner() -> std::sync::MutexGuard<'static, RatePlanner> {
+    static PLANNER: OnceLock<Mutex<RatePlanner>> = OnceLock::new();
+    PLANNER
+        .get_or_init(|| {
+            let view = standard_view(160, 120).unwrap();
+            Mutex::new(RatePlanner::new(view, ADAPTIVE_WEIGHTING))
+        })
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 6, ..ProptestConfig::default() })]
+    /// Any budget is met as measured (measured again here, on a mesh built afresh), and a
+    /// smaller budget never gets fewer triangles.
+    #[test]
+    fn budgets_are_met_and_smaller_ones_cost_more(a in 0.5f64..8.0, b in 0.5f64..8.0) {
+        let mut planner = planner();
+        let view = planner.view();
+        let mut triangles = Vec::new();
+        for budget in [a, b] {
+            let rates = planner.plan(budget).unwrap().rates.clone();
+            let measured = measure(&rates, &view, ADAPTIVE_WEIGHTING).unwrap();
+            prop_assert!(measured.p95_deg <= budget, "{budget}°: measured {measured:?}");
+            triangles.push(teapot_adaptive(&rates).unwrap().triangles.len());
+        }
+        let (fine, coarse) = if a < b { (triangles[0], triangles[1]) } else { (triangles[1], triangles[0]) };
+        prop_assert!(fine >= coarse, "{a}° and {b}°: {triangles:?}");
+    }
+}
+
+#[test]
+fn planned_meshes_close_every_seam() {
+    let (open_in_uniform, _) = open_patch_edges(&teapot(4).unwrap());
+    let mut planner = planner();
+    let view = planner.view();
+    let planned = planner.plan(2.0).unwrap().rates.clone();
+    // With the pixel bound as well, rates differ along seams and the mesh is stitched.
+    let (stitched, rates, _) = adaptive_teapot(&mut planner, 2.0, Some(0.5)).unwrap();
+    assert_ne!(rates, planned, "the pixel bound should raise some rates");
+    for mesh in [teapot_adaptive(&planned).unwrap(), stitched] {
+        assert_eq!(cracks(&mesh, &open_in_uniform), 0);
+        let leaks = leak_row(&mesh, &TRANSFORMS[0], TriangleTest::Watertight);
+        assert!(leaks.rays > 1000 && leaks.leaks == 0, "{leaks:?}");
+    }
+    assert!(rates_for_pixels(&view, 0.5)
+        .iter()
+        .any(|r| r.u > 1 || r.v > 1));
+}
+
+#[test]
+fn a_flat_patch_gets_rate_one_and_a_curved_one_more() {
+    // A bilinear quad: control points on a plane, evenly spaced.
+    let flat = BicubicPatch {
+        points: std::array::from_fn(|i| {
+            std::array::from_fn(|j| DVec3::new(i as f64, 0.1 * j as f64 + 0.3 * i as f64, j as f64))
+        }),
+    };
+    let seen: Vec<(f64, f64)> = (0..=20)
+        .flat_map(|i| (0..=20).map(move |j| (i as f64 / 20.0, j as f64 / 20.0)))
+        .collect();
+    for budget in [0.25, 1.0, 4.0, 8.0] {
+        assert_eq!(
+            rates_alone(&flat, &seen, budget, ADAPTIVE_WEIGHTING).unwrap(),
+            Rates { u: 1, v: 1 },
+            "{budget}°"
+        );
+    }
+    // The teapot's upper body bends: it needs more than one quad at 1°.
+    let body = teapot_patches()[4];
+    let r = rates_alone(&body, &seen, 1.0, ADAPTIVE_WEIGHTING).unwrap();
+    assert!(r.u > 1 && r.v > 1, "{r:?}");
 }

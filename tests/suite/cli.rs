@@ -609,3 +609,119 @@ fn ch10_prints_rows_and_the_exact_figures_as_json() {
     assert!(out.with_file_name("ch10_silhouette_vs_cost.png").exists());
     assert_one_line_error(&run(CH10, &["--geometry", "pn"]), "chapter 10 measures");
 }
+
+const CH11: &str = env!("CARGO_BIN_EXE_ch11_adaptive");
+
+#[test]
+fn adaptive_flag_errors_are_one_line() {
+    for (bin, args, says) in [
+        (
+            CH05,
+            &["--adaptive", "2", "--tessellation", "8"][..],
+            "cannot be used with",
+        ),
+        (CH05, &["--adaptive", "0.1"][..], "at least 0.25"),
+        (
+            CH05,
+            &["--adaptive", "2", "--mesh", "torus"][..],
+            "only the teapot",
+        ),
+        (CH05, &["--adaptive-px", "1"][..], "--adaptive"),
+        (CH07, &["--adaptive", "2"][..], "chapter 7"),
+        (CH11, &["--tessellation", "4"][..], "chapter 11"),
+    ] {
+        assert_one_line_error(&run(bin, args), says);
+    }
+}
+
+#[test]
+fn chapters_take_the_adaptive_teapot() {
+    let out = tmp("ch05_adaptive.png");
+    let o = run(
+        CH05,
+        &[
+            "--json",
+            "--width",
+            "96",
+            "--height",
+            "72",
+            "--samples",
+            "1",
+            "--adaptive",
+            "4",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["adaptive_deg"], 4.0);
+    assert!(v["tessellation"].is_null());
+    let o = run(
+        CH09,
+        &[
+            "--json",
+            "--adaptive",
+            "2",
+            "--width",
+            "96",
+            "--height",
+            "72",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["watertight_leaks"], 0, "{v}");
+}
+
+#[test]
+fn ch11_json_compares_uniform_and_adaptive() {
+    let out = tmp("ch11.png");
+    let o = run(
+        CH11,
+        &[
+            "--json",
+            "--width",
+            "128",
+            "--height",
+            "96",
+            "--samples",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let budgets = v["budgets"].as_array().unwrap();
+    assert_eq!(budgets.len(), 4);
+    for b in budgets {
+        let budget = b["budget_deg"].as_f64().unwrap();
+        for key in [
+            "tessellation",
+            "triangles",
+            "mean_deg",
+            "p95_deg",
+            "max_deg",
+        ] {
+            assert!(!b["uniform"][key].is_null(), "uniform.{key}: {b}");
+        }
+        for key in [
+            "triangles",
+            "mean_deg",
+            "p95_deg",
+            "max_deg",
+            "leaks",
+            "patch_rates",
+        ] {
+            assert!(!b["adaptive"][key].is_null(), "adaptive.{key}: {b}");
+        }
+        assert!(b["adaptive"]["p95_deg"].as_f64().unwrap() <= budget, "{b}");
+        assert!(b["uniform"]["p95_deg"].as_f64().unwrap() <= budget, "{b}");
+        assert_eq!(b["adaptive"]["leaks"], 0);
+        assert_eq!(b["adaptive"]["patch_rates"].as_array().unwrap().len(), 32);
+    }
+    assert_eq!(v["cameras"].as_array().unwrap().len(), 8);
+    assert_eq!(v["every_budget_met"], true);
+    assert!(out.exists());
+}

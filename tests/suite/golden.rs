@@ -110,7 +110,8 @@ fn each_chapter_changes_the_image() {
     /// The most pixels rounding noise changes in any golden (measured: 0.098%).
     const NOISE_CHANGED: f64 = 0.001;
     use ch10_curved_silhouettes as ch10;
-    let steps: [(&Golden, &Golden, bool); 12] = [
+    use smoothray::chapters::ch11_adaptive as ch11;
+    let steps: [(&Golden, &Golden, bool); 13] = [
         (
             &ch01_cross_product::GOLDEN,
             &ch02_flat_shading::GOLDEN,
@@ -135,6 +136,7 @@ fn each_chapter_changes_the_image() {
         (&ch10::SMOOTH, &ch10::PHONG, true),
         (&ch10::PHONG, &ch10::PN, true),
         (&ch10::PN, &ch10::EXACT, true),
+        (&ch11::UNIFORM_WIRE, &ch11::ADAPTIVE_WIRE, true),
     ];
     let mut recorded = serde_json::Map::new();
     for (before, after, beyond_tolerance) in steps {

@@ -1,0 +1,385 @@
+//! Chapter 11 — model no more than the scene needs: each teapot patch tessellated at its own
+//! rates along u and v, chosen to meet a budget on smooth shading's normal error (the p95 over
+//! hit pixels) with as few triangles as the measurement allows, against the coarsest uniform
+//! n that meets the same budget. Rates come from `measure::adaptive_rates`; the crack-free
+//! mesh from `geometry::adaptive`.
+
+pub mod picture;
+
+use super::goldens::{Golden, GOLDEN_SAMPLES, GOLDEN_SIZE, TOLERANCE};
+use crate::chapters::ch09_stability::{leak_row, TRANSFORMS};
+use crate::error::{Error, Result};
+use crate::geometry::adaptive::{teapot_adaptive, Rates, MAX_RATE};
+use crate::geometry::mesh::Mesh;
+use crate::geometry::normals::vertex_normals;
+use crate::geometry::teapot::{part_of_patch, teapot};
+use crate::io::cli::CommonArgs;
+use crate::io::figures::Figures;
+use crate::io::files::write_image;
+use crate::io::picture::side_by_side;
+use crate::measure::adaptive_rates::{
+    adaptive_teapot, patch_errors, shaded_scene, RatePlanner, View, ADAPTIVE_WEIGHTING,
+    FRAMING_TESSELLATION,
+};
+use crate::measure::cost::elapsed_ms;
+use crate::measure::silhouette::{exact_mask, mesh_mask, silhouette_error};
+use crate::measure::stats::{angle_deg, AngleStats};
+use crate::render::camera::render;
+use crate::render::scene::{framing_camera_from, Scene, STANDARD_DIRECTION};
+use crate::trace::patches::ExactPatches;
+use crate::trace::triangle::TriangleTest;
+use glam::Vec3;
+use image::RgbImage;
+use std::time::Instant;
+
+/// The budgets the chapter meets, in degrees.
+pub const BUDGETS: [f64; 4] = [4.0, 2.0, 1.0, 0.5];
+
+/// The budget the picture shows.
+pub const PICTURE_BUDGET: f64 = 4.0;
+
+/// Where the teapot is seen from: the standard camera and two others.
+pub const CAMERAS: [(&str, Vec3); 3] = [
+    ("standard", STANDARD_DIRECTION),
+    ("left_low", Vec3::new(-1.0, 0.2, 0.5)),
+    ("high_back", Vec3::new(0.6, 1.4, -0.8)),
+];
+
+/// The view from camera `direction` at `width × height`, framing the teapot as chapter 10 does.
+pub fn view_from(direction: Vec3, width: u32, height: u32) -> Result<View> {
+    let bounds = teapot(FRAMING_TESSELLATION)?.bounds();
+    Ok(View {
+        camera: framing_camera_from(bounds, direction),
+        width,
+        height,
+    })
+}
+
+/// What one mesh measured.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct MeshFigures {
+    /// Uniform n (none for the adaptive mesh).
+    pub tessellation: Option<u32>,
+    /// Triangles.
+    pub triangles: usize,
+    /// Vertices.
+    pub vertices: usize,
+    /// Building the mesh and its hierarchy.
+    pub build_ms: f64,
+    /// Rendering it at the view (smooth, lit, the chapter's samples).
+    pub render_ms: f64,
+    /// Smooth shading's error at hit pixels.
+    #[serde(flatten)]
+    pub error: AngleStats,
+    /// The part where the largest error is: body, handle, spout or lid.
+    pub max_part: &'static str,
+    /// The largest angle between a vertex normal and the exact normal there.
+    pub vertex_max_deg: f64,
+    /// Pixels whose coverage differs from the exact surface's.
+    pub silhouette_pixels: usize,
+    /// Chapter 9's watertight rays that slip through (at the origin).
+    pub leaks: usize,
+}
+
+/// The part names of `part_of_patch`.
+const PARTS: [&str; 4] = ["body", "handle", "spout", "lid"];
+
+/// Measures `mesh` (built by `build`, timed) at `view`.
+fn measure_mesh(
+    build: impl FnOnce() -> Result<Mesh>,
+    tessellation: Option<u32>,
+    view: &View,
+    exact: &[bool],
+    samples: u32,
+) -> Result<(MeshFigures, Scene)> {
+    let start = Instant::now();
+    let scene = shaded_scene(build()?, view, ADAPTIVE_WEIGHTING);
+    let build_ms = elapsed_ms(start);
+    let start = Instant::now();
+    render(&scene, view.width, view.height, samples);
+    let render_ms = elapsed_ms(start);
+    let mesh = scene.mesh();
+    let errors = patch_errors(&scene, view);
+    let worst = errors.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1));
+    let all: Vec<f64> = errors.iter().map(|e| e.1).collect();
+    let (normals, _) = vertex_normals(mesh, ADAPTIVE_WEIGHTING);
+    let vertex_max_deg = mesh
+        .true_normals
+        .iter()
+        .flatten()
+        .zip(&normals)
+        .map(|(t, n)| angle_deg(*t, *n))
+        .fold(0.0, f64::max);
+    let bvh = scene
+        .world
+        .bvh()
+        .ok_or_else(|| Error::new("chapter 11 traces meshes"))?;
+    let mask = mesh_mask(bvh, &view.camera, view.width, view.height);
+    let figures = MeshFigures {
+        tessellation,
+        triangles: mesh.triangles.len(),
+        vertices: mesh.positions.len(),
+        build_ms,
+        render_ms,
+        error: AngleStats::of(&all),
+        max_part: worst.map_or("none", |(patch, _)| PARTS[part_of_patch(patch) as usize]),
+        vertex_max_deg,
+        silhouette_pixels: silhouette_error(exact, &mask).silhouette_pixels,
+        leaks: leak_row(mesh, &TRANSFORMS[0], TriangleTest::Watertight).leaks,
+    };
+    Ok((figures, scene))
+}
+
+/// The coarsest uniform n from `from` up whose measured p95 meets `budget` at `view`.
+pub fn coarsest_uniform(budget: f64, view: &View, from: u32) -> Result<u32> {
+    (from.max(1)..=MAX_RATE)
+        .find(|&n| {
+            crate::measure::adaptive_rates::measure(
+                &vec![Rates { u: n, v: n }; 32],
+                view,
+                ADAPTIVE_WEIGHTING,
+            )
+            .is_ok_and(|m| m.p95_deg <= budget)
+        })
+        .ok_or_else(|| Error::new(format!("no uniform n up to {MAX_RATE} meets {budget}°")))
+}
+
+/// One budget's comparison.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct BudgetRow {
+    /// The budget on the p95, in degrees.
+    pub budget_deg: f64,
+    /// The coarsest uniform mesh meeting it.
+    pub uniform: MeshFigures,
+    /// The adaptive mesh for it.
+    pub adaptive: AdaptiveFigures,
+    /// Uniform triangles per adaptive triangle.
+    pub triangle_ratio: f64,
+}
+
+/// The adaptive mesh's figures, with its rates and what planning took.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct AdaptiveFigures {
+    /// What it measured.
+    #[serde(flatten)]
+    pub mesh: MeshFigures,
+    /// Rates per patch, in patch order.
+    pub patch_rates: Vec<Rates>,
+    /// Choosing the rates (seeing, predicting and measuring), for this budget and the rungs
+    /// above it not yet reached.
+    pub plan_ms: f64,
+    /// Meshes the planner built and measured for this budget's rung.
+    pub tries: u32,
+}
+
+/// Every budget at one view: uniform against adaptive.
+pub fn budget_table(view: &View, px: Option<f64>, samples: u32) -> Result<Vec<BudgetRow>> {
+    let exact = exact_mask(
+        &ExactPatches::new(crate::geometry::teapot::teapot_patches()),
+        &view.camera,
+        view.width,
+        view.height,
+    );
+    let start = Instant::now();
+    let mut planner = RatePlanner::new(*view, ADAPTIVE_WEIGHTING);
+    let mut plan_ms = elapsed_ms(start);
+    let mut rows = Vec::new();
+    let mut n = 1;
+    for &budget in &BUDGETS {
+        eprintln!("chapter 11: {budget}° at {}×{}", view.width, view.height);
+        n = coarsest_uniform(budget, view, n)?;
+        let (uniform, _) = measure_mesh(|| teapot(n), Some(n), view, &exact, samples)?;
+        let start = Instant::now();
+        let (mesh, rates, step) = adaptive_teapot(&mut planner, budget, px)?;
+        plan_ms += elapsed_ms(start);
+        let (adaptive, _) = measure_mesh(|| teapot_adaptive(&rates), None, view, &exact, samples)?;
+        drop(mesh);
+        rows.push(BudgetRow {
+            budget_deg: budget,
+            triangle_ratio: uniform.triangles as f64 / adaptive.triangles.max(1) as f64,
+            uniform,
+            adaptive: AdaptiveFigures {
+                mesh: adaptive,
+                patch_rates: rates,
+                plan_ms,
+                tries: step.tries,
+            },
+        });
+        plan_ms = 0.0;
+    }
+    Ok(rows)
+}
+
+/// The adaptive and the uniform teapot at `budget`, wireframed, side by side, each panel
+/// `panel` pixels, planned and measured at `view`.
+pub fn wire_pair(view: &View, budget: f64, panel: (u32, u32), samples: u32) -> Result<RgbImage> {
+    let [adaptive, uniform] = wire_scenes(view, budget)?;
+    Ok(side_by_side(&[
+        &picture::wireframe(&adaptive, panel.0, panel.1, samples),
+        &picture::wireframe(&uniform, panel.0, panel.1, samples),
+    ]))
+}
+
+/// The adaptive and the coarsest uniform teapot meeting `budget` at `view`, shaded.
+pub fn wire_scenes(view: &View, budget: f64) -> Result<[Scene; 2]> {
+    let mut planner = RatePlanner::new(*view, ADAPTIVE_WEIGHTING);
+    let (mesh, _, _) = adaptive_teapot(&mut planner, budget, None)?;
+    let n = coarsest_uniform(budget, view, 1)?;
+    Ok([
+        shaded_scene(mesh, view, ADAPTIVE_WEIGHTING),
+        shaded_scene(teapot(n)?, view, ADAPTIVE_WEIGHTING),
+    ])
+}
+
+fn golden_view() -> Result<View> {
+    view_from(STANDARD_DIRECTION, GOLDEN_SIZE.0, GOLDEN_SIZE.1)
+}
+
+fn golden_wire(scene: &Scene) -> RgbImage {
+    picture::wireframe(scene, GOLDEN_SIZE.0, GOLDEN_SIZE.1, GOLDEN_SAMPLES)
+}
+
+/// The adaptive teapot at 4°, planned at the golden size, wireframed.
+pub const ADAPTIVE_WIRE: Golden = Golden {
+    name: "ch11_adaptive_wire",
+    scene: || Ok(wire_scenes(&golden_view()?, PICTURE_BUDGET)?[0].clone()),
+    picture: golden_wire,
+    tolerance: TOLERANCE,
+};
+
+/// The coarsest uniform teapot meeting 4° at the golden size, wireframed.
+pub const UNIFORM_WIRE: Golden = Golden {
+    name: "ch11_uniform_wire",
+    scene: || Ok(wire_scenes(&golden_view()?, PICTURE_BUDGET)?[1].clone()),
+    picture: golden_wire,
+    tolerance: TOLERANCE,
+};
+
+/// One camera's check: the adaptive mesh planned there, measured there.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct CameraRow {
+    /// The camera's name.
+    pub camera: &'static str,
+    /// The budget.
+    pub budget_deg: f64,
+    /// The coarsest uniform n meeting it there, and its triangles.
+    pub uniform_tessellation: u32,
+    /// Its triangles.
+    pub uniform_triangles: usize,
+    /// The adaptive mesh's triangles.
+    pub adaptive_triangles: usize,
+    /// Uniform triangles per adaptive triangle.
+    pub triangle_ratio: f64,
+    /// The adaptive mesh's measured error there.
+    #[serde(flatten)]
+    pub error: AngleStats,
+    /// Where its largest error is.
+    pub max_part: &'static str,
+}
+
+/// Runs chapter 11 at `args`' size (or `measured_size`): the budget table at the standard
+/// camera, the check at the two other cameras, and the wireframe picture.
+pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figures> {
+    let mut f = Figures::new("ch11_adaptive");
+    let (w, h) = measured_size.unwrap_or((args.width, args.height));
+    let standard = view_from(STANDARD_DIRECTION, w, h)?;
+    let rows = budget_table(&standard, args.adaptive_px, args.samples)?;
+    let mut cameras = Vec::new();
+    for &(name, direction) in &CAMERAS[1..] {
+        let view = view_from(direction, w, h)?;
+        let mut planner = RatePlanner::new(view, ADAPTIVE_WEIGHTING);
+        let mut n = 1;
+        for &budget in &BUDGETS {
+            eprintln!("chapter 11: {budget}° from {name}");
+            n = coarsest_uniform(budget, &view, n)?;
+            let (mesh, _, _) = adaptive_teapot(&mut planner, budget, args.adaptive_px)?;
+            let scene = shaded_scene(mesh, &view, ADAPTIVE_WEIGHTING);
+            let errors = patch_errors(&scene, &view);
+            let worst = errors.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1));
+            let all: Vec<f64> = errors.iter().map(|e| e.1).collect();
+            let (uniform_triangles, adaptive_triangles) =
+                (teapot(n)?.triangles.len(), scene.mesh().triangles.len());
+            cameras.push(CameraRow {
+                camera: name,
+                budget_deg: budget,
+                uniform_tessellation: n,
+                uniform_triangles,
+                adaptive_triangles,
+                triangle_ratio: uniform_triangles as f64 / adaptive_triangles.max(1) as f64,
+                error: AngleStats::of(&all),
+                max_part: worst.map_or("none", |(patch, _)| PARTS[part_of_patch(patch) as usize]),
+            });
+        }
+    }
+    let panel = ((args.width / 2).max(1), (args.height / 2).max(1));
+    let image = wire_pair(&standard, PICTURE_BUDGET, panel, args.samples)?;
+    let path = args.out_path("ch11_adaptive");
+    write_image(&path, &image)?;
+    let min_ratio = rows
+        .iter()
+        .map(|r| r.triangle_ratio)
+        .fold(f64::INFINITY, f64::min);
+    let met = rows
+        .iter()
+        .all(|r| r.adaptive.mesh.error.p95_deg <= r.budget_deg)
+        && cameras.iter().all(|c| c.error.p95_deg <= c.budget_deg);
+    f.set("image", path.display().to_string())
+        .set("picture", format!("left: adaptive at {PICTURE_BUDGET}°, right: the coarsest uniform n meeting it; both with their wireframe"))
+        .set("width", w)
+        .set("height", h)
+        .set("weighting", ADAPTIVE_WEIGHTING.name())
+        .set("adaptive_px", args.adaptive_px)
+        .set_with_table("budgets", &rows, table(&rows))
+        .set_with_table("cameras", &cameras, camera_table(&cameras))
+        .set("every_budget_met", met)
+        .set("min_triangle_ratio", (min_ratio * 100.0).round() / 100.0);
+    Ok(f)
+}
+
+/// The human table of the budgets.
+pub fn table(rows: &[BudgetRow]) -> String {
+    let mut out = format!(
+        "  {:>6} {:>4} {:>8} {:>8} {:>7} {:>8} {:>7} {:>7} {:>6} {:>6}\n",
+        "budget", "n", "uniform", "p95", "adapt", "p95", "max", "ratio", "silh", "leaks"
+    );
+    for r in rows {
+        let (u, a) = (&r.uniform, &r.adaptive.mesh);
+        out.push_str(&format!(
+            "  {:>5}° {:>4} {:>8} {:>7.3}° {:>7} {:>7.3}° {:>6.1}° {:>6.2}× {:>6} {:>6}\n",
+            r.budget_deg,
+            u.tessellation.unwrap_or(0),
+            u.triangles,
+            u.error.p95_deg,
+            a.triangles,
+            a.error.p95_deg,
+            a.error.max_deg,
+            r.triangle_ratio,
+            a.silhouette_pixels,
+            a.leaks
+        ));
+    }
+    out
+}
+
+/// The human table of the other cameras.
+pub fn camera_table(rows: &[CameraRow]) -> String {
+    let mut out = format!(
+        "  {:<10} {:>6} {:>4} {:>8} {:>7} {:>7} {:>8} {:>7}  {}\n",
+        "camera", "budget", "n", "uniform", "adapt", "ratio", "p95", "max", "where"
+    );
+    for c in rows {
+        out.push_str(&format!(
+            "  {:<10} {:>5}° {:>4} {:>8} {:>7} {:>6.2}× {:>7.3}° {:>6.1}°  {}\n",
+            c.camera,
+            c.budget_deg,
+            c.uniform_tessellation,
+            c.uniform_triangles,
+            c.adaptive_triangles,
+            c.triangle_ratio,
+            c.error.p95_deg,
+            c.error.max_deg,
+            c.max_part
+        ));
+    }
+    out
+}

@@ -18,8 +18,8 @@ use crate::io::figures::Figures;
 use crate::io::files::write_image;
 use crate::io::picture::side_by_side;
 use crate::measure::adaptive_rates::{
-    adaptive_teapot, patch_errors, shaded_scene, RatePlanner, View, ADAPTIVE_WEIGHTING,
-    FRAMING_TESSELLATION,
+    adaptive_rates, adaptive_teapot, patch_errors, shaded_scene, RatePlanner, View,
+    ADAPTIVE_WEIGHTING, FRAMING_TESSELLATION,
 };
 use crate::measure::cost::elapsed_ms;
 use crate::measure::silhouette::{exact_mask, mesh_mask, silhouette_error};
@@ -84,6 +84,16 @@ pub struct MeshFigures {
 /// The part names of `part_of_patch`.
 const PARTS: [&str; 4] = ["body", "handle", "spout", "lid"];
 
+/// Smooth shading's error over a teapot scene's hit pixels at `view`, and the part where the
+/// largest is.
+fn error_and_worst_part(scene: &Scene, view: &View) -> (AngleStats, &'static str) {
+    let errors = patch_errors(scene, view);
+    let worst = errors.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1));
+    let all: Vec<f64> = errors.iter().map(|e| e.1).collect();
+    let part = worst.map_or("none", |(patch, _)| PARTS[part_of_patch(patch) as usize]);
+    (AngleStats::of(&all), part)
+}
+
 /// Measures `mesh` (built by `build`, timed) at `view`.
 fn measure_mesh(
     build: impl FnOnce() -> Result<Mesh>,
@@ -99,9 +109,7 @@ fn measure_mesh(
     render(&scene, view.width, view.height, samples);
     let render_ms = elapsed_ms(start);
     let mesh = scene.mesh();
-    let errors = patch_errors(&scene, view);
-    let worst = errors.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1));
-    let all: Vec<f64> = errors.iter().map(|e| e.1).collect();
+    let (error, max_part) = error_and_worst_part(&scene, view);
     let (normals, _) = vertex_normals(mesh, ADAPTIVE_WEIGHTING);
     let vertex_max_deg = mesh
         .true_normals
@@ -121,8 +129,8 @@ fn measure_mesh(
         vertices: mesh.positions.len(),
         build_ms,
         render_ms,
-        error: AngleStats::of(&all),
-        max_part: worst.map_or("none", |(patch, _)| PARTS[part_of_patch(patch) as usize]),
+        error,
+        max_part,
         vertex_max_deg,
         silhouette_pixels: silhouette_error(exact, &mask).silhouette_pixels,
         leaks: leak_row(mesh, &TRANSFORMS[0], TriangleTest::Watertight).leaks,
@@ -190,10 +198,9 @@ pub fn budget_table(view: &View, px: Option<f64>, samples: u32) -> Result<Vec<Bu
         n = coarsest_uniform(budget, view, n)?;
         let (uniform, _) = measure_mesh(|| teapot(n), Some(n), view, &exact, samples)?;
         let start = Instant::now();
-        let (mesh, rates, step) = adaptive_teapot(&mut planner, budget, px)?;
+        let (rates, step) = adaptive_rates(&mut planner, budget, px)?;
         plan_ms += elapsed_ms(start);
         let (adaptive, _) = measure_mesh(|| teapot_adaptive(&rates), None, view, &exact, samples)?;
-        drop(mesh);
         rows.push(BudgetRow {
             budget_deg: budget,
             triangle_ratio: uniform.triangles as f64 / adaptive.triangles.max(1) as f64,
@@ -210,25 +217,26 @@ pub fn budget_table(view: &View, px: Option<f64>, samples: u32) -> Result<Vec<Bu
     Ok(rows)
 }
 
-/// The adaptive and the uniform teapot at `budget`, wireframed, side by side, each panel
-/// `panel` pixels, planned and measured at `view`.
-pub fn wire_pair(view: &View, budget: f64, panel: (u32, u32), samples: u32) -> Result<RgbImage> {
-    let [adaptive, uniform] = wire_scenes(view, budget)?;
-    Ok(side_by_side(&[
-        &picture::wireframe(&adaptive, panel.0, panel.1, samples),
-        &picture::wireframe(&uniform, panel.0, panel.1, samples),
-    ]))
+/// Two teapot scenes wireframed side by side, each panel `panel` pixels.
+pub fn wire_pair(scenes: [&Scene; 2], panel: (u32, u32), samples: u32) -> RgbImage {
+    side_by_side(
+        &scenes
+            .map(|s| picture::wireframe(s, panel.0, panel.1, samples))
+            .each_ref(),
+    )
 }
 
-/// The adaptive and the coarsest uniform teapot meeting `budget` at `view`, shaded.
-pub fn wire_scenes(view: &View, budget: f64) -> Result<[Scene; 2]> {
+/// The adaptive teapot for `budget` at `view`, shaded.
+pub fn adaptive_scene(view: &View, budget: f64) -> Result<Scene> {
     let mut planner = RatePlanner::new(*view, ADAPTIVE_WEIGHTING);
     let (mesh, _, _) = adaptive_teapot(&mut planner, budget, None)?;
+    Ok(shaded_scene(mesh, view, ADAPTIVE_WEIGHTING))
+}
+
+/// The coarsest uniform teapot meeting `budget` at `view`, shaded.
+pub fn uniform_scene(view: &View, budget: f64) -> Result<Scene> {
     let n = coarsest_uniform(budget, view, 1)?;
-    Ok([
-        shaded_scene(mesh, view, ADAPTIVE_WEIGHTING),
-        shaded_scene(teapot(n)?, view, ADAPTIVE_WEIGHTING),
-    ])
+    Ok(shaded_scene(teapot(n)?, view, ADAPTIVE_WEIGHTING))
 }
 
 fn golden_view() -> Result<View> {
@@ -242,7 +250,7 @@ fn golden_wire(scene: &Scene) -> RgbImage {
 /// The adaptive teapot at 4°, planned at the golden size, wireframed.
 pub const ADAPTIVE_WIRE: Golden = Golden {
     name: "ch11_adaptive_wire",
-    scene: || Ok(wire_scenes(&golden_view()?, PICTURE_BUDGET)?[0].clone()),
+    scene: || adaptive_scene(&golden_view()?, PICTURE_BUDGET),
     picture: golden_wire,
     tolerance: TOLERANCE,
 };
@@ -250,7 +258,7 @@ pub const ADAPTIVE_WIRE: Golden = Golden {
 /// The coarsest uniform teapot meeting 4° at the golden size, wireframed.
 pub const UNIFORM_WIRE: Golden = Golden {
     name: "ch11_uniform_wire",
-    scene: || Ok(wire_scenes(&golden_view()?, PICTURE_BUDGET)?[1].clone()),
+    scene: || uniform_scene(&golden_view()?, PICTURE_BUDGET),
     picture: golden_wire,
     tolerance: TOLERANCE,
 };
@@ -294,9 +302,7 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
             n = coarsest_uniform(budget, &view, n)?;
             let (mesh, _, _) = adaptive_teapot(&mut planner, budget, args.adaptive_px)?;
             let scene = shaded_scene(mesh, &view, ADAPTIVE_WEIGHTING);
-            let errors = patch_errors(&scene, &view);
-            let worst = errors.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1));
-            let all: Vec<f64> = errors.iter().map(|e| e.1).collect();
+            let (error, max_part) = error_and_worst_part(&scene, &view);
             let (uniform_triangles, adaptive_triangles) =
                 (teapot(n)?.triangles.len(), scene.mesh().triangles.len());
             cameras.push(CameraRow {
@@ -306,13 +312,25 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
                 uniform_triangles,
                 adaptive_triangles,
                 triangle_ratio: uniform_triangles as f64 / adaptive_triangles.max(1) as f64,
-                error: AngleStats::of(&all),
-                max_part: worst.map_or("none", |(patch, _)| PARTS[part_of_patch(patch) as usize]),
+                error,
+                max_part,
             });
         }
     }
     let panel = ((args.width / 2).max(1), (args.height / 2).max(1));
-    let image = wire_pair(&standard, PICTURE_BUDGET, panel, args.samples)?;
+    // The picture's two meshes are the table's at its budget, built again from its figures.
+    let shown = rows
+        .iter()
+        .find(|r| r.budget_deg == PICTURE_BUDGET)
+        .ok_or_else(|| Error::new("chapter 11's picture budget is one of its budgets"))?;
+    let adaptive = shaded_scene(
+        teapot_adaptive(&shown.adaptive.patch_rates)?,
+        &standard,
+        ADAPTIVE_WEIGHTING,
+    );
+    let uniform_n = shown.uniform.tessellation.unwrap_or(1);
+    let uniform = shaded_scene(teapot(uniform_n)?, &standard, ADAPTIVE_WEIGHTING);
+    let image = wire_pair([&adaptive, &uniform], panel, args.samples);
     let path = args.out_path("ch11_adaptive");
     write_image(&path, &image)?;
     let min_ratio = rows

@@ -164,21 +164,25 @@ impl RatePlanner {
         let budget = rung_deg(j);
         let mut allowance = start_allowance;
         let mut tries = 0;
+        // Builds and measures one choice: the step, if it meets the budget.
+        let mut attempt = |choice: &[usize], allowance: f64| -> Result<Option<Step>> {
+            tries += 1;
+            let rates = self.classes.rates(choice);
+            let measured = measure(&rates, &self.view, self.weighting)?;
+            Ok((measured.p95_deg <= budget).then(|| Step {
+                rung_deg: budget,
+                rates,
+                classes: choice.to_vec(),
+                allowance,
+                measured,
+                tries,
+            }))
+        };
         let mut choice = floor.to_vec();
         for _ in 0..SHRINKS {
             choice = choose(&self.prediction, &self.classes, j, allowance, floor);
-            tries += 1;
-            let rates = self.classes.rates(&choice);
-            let measured = measure(&rates, &self.view, self.weighting)?;
-            if measured.p95_deg <= budget {
-                return Ok(Step {
-                    rung_deg: budget,
-                    rates,
-                    classes: choice,
-                    allowance,
-                    measured,
-                    tries,
-                });
+            if let Some(step) = attempt(&choice, allowance)? {
+                return Ok(step);
             }
             allowance *= SHRINK;
         }
@@ -187,18 +191,8 @@ impl RatePlanner {
             for c in &mut choice {
                 *c = (*c + 1).min(top);
             }
-            tries += 1;
-            let rates = self.classes.rates(&choice);
-            let measured = measure(&rates, &self.view, self.weighting)?;
-            if measured.p95_deg <= budget {
-                return Ok(Step {
-                    rung_deg: budget,
-                    rates,
-                    classes: choice,
-                    allowance,
-                    measured,
-                    tries,
-                });
+            if let Some(step) = attempt(&choice, allowance)? {
+                return Ok(step);
             }
         }
         Err(Error::new(format!(
@@ -536,13 +530,13 @@ fn chord_deviation_px(patch: &BicubicPatch, ru: u32, rv: u32, view: &View) -> f6
     worst
 }
 
-/// The adaptive teapot for `budget_deg` (and, if given, `px` pixels of outline) at `view`:
-/// the mesh, the rates it was built from, and the rung's measured step.
-pub fn adaptive_teapot(
+/// The rates for `budget_deg` (and, if given, `px` pixels of outline: each patch's rates the
+/// larger of the two) at the planner's view, and the rung's measured step.
+pub fn adaptive_rates(
     planner: &mut RatePlanner,
     budget_deg: f64,
     px: Option<f64>,
-) -> Result<(Mesh, Vec<Rates>, Step)> {
+) -> Result<(Vec<Rates>, Step)> {
     let step = planner.plan(budget_deg)?.clone();
     let rates = match px {
         Some(px) => step
@@ -556,5 +550,16 @@ pub fn adaptive_teapot(
             .collect(),
         None => step.rates.clone(),
     };
+    Ok((rates, step))
+}
+
+/// The adaptive teapot for `budget_deg` (and `px`, as `adaptive_rates`): the mesh, the rates
+/// it was built from, and the rung's measured step.
+pub fn adaptive_teapot(
+    planner: &mut RatePlanner,
+    budget_deg: f64,
+    px: Option<f64>,
+) -> Result<(Mesh, Vec<Rates>, Step)> {
+    let (rates, step) = adaptive_rates(planner, budget_deg, px)?;
     Ok((teapot_adaptive(&rates)?, rates, step))
 }

@@ -15,18 +15,23 @@
 //! one above's rates: a smaller budget never gets a coarser patch, and a budget between rungs
 //! is held to the rung below it.
 
+mod classes;
+mod pixels;
 pub mod predict;
 
+pub use classes::RateClasses;
+use classes::{choose, triangles};
+pub use pixels::rates_for_pixels;
 pub use predict::{rung_deg, RATE_LADDER, RUNGS};
 
 use crate::error::{Error, Result};
 use crate::geometry::adaptive::{teapot_adaptive, Rates};
-use crate::geometry::bezier::{edge_point, shared_edges, BicubicPatch};
+use crate::geometry::bezier::BicubicPatch;
 use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::Weighting;
 use crate::geometry::surface::Surface;
 use crate::geometry::teapot::teapot;
-use crate::geometry::teapot::{part_of_patch, teapot_patches};
+use crate::geometry::teapot::teapot_patches;
 use crate::measure::normal_error::{per_hit_pixel, shading_normal_at};
 use crate::measure::stats::angle_deg;
 use crate::measure::stats::AngleStats;
@@ -202,81 +207,6 @@ impl RatePlanner {
     }
 }
 
-/// Rate classes: a patch's rate along u or v is tied to its welded neighbours' rate along the
-/// edge they share, so that every welded seam is sampled alike from both sides. Stitching a
-/// seam between different rates works (`geometry::adaptive`), but its skewed triangles tilt
-/// the vertex normals there: measured, a body patch next to stitched seams went from 0 to
-/// 349 pixels over 4°.
-#[derive(Debug, Clone)]
-pub struct RateClasses {
-    /// Per patch, the class of its rate along u and along v.
-    pub of_patch: Vec<[usize; 2]>,
-    /// Number of classes.
-    pub count: usize,
-}
-
-impl RateClasses {
-    /// The classes of the teapot's patches: union of (patch, direction) along welded seams.
-    pub fn new(patches: &[BicubicPatch]) -> RateClasses {
-        let mut parent: Vec<usize> = (0..patches.len() * 2).collect();
-        fn root(parent: &mut [usize], mut x: usize) -> usize {
-            while parent[x] != x {
-                parent[x] = parent[parent[x]];
-                x = parent[x];
-            }
-            x
-        }
-        // Edges u = 0 and u = 1 run along v; v = 0 and v = 1 along u.
-        let along = |edge: usize| if edge < 2 { 1 } else { 0 };
-        for (k, seams) in shared_edges(patches).iter().enumerate() {
-            for (e, with) in seams.iter().enumerate() {
-                if is_collapsed(&patches[k], e) {
-                    continue; // a pole has no samples to match
-                }
-                for &(other, f) in with {
-                    if part_of_patch(other) == part_of_patch(k) {
-                        let a = root(&mut parent, 2 * k + along(e));
-                        let b = root(&mut parent, 2 * other + along(f));
-                        parent[a.max(b)] = a.min(b);
-                    }
-                }
-            }
-        }
-        let mut class_of_root = std::collections::BTreeMap::new();
-        let of_patch = (0..patches.len())
-            .map(|k| {
-                [0, 1].map(|d| {
-                    let r = root(&mut parent, 2 * k + d);
-                    let next = class_of_root.len();
-                    *class_of_root.entry(r).or_insert(next)
-                })
-            })
-            .collect();
-        RateClasses {
-            of_patch,
-            count: class_of_root.len(),
-        }
-    }
-
-    /// Per patch rates from a ladder index per class.
-    pub fn rates(&self, choice: &[usize]) -> Vec<Rates> {
-        self.of_patch
-            .iter()
-            .map(|&[cu, cv]| Rates {
-                u: RATE_LADDER[choice[cu]],
-                v: RATE_LADDER[choice[cv]],
-            })
-            .collect()
-    }
-}
-
-/// Whether edge `e` of a patch is a single point (a pole).
-fn is_collapsed(patch: &BicubicPatch, e: usize) -> bool {
-    let (a, b) = (edge_point(patch, e, 0.0), edge_point(patch, e, 1.0));
-    let m = edge_point(patch, e, 0.5);
-    (a - b).length() + (a - m).length() <= 1e-9 * (1.0 + a.length())
-}
-
 /// Like `measure`, and per patch the pixels over `budget_deg`.
 pub fn measure_by_patch(
     rates: &[Rates],
@@ -344,90 +274,9 @@ pub fn shaded_scene(mesh: Mesh, view: &View, weighting: Weighting) -> Scene {
     }
 }
 
-/// A ladder index per class (none below `floor`) minimising the triangles plus λ · predicted
-/// pixels over rung `j`, λ the smallest that keeps the pixels over within `allowance`. Each λ
-/// is solved by coordinate descent over the classes (a class moves every patch it rates).
-fn choose(
-    prediction: &Prediction,
-    classes: &RateClasses,
-    j: usize,
-    allowance: f64,
-    floor: &[usize],
-) -> Vec<usize> {
-    let l = RATE_LADDER.len();
-    let mut touching = vec![Vec::new(); classes.count];
-    for (k, &[cu, cv]) in classes.of_patch.iter().enumerate() {
-        touching[cu].push(k);
-        if cv != cu {
-            touching[cv].push(k);
-        }
-    }
-    let over = |k: usize, x: &[usize]| {
-        let [cu, cv] = classes.of_patch[k];
-        prediction.exceed[k][x[cu] * l + x[cv]][j] as f64
-    };
-    let tris = |k: usize, x: &[usize]| {
-        let [cu, cv] = classes.of_patch[k];
-        triangles(x[cu], x[cv])
-    };
-    let pick = |lambda: f64| -> (Vec<usize>, f64) {
-        let mut x = floor.to_vec();
-        for _sweep in 0..8 {
-            let mut changed = false;
-            for c in 0..classes.count {
-                let cost = |x: &[usize]| -> f64 {
-                    touching[c]
-                        .iter()
-                        .map(|&k| tris(k, x) + lambda * over(k, x))
-                        .sum()
-                };
-                let before = x[c];
-                let (mut best, mut best_cost) = (before, cost(&x));
-                for value in floor[c]..l {
-                    x[c] = value;
-                    let here = cost(&x);
-                    if here < best_cost {
-                        (best, best_cost) = (value, here);
-                    }
-                }
-                x[c] = best;
-                changed |= best != before;
-            }
-            if !changed {
-                break;
-            }
-        }
-        let total = (0..classes.of_patch.len()).map(|k| over(k, &x)).sum();
-        (x, total)
-    };
-    let (at_zero, over_at_zero) = pick(0.0);
-    if over_at_zero <= allowance {
-        return at_zero;
-    }
-    let mut hi = 1.0;
-    while pick(hi).1 > allowance && hi < 1e15 {
-        hi *= 4.0;
-    }
-    let mut lo = 0.0;
-    for _ in 0..48 {
-        let mid = 0.5 * (lo + hi);
-        if pick(mid).1 > allowance {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    pick(hi).0
-}
-
 /// Triangles of the adaptive teapot at `rates`.
 pub fn triangle_count(rates: &[Rates]) -> Result<usize> {
     Ok(teapot_adaptive(rates)?.triangles.len())
-}
-
-/// Triangles of a patch at ladder rates `(iu, iv)`.
-fn triangles(iu: usize, iv: usize) -> f64 {
-    2.0 * RATE_LADDER[iu] as f64 * RATE_LADDER[iv] as f64
 }
 
 /// The rates one patch gets on its own: the fewest triangles whose predicted error is within
@@ -471,64 +320,6 @@ pub fn standard_view(width: u32, height: u32) -> Result<View> {
 
 /// The tessellation the standard camera frames (its bounds), as chapter 10 frames it.
 pub const FRAMING_TESSELLATION: u32 = 8;
-
-/// Per patch, the fewest triangles whose chords stay within `px` pixels of the patch at
-/// `view`: the distance from each cell's edge and diagonal midpoints to the surface there,
-/// times the pixels a unit spans at that depth. That is how far an outline can move, so it
-/// bounds the silhouette error in pixels (RenderMan dices to about a pixel for the same
-/// reason); patches far away or small get few triangles, patches behind the eye none extra.
-pub fn rates_for_pixels(view: &View, px: f64) -> Vec<Rates> {
-    let l = RATE_LADDER.len();
-    let mut order: Vec<(usize, usize)> = (0..l).flat_map(|i| (0..l).map(move |j| (i, j))).collect();
-    order.sort_by(|a, b| {
-        triangles(a.0, a.1)
-            .total_cmp(&triangles(b.0, b.1))
-            .then(a.cmp(b))
-    });
-    teapot_patches()
-        .iter()
-        .map(|patch| {
-            let fits = |ru: u32, rv: u32| chord_deviation_px(patch, ru, rv, view) <= px;
-            let &(iu, iv) = order
-                .iter()
-                .find(|&&(iu, iv)| fits(RATE_LADDER[iu], RATE_LADDER[iv]))
-                .unwrap_or(&(l - 1, l - 1));
-            Rates {
-                u: RATE_LADDER[iu],
-                v: RATE_LADDER[iv],
-            }
-        })
-        .collect()
-}
-
-/// The largest distance, in pixels at `view`, between a patch and its `ru × rv` grid's
-/// chords, sampled at the midpoints of every cell's edges and diagonal.
-fn chord_deviation_px(patch: &BicubicPatch, ru: u32, rv: u32, view: &View) -> f64 {
-    let (ru, rv) = (ru as usize, rv as usize);
-    let point = |i: f64, j: f64| patch.evaluate(i / ru as f64, j / rv as f64).0;
-    let mut worst = 0.0f64;
-    for i in 0..ru {
-        for j in 0..rv {
-            let (i, j) = (i as f64, j as f64);
-            for ((a, b), mid) in [
-                (((i, j), (i + 1.0, j)), (i + 0.5, j)),
-                (((i, j), (i, j + 1.0)), (i, j + 0.5)),
-                (((i, j), (i + 1.0, j + 1.0)), (i + 0.5, j + 0.5)),
-                (((i + 1.0, j), (i + 1.0, j + 1.0)), (i + 1.0, j + 0.5)),
-                (((i, j + 1.0), (i + 1.0, j + 1.0)), (i + 0.5, j + 1.0)),
-            ] {
-                let on_surface = point(mid.0, mid.1);
-                let chord = 0.5 * (point(a.0, a.1) + point(b.0, b.1));
-                let scale = view
-                    .camera
-                    .pixels_per_unit(on_surface.as_vec3(), view.height)
-                    .unwrap_or(0.0) as f64;
-                worst = worst.max((on_surface - chord).length() * scale);
-            }
-        }
-    }
-    worst
-}
 
 /// The rates for `budget_deg` (and, if given, `px` pixels of outline: each patch's rates the
 /// larger of the two) at the planner's view, and the rung's measured step.

@@ -1,14 +1,17 @@
 //! Chapter 7 — speed charted against accuracy: every shading method at every tessellation,
-//! the curved meshes (Phong, PN) and the exact surface of chapter 10, their cost (render
-//! time, ns per normal) against their error (angle to the exact normal, image distance from
-//! the exact render, silhouette pixels), the Pareto front, and the cheapest point in budget.
+//! the curved meshes (Phong, PN), the exact surface of chapter 10 and chapter 11's adaptive
+//! teapots, their cost (render time, ns per normal, triangles) against their error (angle to
+//! the exact normal, image distance from the exact render, silhouette pixels), the Pareto
+//! front, and the cheapest point in budget.
 
 use super::common::load_named;
 use crate::error::{Error, Result};
+use crate::geometry::adaptive::{teapot_adaptive, Rates};
 use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
 use crate::io::files::{beside, write_csv, write_image};
 use crate::io::progress::Progress;
+use crate::measure::adaptive_rates::{adaptive_teapot, RatePlanner, View, ADAPTIVE_WEIGHTING};
 use crate::measure::cost::{median, ns_per_normal};
 use crate::measure::image_diff::compare;
 use crate::measure::normal_error::{exact_surface_error, normal_error};
@@ -22,7 +25,7 @@ use std::time::Instant;
 
 pub mod charts;
 mod methods;
-pub use charts::{chart, criterion_ns_per_normal, points_text, ErrorAxis};
+pub use charts::{chart, criterion_ns_per_normal, points_text, triangle_chart, ErrorAxis};
 pub use methods::ShadingMethod;
 
 /// Teapot (and sphere) tessellations swept.
@@ -40,6 +43,15 @@ pub const CURVED_MAX_TESSELLATION: u32 = 16;
 /// Sub-triangles per triangle edge for the curved rungs (`--refine`'s default).
 pub const CURVED_REFINE: u32 = crate::io::cli::DEFAULT_REFINE;
 
+/// The adaptive teapot's budgets: chapter 11's.
+pub const ADAPTIVE_BUDGETS: [f64; 4] = super::ch11_adaptive::BUDGETS;
+
+/// The surface the adaptive rungs are swept on (chapter 11 rates the teapot's patches).
+pub const ADAPTIVE_SURFACE: &str = "teapot";
+/// The adaptive rungs' method name: chapter 11's mesh, angle-weighted vertex normals blended
+/// by barycentrics.
+pub const ADAPTIVE_METHOD: &str = "adaptive_angle";
+
 /// Renders timed per point; the median is reported.
 pub const DEFAULT_REPS: usize = 3;
 
@@ -50,8 +62,11 @@ pub struct Point {
     pub surface: String,
     /// The method's name (see `ShadingMethod::name`).
     pub method: String,
-    /// Mesh tessellation (0 for the exact surface, which has none).
+    /// Mesh tessellation (0 for the exact surface and the adaptive teapot, which have none).
     pub tessellation: u32,
+    /// The adaptive teapot's budget on the p95 normal error, in degrees (chapter 11); empty
+    /// for uniform meshes.
+    pub adaptive_deg: Option<f64>,
     /// Triangles traced (0 for the exact surface).
     pub triangles: usize,
     /// Median wall time of one render at the sweep's size, all threads, in milliseconds.
@@ -76,6 +91,9 @@ pub struct Point {
     pub silhouette_per_mille: f64,
     /// No other point of this surface is both cheaper (render_ms) and more accurate (mean_deg).
     pub pareto: bool,
+    /// The adaptive teapot's rates per patch (not in the CSV: the figures above say enough).
+    #[serde(skip)]
+    pub patch_rates: Option<Vec<Rates>>,
 }
 
 /// `base` shaded by `method` and traced as its geometry (the mesh's hierarchy shared; curved
@@ -101,6 +119,9 @@ pub struct SweepConfig {
     pub samples: u32,
     /// Timed renders per point.
     pub reps: usize,
+    /// Budgets (p95 degrees) of the adaptive teapots swept beside the uniform ones; none for
+    /// the sphere, which has no patches.
+    pub adaptive_budgets: Vec<f64>,
 }
 
 /// The reference scene for `surface`: the exact surface, framed by the finest mesh. Its
@@ -123,8 +144,49 @@ fn frame_like(scene: &mut Scene, reference: &Scene) {
     );
 }
 
-/// Measures every method at every tessellation of every surface, with a progress bar.
-/// Each surface's camera and lights come from its finest mesh, so all images are comparable.
+/// One scene the sweep measures: its method's name, its mesh (a uniform tessellation, or
+/// the adaptive teapot of a budget) and the scene itself.
+struct Entry {
+    method: String,
+    tessellation: u32,
+    adaptive: Option<(f64, Vec<Rates>)>,
+    scene: Scene,
+}
+
+/// The adaptive teapot's rungs: for each budget, the rates planned at the sweep's own camera
+/// and size (chapter 11), shaded as chapter 11 shades them.
+fn adaptive_entries(reference: &Scene, config: &SweepConfig) -> Result<Vec<Entry>> {
+    if config.adaptive_budgets.is_empty() {
+        return Ok(Vec::new());
+    }
+    let (width, height) = config.size;
+    let view = View {
+        camera: reference.camera,
+        width,
+        height,
+    };
+    let mut planner = RatePlanner::new(view, ADAPTIVE_WEIGHTING);
+    let method = ShadingMethod::adaptive();
+    config
+        .adaptive_budgets
+        .iter()
+        .map(|&budget| {
+            let (mesh, rates, _) = adaptive_teapot(&mut planner, budget, None)?;
+            let mut base = Scene::standard(mesh);
+            frame_like(&mut base, reference);
+            Ok(Entry {
+                method: ADAPTIVE_METHOD.into(),
+                tessellation: 0,
+                adaptive: Some((budget, rates)),
+                scene: method_scene(&base, method)?,
+            })
+        })
+        .collect()
+}
+
+/// Measures every method at every tessellation of every surface, and the adaptive teapot at
+/// every budget, with a progress bar. Each surface's camera and lights come from its finest
+/// mesh, so all images are comparable.
 pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
     let all = ShadingMethod::all();
     let per_surface: usize = config
@@ -133,7 +195,15 @@ pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
         .map(|&n| all.iter().filter(|m| m.swept_at(n)).count())
         .sum::<usize>()
         + 1;
-    let progress = Progress::new((config.surfaces.len() * per_surface) as u64, "sweep");
+    let adaptive_points = if config.surfaces.iter().any(|s| s == ADAPTIVE_SURFACE) {
+        config.adaptive_budgets.len()
+    } else {
+        0
+    };
+    let progress = Progress::new(
+        (config.surfaces.len() * per_surface + adaptive_points) as u64,
+        "sweep",
+    );
     let (w, h) = config.size;
     let mut points = Vec::new();
     for surface in &config.surfaces {
@@ -141,33 +211,47 @@ pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
         // The reference image is the exact surface's own timed render (its round comes first).
         let mut reference: Option<image::RgbImage> = None;
         let exact_mask = world_mask(&reference_scene.world, &reference_scene.camera, w, h);
-        // The exact surface once, then every other method at every tessellation.
+        // The exact surface once, then every other method at every tessellation, then the
+        // adaptive teapots.
         let exact_method = *all
             .iter()
             .find(|m| m.geometry == Geometry::Exact)
             .expect("the exact surface is a method");
-        let mut rounds: Vec<(u32, Vec<ShadingMethod>, Vec<Scene>)> =
-            vec![(0, vec![exact_method], vec![reference_scene.clone()])];
+        let mut rounds: Vec<Vec<Entry>> = vec![vec![Entry {
+            method: exact_method.name(),
+            tessellation: 0,
+            adaptive: None,
+            scene: reference_scene.clone(),
+        }]];
         for &n in &config.tessellations {
             let mut base = Scene::standard(load_named(surface, n)?);
             frame_like(&mut base, &reference_scene);
-            let methods: Vec<ShadingMethod> =
-                all.iter().copied().filter(|m| m.swept_at(n)).collect();
-            let scenes = methods
+            let round = all
                 .iter()
-                .map(|&m| method_scene(&base, m))
-                .collect::<Result<Vec<Scene>>>()?;
-            rounds.push((n, methods, scenes));
+                .filter(|m| m.swept_at(n))
+                .map(|&m| {
+                    Ok(Entry {
+                        method: m.name(),
+                        tessellation: n,
+                        adaptive: None,
+                        scene: method_scene(&base, m)?,
+                    })
+                })
+                .collect::<Result<Vec<Entry>>>()?;
+            rounds.push(round);
         }
-        for (n, methods, scenes) in rounds {
+        if surface == ADAPTIVE_SURFACE {
+            rounds.push(adaptive_entries(&reference_scene, config)?);
+        }
+        for round in rounds.into_iter().filter(|r| !r.is_empty()) {
             // Round-robin over the methods, so that drift in the machine's speed (another
             // process, clock changes) falls on every method alike rather than on a few.
-            let mut times = vec![Vec::new(); scenes.len()];
-            let mut images = vec![None; scenes.len()];
+            let mut times = vec![Vec::new(); round.len()];
+            let mut images = vec![None; round.len()];
             for _ in 0..config.reps.max(1) {
-                for (k, scene) in scenes.iter().enumerate() {
+                for (k, entry) in round.iter().enumerate() {
                     let start = Instant::now();
-                    images[k] = Some(render(scene, w, h, config.samples).to_rgb8());
+                    images[k] = Some(render(&entry.scene, w, h, config.samples).to_rgb8());
                     times[k].push(start.elapsed().as_secs_f64() * 1e3);
                 }
             }
@@ -177,10 +261,11 @@ pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
             };
             // The accuracy figures need no quiet machine: one method per thread. The cost
             // figures were timed above, and ns per normal is timed below, one thread at a time.
-            let accuracy: Vec<Result<_>> = scenes
+            let accuracy: Vec<Result<_>> = round
                 .par_iter()
                 .zip(&images)
-                .map(|(scene, image)| {
+                .map(|(entry, image)| {
+                    let scene = &entry.scene;
                     let image = image.as_ref().expect("at least one render");
                     let error = if scene.world.is_exact() {
                         exact_surface_error(scene, w, h).1
@@ -195,12 +280,11 @@ pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
                     ))
                 })
                 .collect();
-            for ((scene, method), (mut times, accuracy)) in scenes
-                .iter()
-                .zip(&methods)
-                .zip(times.into_iter().zip(accuracy))
+            for (entry, (mut times, accuracy)) in
+                round.into_iter().zip(times.into_iter().zip(accuracy))
             {
                 let (error, metrics, silhouette) = accuracy?;
+                let scene = &entry.scene;
                 let exact = scene.world.is_exact();
                 // The exact surface's normal costs what ShadingNormals::Exact costs on a mesh.
                 let normals = if exact {
@@ -208,10 +292,12 @@ pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
                 } else {
                     &scene.normals
                 };
+                let (adaptive_deg, patch_rates) = entry.adaptive.unzip();
                 points.push(Point {
                     surface: surface.clone(),
-                    method: method.name(),
-                    tessellation: n,
+                    method: entry.method,
+                    tessellation: entry.tessellation,
+                    adaptive_deg,
                     triangles: if exact {
                         0
                     } else {
@@ -228,6 +314,7 @@ pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
                     silhouette_pixels: silhouette.silhouette_pixels,
                     silhouette_per_mille: (silhouette.silhouette_per_mille * 1e3).round() / 1e3,
                     pareto: false,
+                    patch_rates,
                 });
                 progress.inc();
             }
@@ -265,7 +352,7 @@ pub fn cheapest_within<'a>(points: &'a [Point], surface: &str, max_deg: f64) -> 
         .min_by(|a, b| a.render_ms.total_cmp(&b.render_ms))
 }
 
-/// Runs chapter 7: the sweep (at `sweep_size`, or the image size), its CSV and six charts, the
+/// Runs chapter 7: the sweep (at `sweep_size`, or the image size), its CSV and eight charts, the
 /// table, and with `max_error_deg` the cheapest point within budget, rendered at the image size.
 pub fn run(
     args: &CommonArgs,
@@ -303,6 +390,7 @@ pub fn run(
         size: sweep_size.unwrap_or((args.width, args.height)),
         samples: args.samples,
         reps,
+        adaptive_budgets: ADAPTIVE_BUDGETS.to_vec(),
     };
     let points = sweep(&config)?;
     let path = args.out_path("ch07_speed_vs_accuracy");
@@ -319,6 +407,9 @@ pub fn run(
             crate::io::chart::write_chart(&chart(&points, s, axis), &png)?;
             charts.push(png.display().to_string());
         }
+        let png = beside(&path, &format!("{s}_triangles"), "png");
+        crate::io::chart::write_chart(&triangle_chart(&points, s), &png)?;
+        charts.push(png.display().to_string());
     }
 
     let choice = match max_error_deg {
@@ -347,17 +438,23 @@ pub fn run(
             .cloned()
             .expect("the sweep measured this surface")
     });
-    let method = ShadingMethod::all()
-        .into_iter()
-        .find(|m| m.name() == shown.method)
-        .expect("points name swept methods");
     let reference = reference_scene(surface)?;
-    let scene = if method.geometry == Geometry::Exact {
-        reference
-    } else {
-        let mut base = Scene::standard(load_named(surface, shown.tessellation)?);
+    let scene = if let Some(rates) = &shown.patch_rates {
+        let mut base = Scene::standard(teapot_adaptive(rates)?);
         frame_like(&mut base, &reference);
-        method_scene(&base, method)?
+        method_scene(&base, ShadingMethod::adaptive())?
+    } else {
+        let method = ShadingMethod::all()
+            .into_iter()
+            .find(|m| m.name() == shown.method)
+            .expect("points name swept methods");
+        if method.geometry == Geometry::Exact {
+            reference
+        } else {
+            let mut base = Scene::standard(load_named(surface, shown.tessellation)?);
+            frame_like(&mut base, &reference);
+            method_scene(&base, method)?
+        }
     };
     write_image(
         &path,
@@ -378,6 +475,7 @@ pub fn run(
             format!("the exact surface, framed by tessellation {REFERENCE_TESSELLATION}"),
         )
         .set("curved_refine", CURVED_REFINE)
+        .set("adaptive_budgets_deg", config.adaptive_budgets.clone())
         .set("curved_max_tessellation", CURVED_MAX_TESSELLATION)
         .set("sweep_width", config.size.0)
         .set("sweep_height", config.size.1)

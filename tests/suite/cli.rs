@@ -339,13 +339,21 @@ fn ch07_sweeps_charts_and_picks_the_cheapest_point_within_budget() {
     let points = v["points"].as_array().unwrap();
     assert_eq!(
         points.len(),
-        2 * (7 * 6 + 5 * 2 + 1),
-        "2 surfaces × (7 tessellations × 6 mesh methods, 5 × Phong and PN, the exact surface)"
+        2 * (7 * 6 + 5 * 2 + 1) + 4,
+        "2 surfaces × (7 tessellations × 6 mesh methods, 5 × Phong and PN, the exact surface), \
+         and 4 adaptive teapots"
+    );
+    assert_eq!(
+        points
+            .iter()
+            .filter(|p| p["method"] == "adaptive_angle")
+            .count(),
+        4
     );
     assert_eq!(
         v["charts"].as_array().unwrap().len(),
-        2 * 3,
-        "angle, image, silhouette"
+        2 * 4,
+        "angle, image, silhouette, triangles"
     );
     let choice = &v["choice"];
     let (cost, error) = (

@@ -2,7 +2,8 @@
 //! is the set of undominated points, and `--max-error` picks the cheapest point in budget.
 
 use smoothray::chapters::ch07_speed_vs_accuracy::{
-    chart, cheapest_within, mark_pareto, sweep, ErrorAxis, Point, ShadingMethod, SweepConfig,
+    chart, cheapest_within, mark_pareto, sweep, triangle_chart, ErrorAxis, Point, ShadingMethod,
+    SweepConfig, ADAPTIVE_METHOD,
 };
 use smoothray::measure::cost::median;
 
@@ -14,6 +15,7 @@ fn small_sweep() -> Vec<Point> {
         size: (96, 72),
         samples: 1,
         reps: 1,
+        adaptive_budgets: Vec::new(),
     })
     .unwrap()
 }
@@ -139,6 +141,48 @@ fn the_charts_plot_each_points_measured_cost_and_error() {
     }
 }
 
+/// Chapter 11's adaptive teapots join the sweep: each meets its budget in chapter 7's own
+/// measurement at the sweep's camera, a smaller budget costs more triangles, and the
+/// triangle chart plots them at (triangles, p95) beside the uniform meshes.
+#[test]
+fn adaptive_rungs_meet_their_budgets_in_the_sweep() {
+    let points = sweep(&SweepConfig {
+        surfaces: vec!["teapot".into()],
+        tessellations: vec![4],
+        size: (96, 72),
+        samples: 1,
+        reps: 1,
+        adaptive_budgets: vec![4.0, 1.0],
+    })
+    .unwrap();
+    let adaptive: Vec<&Point> = points
+        .iter()
+        .filter(|p| p.method == ADAPTIVE_METHOD)
+        .collect();
+    assert_eq!(adaptive.len(), 2);
+    for (p, budget) in adaptive.iter().zip([4.0, 1.0]) {
+        assert_eq!(p.adaptive_deg, Some(budget));
+        assert!(p.p95_deg <= budget, "{p:?}");
+        assert_eq!(p.patch_rates.as_ref().map(Vec::len), Some(32));
+    }
+    assert!(adaptive[1].triangles > adaptive[0].triangles);
+    let c = triangle_chart(&points, "teapot");
+    let series = c
+        .series
+        .iter()
+        .find(|s| s.name == ADAPTIVE_METHOD)
+        .expect("an adaptive series");
+    let expected: Vec<(f64, f64)> = adaptive
+        .iter()
+        .map(|p| (p.triangles as f64, p.p95_deg))
+        .collect();
+    assert_eq!(series.points, expected);
+    assert!(
+        c.series.iter().all(|s| s.name != "exact"),
+        "the exact surface has no triangles"
+    );
+}
+
 /// A figure timed several times reports the median, which one slow run does not move.
 #[test]
 fn a_timed_figure_is_the_median_of_its_runs() {
@@ -191,6 +235,8 @@ fn point(surface: &str, render_ms: f64, mean_deg: f64) -> Point {
         silhouette_pixels: 0,
         silhouette_per_mille: 0.0,
         pareto: false,
+        adaptive_deg: None,
+        patch_rates: None,
     }
 }
 

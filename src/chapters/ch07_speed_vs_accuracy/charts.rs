@@ -1,7 +1,7 @@
 //! What chapter 7 shows people: cost against error for one surface, a series per method and
 //! the Pareto front ringed; the table of every point; criterion's own figures beside ours.
 
-use super::{Point, ShadingMethod};
+use super::{Point, ShadingMethod, ADAPTIVE_METHOD};
 use crate::io::chart::{Chart, Series, SeriesLabelPosition};
 use std::path::Path;
 
@@ -26,27 +26,7 @@ pub fn chart(points: &[Point], surface: &str, axis: ErrorAxis) -> Chart {
         ErrorAxis::Silhouette => p.silhouette_per_mille.max(1e-2),
     };
     let of_surface: Vec<&Point> = points.iter().filter(|p| p.surface == surface).collect();
-    let series = ShadingMethod::all()
-        .iter()
-        .map(|m| Series {
-            name: m.name(),
-            points: of_surface
-                .iter()
-                .filter(|p| p.method == m.name())
-                .map(|p| (p.render_ms, y(p)))
-                .collect(),
-            line: true,
-        })
-        .collect();
-    // The front for this axis: walk by cost, keep each point better than all cheaper ones.
-    let mut by_cost: Vec<(f64, f64)> = of_surface.iter().map(|p| (p.render_ms, y(p))).collect();
-    by_cost.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    let mut front = Vec::new();
-    for (x, e) in by_cost {
-        if front.last().is_none_or(|&(_, best): &(f64, f64)| e < best) {
-            front.push((x, e));
-        }
-    }
+    let (series, front) = series_and_front(&of_surface, |p| Some((p.render_ms, y(p))));
     let (what, unit) = match axis {
         ErrorAxis::AngleDeg => ("normal error", "mean angle to the exact normal, degrees"),
         ErrorAxis::ImageRms => ("image error", "RMS distance from the exact render (0-1)"),
@@ -62,6 +42,66 @@ pub fn chart(points: &[Point], surface: &str, axis: ErrorAxis) -> Chart {
         series,
         highlight: Some(Series {
             name: "Pareto front".into(),
+            points: front,
+            line: true,
+        }),
+        legend: SeriesLabelPosition::UpperRight,
+    }
+}
+
+/// Every method's name, in the charts' order: the mesh methods, the curved meshes, the exact
+/// surface, then the adaptive teapot.
+fn method_names() -> Vec<String> {
+    let mut names: Vec<String> = ShadingMethod::all().iter().map(|m| m.name()).collect();
+    names.push(ADAPTIVE_METHOD.into());
+    names
+}
+
+/// A series per method (those with points) of `xy` over `points`, and the front: walked by x,
+/// each point with a smaller y than every point before it.
+fn series_and_front(
+    points: &[&Point],
+    xy: impl Fn(&Point) -> Option<(f64, f64)>,
+) -> (Vec<Series>, Vec<(f64, f64)>) {
+    let series = method_names()
+        .into_iter()
+        .map(|name| Series {
+            points: points
+                .iter()
+                .filter(|p| p.method == name)
+                .filter_map(|p| xy(p))
+                .collect(),
+            name,
+            line: true,
+        })
+        .filter(|s| !s.points.is_empty())
+        .collect();
+    let mut by_x: Vec<(f64, f64)> = points.iter().filter_map(|p| xy(p)).collect();
+    by_x.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut front = Vec::new();
+    for (x, e) in by_x {
+        if front.last().is_none_or(|&(_, best): &(f64, f64)| e < best) {
+            front.push((x, e));
+        }
+    }
+    (series, front)
+}
+
+/// The p95 normal error of one surface against the triangles traced (a curved mesh's refined
+/// ones; the exact surface has none and is left out): where memory and build time go, and
+/// where the adaptive teapot saves them. The front is the fewest triangles for each error.
+pub fn triangle_chart(points: &[Point], surface: &str) -> Chart {
+    let of_surface: Vec<&Point> = points.iter().filter(|p| p.surface == surface).collect();
+    let (series, front) = series_and_front(&of_surface, |p| {
+        (p.triangles > 0).then(|| (p.triangles as f64, p.p95_deg.max(1e-4)))
+    });
+    Chart {
+        title: format!("{surface}: triangles against normal error"),
+        x_label: "triangles traced".into(),
+        y_label: "p95 angle to the exact normal, degrees".into(),
+        series,
+        highlight: Some(Series {
+            name: "fewest triangles for the error".into(),
             points: front,
             line: true,
         }),
@@ -99,11 +139,15 @@ pub fn points_text(points: &[Point]) -> String {
         "surface", "method", "n", "tris", "ms", "ns/nrm", "mean°", "p95°", "img_rms", "sil_‰"
     );
     for p in points {
+        let n = match p.adaptive_deg {
+            Some(budget) => format!("{budget}°"),
+            None => p.tessellation.to_string(),
+        };
         out += &format!(
             "  {:<7} {:<19} {:>4} {:>8} {:>9.2} {:>7.1} {:>8.3} {:>8.3} {:>9.5} {:>7.2}{}\n",
             p.surface,
             p.method,
-            p.tessellation,
+            n,
             p.triangles,
             p.render_ms,
             p.ns_per_normal,

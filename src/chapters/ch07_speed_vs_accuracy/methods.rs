@@ -50,6 +50,16 @@ impl ShadingMethod {
         methods
     }
 
+    /// The adaptive teapot's shading (chapter 11): angle-weighted vertex normals blended by
+    /// barycentrics, on the mesh.
+    pub fn adaptive() -> ShadingMethod {
+        ShadingMethod {
+            geometry: Geometry::Mesh,
+            weighting: Some(crate::measure::adaptive_rates::ADAPTIVE_WEIGHTING),
+            interpolation: Interpolation::Barycentric,
+        }
+    }
+
     /// Whether the sweep measures this method at tessellation `n` (the exact surface is
     /// measured once per surface, apart from the tessellations).
     pub fn swept_at(&self, n: u32) -> bool {

@@ -5,6 +5,7 @@
 use glam::DVec3;
 use proptest::prelude::*;
 use smoothray::chapters::ch09_stability::{leak_row, TRANSFORMS};
+use smoothray::chapters::ch11_adaptive::coarsest_uniform;
 use smoothray::geometry::adaptive::{teapot_adaptive, Rates};
 use smoothray::geometry::bezier::BicubicPatch;
 use smoothray::geometry::mesh::Mesh;
@@ -162,6 +163,29 @@ proptest! {
         }
         let (fine, coarse) = if a < b { (triangles[0], triangles[1]) } else { (triangles[1], triangles[0]) };
         prop_assert!(fine >= coarse, "{a}° and {b}°: {triangles:?}");
+    }
+}
+
+/// Spending the budget where the surface bends and the camera looks beats one n for all: at
+/// every chapter 11 budget the planned mesh has at most two thirds of the triangles of the
+/// coarsest uniform n that meets the same budget at the same view (320 × 240, the tour's
+/// size, where chapter 11 reports 2.1–2.9×; planning without the measured correction gave
+/// 0.75× at 1°).
+#[test]
+fn planned_meshes_need_fewer_triangles_than_uniform_n() {
+    let view = standard_view(320, 240).unwrap();
+    let mut planner = RatePlanner::new(view, ADAPTIVE_WEIGHTING);
+    let mut from = 1;
+    for budget in [4.0, 2.0, 1.0, 0.5] {
+        let rates = planner.plan(budget).unwrap().rates.clone();
+        let adaptive = teapot_adaptive(&rates).unwrap().triangles.len();
+        let n = coarsest_uniform(budget, &view, from).unwrap();
+        from = n;
+        let uniform = teapot(n).unwrap().triangles.len();
+        assert!(
+            adaptive as f64 * 1.5 <= uniform as f64,
+            "{budget}°: {adaptive} triangles planned, uniform n = {n} has {uniform}"
+        );
     }
 }
 

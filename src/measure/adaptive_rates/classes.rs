@@ -90,6 +90,7 @@ pub(super) fn choose(
     j: usize,
     allowance: f64,
     floor: &[usize],
+    learned: &[Vec<f32>],
 ) -> Vec<usize> {
     let l = RATE_LADDER.len();
     let mut touching = vec![Vec::new(); classes.count];
@@ -101,7 +102,8 @@ pub(super) fn choose(
     }
     let over = |k: usize, x: &[usize]| {
         let [cu, cv] = classes.of_patch[k];
-        prediction.exceed[k][x[cu] * l + x[cv]][j] as f64
+        let candidate = x[cu] * l + x[cv];
+        (prediction.exceed[k][candidate][j] + learned[k][candidate]) as f64
     };
     let tris = |k: usize, x: &[usize]| {
         let [cu, cv] = classes.of_patch[k];

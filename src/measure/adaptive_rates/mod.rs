@@ -9,7 +9,9 @@
 //!    a Lagrangian choice per patch (fewest triangles + λ · pixels over) with λ as small as the
 //!    allowance permits, so patches seen in few pixels, or hard to fix, stay coarse.
 //! 4. **Measure.** The mesh is built and chapter 5's measurement run on it. If the p95 misses
-//!    the budget the allowance shrinks and the choice is made again; last, every rate steps up.
+//!    the budget, each patch with more pixels over than predicted teaches the prediction its
+//!    excess (seams between different rates are where it is optimistic) and the choice is
+//!    made again; a miss with no such patch shrinks the allowance. Last, every rate steps up.
 //!
 //! Budgets are met on a ladder of rungs (8° halved every four), each rung starting from the
 //! one above's rates: a smaller budget never gets a coarser patch, and a budget between rungs
@@ -54,9 +56,10 @@ pub const MIN_BUDGET_DEG: f64 = 0.25;
 /// prediction's error.
 const FIRST_ALLOWANCE: f64 = 0.04;
 
-/// How the allowance shrinks after a measured miss, and how many choices are tried so.
+/// How the allowance shrinks after a miss the prediction foresaw, and how many measured
+/// choices are tried before every rate steps up instead.
 const SHRINK: f64 = 0.8;
-const SHRINKS: u32 = 24;
+const TRIES: u32 = 24;
 
 /// Where the rates are chosen for: a camera and an image size.
 #[derive(Debug, Clone, Copy)]
@@ -163,18 +166,26 @@ impl RatePlanner {
     }
 
     /// Rung `j`'s rates, no coarser than `floor` (a ladder index per class), measured until
-    /// they meet it: the predicted choice with a smaller allowance while the measurement
-    /// misses; last, every class one rate finer at a time.
+    /// they meet it. After each miss the measurement corrects the prediction: a patch with
+    /// more pixels over than predicted has the excess learned at its rates and every coarser
+    /// pair, so the next choice refines where the prediction was wrong; a miss the prediction
+    /// saw coming shrinks the allowance instead. Last, every class one rate finer at a time.
     fn reach(&self, j: usize, floor: &[usize], start_allowance: f64) -> Result<Step> {
         let budget = rung_deg(j);
         let mut allowance = start_allowance;
         let mut tries = 0;
-        // Builds and measures one choice: the step, if it meets the budget.
-        let mut attempt = |choice: &[usize], allowance: f64| -> Result<Option<Step>> {
+        // Builds and measures one choice: the step if it meets the budget, else the pixels
+        // over the budget per patch.
+        let mut attempt = |choice: &[usize],
+                           allowance: f64|
+         -> Result<std::result::Result<Step, Vec<usize>>> {
             tries += 1;
             let rates = self.classes.rates(choice);
-            let measured = measure(&rates, &self.view, self.weighting)?;
-            Ok((measured.p95_deg <= budget).then(|| Step {
+            let (measured, over) = measure_by_patch(&rates, &self.view, self.weighting, budget)?;
+            if measured.p95_deg > budget {
+                return Ok(Err(over));
+            }
+            Ok(Ok(Step {
                 rung_deg: budget,
                 rates,
                 classes: choice.to_vec(),
@@ -183,20 +194,49 @@ impl RatePlanner {
                 tries,
             }))
         };
+        let l = RATE_LADDER.len();
+        let mut learned = vec![vec![0.0f32; l * l]; self.classes.of_patch.len()];
         let mut choice = floor.to_vec();
-        for _ in 0..SHRINKS {
-            choice = choose(&self.prediction, &self.classes, j, allowance, floor);
-            if let Some(step) = attempt(&choice, allowance)? {
-                return Ok(step);
+        for _ in 0..TRIES {
+            choice = choose(
+                &self.prediction,
+                &self.classes,
+                j,
+                allowance,
+                floor,
+                &learned,
+            );
+            let over = match attempt(&choice, allowance)? {
+                Ok(step) => return Ok(step),
+                Err(over) => over,
+            };
+            let mut corrected = false;
+            for (k, &[cu, cv]) in self.classes.of_patch.iter().enumerate() {
+                let (iu, iv) = (choice[cu], choice[cv]);
+                let exceed = |c: usize| self.prediction.exceed[k][c][j];
+                let measured = over[k] as f32;
+                if measured <= exceed(iu * l + iv) + learned[k][iu * l + iv] {
+                    continue;
+                }
+                corrected = true;
+                // Coarser rates along either direction are assumed no better.
+                for cu in 0..=iu {
+                    for cv in 0..=iv {
+                        let c = cu * l + cv;
+                        learned[k][c] = learned[k][c].max(measured - exceed(c));
+                    }
+                }
             }
-            allowance *= SHRINK;
+            if !corrected {
+                allowance *= SHRINK;
+            }
         }
         let top = RATE_LADDER.len() - 1;
         while choice.iter().any(|&c| c < top) {
             for c in &mut choice {
                 *c = (*c + 1).min(top);
             }
-            if let Some(step) = attempt(&choice, allowance)? {
+            if let Ok(step) = attempt(&choice, allowance)? {
                 return Ok(step);
             }
         }

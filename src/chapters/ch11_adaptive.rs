@@ -163,6 +163,22 @@ pub struct BudgetRow {
     pub adaptive: AdaptiveFigures,
     /// Uniform triangles per adaptive triangle.
     pub triangle_ratio: f64,
+    /// The adaptive mesh with the screen-space bound as well (`--adaptive-px`).
+    pub pixel_bound: PixelBoundFigures,
+}
+
+/// The outline's bound in pixels the table shows beside the normal budget: about one pixel,
+/// as RenderMan dices.
+pub const PIXEL_BOUND_PX: f64 = 1.0;
+
+/// The adaptive mesh for a budget with each patch's chords also held within `px` pixels.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct PixelBoundFigures {
+    /// The bound on chord deviation, in pixels at the view.
+    pub px: f64,
+    /// What it measured.
+    #[serde(flatten)]
+    pub mesh: MeshFigures,
 }
 
 /// The adaptive mesh's figures, with its rates and what planning took.
@@ -201,7 +217,14 @@ pub fn budget_table(view: &View, px: Option<f64>, samples: u32) -> Result<Vec<Bu
         let (rates, step) = adaptive_rates(&mut planner, budget, px)?;
         plan_ms += elapsed_ms(start);
         let (adaptive, _) = measure_mesh(|| teapot_adaptive(&rates), None, view, &exact, samples)?;
+        let bound = PIXEL_BOUND_PX.min(px.unwrap_or(f64::INFINITY));
+        let (bounded, _) = adaptive_rates(&mut planner, budget, Some(bound))?;
+        let (bounded, _) = measure_mesh(|| teapot_adaptive(&bounded), None, view, &exact, samples)?;
         rows.push(BudgetRow {
+            pixel_bound: PixelBoundFigures {
+                px: bound,
+                mesh: bounded,
+            },
             budget_deg: budget,
             triangle_ratio: uniform.triangles as f64 / adaptive.triangles.max(1) as f64,
             uniform,
@@ -348,6 +371,7 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
         .set("weighting", ADAPTIVE_WEIGHTING.name())
         .set("adaptive_px", args.adaptive_px)
         .set_with_table("budgets", &rows, table(&rows))
+        .set_with_table("pixel_bound", pixel_bound_rows(&rows), pixel_bound_table(&rows))
         .set_with_table("cameras", &cameras, camera_table(&cameras))
         .set("every_budget_met", met)
         .set("min_triangle_ratio", (min_ratio * 100.0).round() / 100.0);
@@ -374,6 +398,50 @@ pub fn table(rows: &[BudgetRow]) -> String {
             r.triangle_ratio,
             a.silhouette_pixels,
             a.leaks
+        ));
+    }
+    out
+}
+
+/// Per budget, the pixel-bound mesh against the adaptive and uniform ones: what bounding the
+/// outline costs in triangles and gives in silhouette pixels.
+fn pixel_bound_rows(rows: &[BudgetRow]) -> Vec<serde_json::Value> {
+    rows.iter()
+        .map(|r| {
+            let b = &r.pixel_bound;
+            serde_json::json!({
+                "budget_deg": r.budget_deg,
+                "px": b.px,
+                "triangles": b.mesh.triangles,
+                "p95_deg": b.mesh.error.p95_deg,
+                "silhouette_pixels": b.mesh.silhouette_pixels,
+                "adaptive_silhouette_pixels": r.adaptive.mesh.silhouette_pixels,
+                "uniform_silhouette_pixels": r.uniform.silhouette_pixels,
+                "leaks": b.mesh.leaks,
+            })
+        })
+        .collect()
+}
+
+/// The human table of the pixel bound.
+pub fn pixel_bound_table(rows: &[BudgetRow]) -> String {
+    let mut out = format!(
+        "  {:>6} {:>5} {:>8} {:>8} {:>7} {:>7} {:>7} {:>6}
+",
+        "budget", "px", "bounded", "p95", "silh", "adapt", "uniform", "leaks"
+    );
+    for r in rows {
+        let b = &r.pixel_bound;
+        out.push_str(&format!(
+            "  {:>5}° {:>5} {:>8} {:>7.3}° {:>7} {:>7} {:>7} {:>6}\n",
+            r.budget_deg,
+            b.px,
+            b.mesh.triangles,
+            b.mesh.error.p95_deg,
+            b.mesh.silhouette_pixels,
+            r.adaptive.mesh.silhouette_pixels,
+            r.uniform.silhouette_pixels,
+            b.mesh.leaks
         ));
     }
     out

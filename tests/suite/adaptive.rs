@@ -195,10 +195,10 @@ fn planned_meshes_close_every_seam() {
     let mut planner = planner();
     let view = planner.view();
     let planned = planner.plan(2.0).unwrap().rates.clone();
-    // With the pixel bound as well, rates differ along seams and the mesh is stitched.
-    let (stitched, rates, _) = adaptive_teapot(&mut planner, 2.0, Some(0.5)).unwrap();
+    // With the pixel bound as well, some rate classes are raised above the plan.
+    let (bounded, rates, _) = adaptive_teapot(&mut planner, 2.0, Some(0.5)).unwrap();
     assert_ne!(rates, planned, "the pixel bound should raise some rates");
-    for mesh in [teapot_adaptive(&planned).unwrap(), stitched] {
+    for mesh in [teapot_adaptive(&planned).unwrap(), bounded] {
         assert_eq!(cracks(&mesh, &open_in_uniform), 0);
         let leaks = leak_row(&mesh, &TRANSFORMS[0], TriangleTest::Watertight);
         assert!(leaks.rays > 1000 && leaks.leaks == 0, "{leaks:?}");

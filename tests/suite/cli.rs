@@ -728,7 +728,14 @@ fn ch11_json_compares_uniform_and_adaptive() {
         assert!(b["uniform"]["p95_deg"].as_f64().unwrap() <= budget, "{b}");
         assert_eq!(b["adaptive"]["leaks"], 0);
         assert_eq!(b["adaptive"]["patch_rates"].as_array().unwrap().len(), 32);
+        // The pixel bound only adds triangles, and keeps the normal budget and the seams.
+        let bound = &b["pixel_bound"];
+        assert_eq!(bound["px"], 1.0);
+        assert!(bound["triangles"].as_u64() >= b["adaptive"]["triangles"].as_u64());
+        assert!(bound["p95_deg"].as_f64().unwrap() <= budget, "{b}");
+        assert_eq!(bound["leaks"], 0);
     }
+    assert_eq!(v["pixel_bound"].as_array().unwrap().len(), 4);
     assert_eq!(v["cameras"].as_array().unwrap().len(), 8);
     assert_eq!(v["every_budget_met"], true);
     assert!(out.exists());

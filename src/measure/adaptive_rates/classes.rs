@@ -62,6 +62,22 @@ impl RateClasses {
         }
     }
 
+    /// The smallest ladder index per class whose rate reaches every patch's `rates` in the
+    /// class's direction.
+    pub fn floor_for(&self, rates: &[Rates]) -> Vec<usize> {
+        let mut floor = vec![0; self.count];
+        for (&[cu, cv], r) in self.of_patch.iter().zip(rates) {
+            for (class, rate) in [(cu, r.u), (cv, r.v)] {
+                let index = RATE_LADDER
+                    .iter()
+                    .position(|&x| x >= rate)
+                    .unwrap_or(RATE_LADDER.len() - 1);
+                floor[class] = floor[class].max(index);
+            }
+        }
+        floor
+    }
+
     /// Per patch rates from a ladder index per class.
     pub fn rates(&self, choice: &[usize]) -> Vec<Rates> {
         self.of_patch

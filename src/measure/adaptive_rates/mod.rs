@@ -165,6 +165,26 @@ impl RatePlanner {
         Ok(&self.chain[target])
     }
 
+    /// The rates for `budget_deg` with every patch's chords also within `px` pixels at the
+    /// view (`rates_for_pixels`). The pixel rates are a floor per rate class, not per patch:
+    /// raised patch by patch, welded seams would be stitched between different rates, and
+    /// their skewed triangles broke the normal budget (measured: p95 9.4° for 4° at 128 × 96).
+    /// From that floor the rung is reached and measured again, so the budget still holds.
+    pub fn plan_bounded(&mut self, budget_deg: f64, px: f64) -> Result<Step> {
+        let step = self.plan(budget_deg)?.clone();
+        let pixel_floor = self.classes.floor_for(&rates_for_pixels(&self.view, px));
+        let floor: Vec<usize> = step
+            .classes
+            .iter()
+            .zip(&pixel_floor)
+            .map(|(&a, &b)| a.max(b))
+            .collect();
+        if floor == step.classes {
+            return Ok(step);
+        }
+        self.reach(Self::rung_of(budget_deg)?, &floor, step.allowance)
+    }
+
     /// Rung `j`'s rates, no coarser than `floor` (a ladder index per class), measured until
     /// they meet it. After each miss the measurement corrects the prediction: a patch with
     /// more pixels over than predicted has the excess learned at its rates and every coarser
@@ -361,27 +381,18 @@ pub fn standard_view(width: u32, height: u32) -> Result<View> {
 /// The tessellation the standard camera frames (its bounds), as chapter 10 frames it.
 pub const FRAMING_TESSELLATION: u32 = 8;
 
-/// The rates for `budget_deg` (and, if given, `px` pixels of outline: each patch's rates the
-/// larger of the two) at the planner's view, and the rung's measured step.
+/// The rates for `budget_deg` (and, if given, `px` pixels of outline) at the planner's view,
+/// and the step that measured them.
 pub fn adaptive_rates(
     planner: &mut RatePlanner,
     budget_deg: f64,
     px: Option<f64>,
 ) -> Result<(Vec<Rates>, Step)> {
-    let step = planner.plan(budget_deg)?.clone();
-    let rates = match px {
-        Some(px) => step
-            .rates
-            .iter()
-            .zip(rates_for_pixels(&planner.view, px))
-            .map(|(a, b)| Rates {
-                u: a.u.max(b.u),
-                v: a.v.max(b.v),
-            })
-            .collect(),
-        None => step.rates.clone(),
+    let step = match px {
+        Some(px) => planner.plan_bounded(budget_deg, px)?,
+        None => planner.plan(budget_deg)?.clone(),
     };
-    Ok((rates, step))
+    Ok((step.rates.clone(), step))
 }
 
 /// The adaptive teapot for `budget_deg` (and `px`, as `adaptive_rates`): the mesh, the rates

@@ -96,6 +96,18 @@ pub struct Point {
     pub patch_rates: Option<Vec<Rates>>,
 }
 
+impl Point {
+    /// The method and its mesh in a few words: `barycentric_area n=8`, `adaptive_angle 1°`,
+    /// `exact`.
+    pub fn mesh_label(&self) -> String {
+        match (self.adaptive_deg, self.tessellation) {
+            (Some(budget), _) => format!("{} {budget}°", self.method),
+            (None, 0) => self.method.clone(),
+            (None, n) => format!("{} n={n}", self.method),
+        }
+    }
+}
+
 /// `base` shaded by `method` and traced as its geometry (the mesh's hierarchy shared; curved
 /// meshes refined `CURVED_REFINE` times), with its camera and lights.
 fn method_scene(base: &Scene, method: ShadingMethod) -> Result<Scene> {
@@ -463,7 +475,7 @@ pub fn run(
 
     let front: Vec<&Point> = points.iter().filter(|p| p.pareto).collect();
     let within_1 = cheapest_within(&points, surface, 1.0)
-        .map(|p| format!("{} n={} ({:.1} ms)", p.method, p.tessellation, p.render_ms));
+        .map(|p| format!("{} ({:.1} ms)", p.mesh_label(), p.render_ms));
     f.set("surface", surface)
         .set("cheapest_within_1_deg", within_1)
         .set("max_error_deg", max_error_deg)
@@ -487,10 +499,9 @@ pub fn run(
         .set("image", path.display().to_string());
     if let Some(c) = &choice {
         eprintln!(
-            "choice for {:.3} degrees: {} at tessellation {} ({} triangles): {:.3} degrees mean, {:.2} ms",
+            "choice for {:.3} degrees: {} ({} triangles): {:.3} degrees mean, {:.2} ms",
             max_error_deg.unwrap_or_default(),
-            c.method,
-            c.tessellation,
+            c.mesh_label(),
             c.triangles,
             c.mean_deg,
             c.render_ms

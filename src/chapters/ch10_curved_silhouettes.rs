@@ -9,11 +9,14 @@
 
 use super::goldens::{Golden, GOLDEN_SAMPLES, GOLDEN_SIZE, TOLERANCE};
 use crate::error::Result;
+use crate::geometry::adaptive::teapot_adaptive;
+use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::Weighting;
 use crate::geometry::teapot::teapot;
 use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
 use crate::io::files::{beside, write_image};
+use crate::measure::adaptive_rates::{adaptive_teapot, RatePlanner, View, ADAPTIVE_WEIGHTING};
 use crate::measure::cost::elapsed_ms;
 use crate::measure::normal_error::{exact_surface_error, normal_error};
 use crate::measure::position_error::max_distance_to_patches;
@@ -102,9 +105,20 @@ pub fn reference_scene() -> Result<Scene> {
 /// The teapot at tessellation `n` traced as `rung` (curved meshes refined `refine` times), in
 /// the reference's camera, lights and ground.
 pub fn rung_scene(reference: &Scene, rung: Rung, n: u32, refine: u32) -> Result<Scene> {
-    let mesh = teapot(n)?;
+    rung_scene_on(reference, rung, teapot(n)?, Weighting::Area, refine)
+}
+
+/// `mesh` (a teapot, uniform or adaptive) traced as `rung`, smooth rungs with vertex normals
+/// by `weighting`, in the reference's camera, lights and ground.
+fn rung_scene_on(
+    reference: &Scene,
+    rung: Rung,
+    mesh: Mesh,
+    weighting: Weighting,
+    refine: u32,
+) -> Result<Scene> {
     let scene = if rung.smooth {
-        Scene::smooth(mesh, Weighting::Area, None, Interpolation::Barycentric)
+        Scene::smooth(mesh, weighting, None, Interpolation::Barycentric)
     } else {
         Scene::standard(mesh)
     }
@@ -124,8 +138,10 @@ pub struct Row {
     pub geometry: Geometry,
     /// flat, smooth or exact.
     pub shading: &'static str,
-    /// Teapot tessellation (none for the exact surface).
+    /// Teapot tessellation (none for the exact surface and the adaptive teapot).
     pub tessellation: Option<u32>,
+    /// The adaptive teapot's budget on the p95 normal error (`--adaptive`; chapter 11).
+    pub adaptive_deg: Option<f64>,
     /// Sub-triangles per triangle edge (curved meshes; 1 for the mesh; none for exact).
     pub refine: Option<u32>,
     /// Triangles traced (none for the exact surface).
@@ -162,6 +178,51 @@ struct Truth {
     height: f64,
 }
 
+impl Truth {
+    fn of(reference: &Scene, size: (u32, u32)) -> Truth {
+        Truth {
+            mask: world_mask(&reference.world, &reference.camera, size.0, size.1),
+            height: teapot_height(reference),
+        }
+    }
+}
+
+/// Every rung on chapter 11's adaptive teapot for `budget_deg` (and `px`), planned at the
+/// reference's camera and `size`, smooth rungs shaded as chapter 11 shades (angle weights,
+/// so the smooth row meets the budget): what do curved meshes do for an outline the plan
+/// did not pay for?
+pub fn adaptive_rows(
+    reference: &Scene,
+    budget_deg: f64,
+    px: Option<f64>,
+    refine: u32,
+    size: (u32, u32),
+) -> Result<Vec<Row>> {
+    let exact = Truth::of(reference, size);
+    let view = View {
+        camera: reference.camera,
+        width: size.0,
+        height: size.1,
+    };
+    let mut planner = RatePlanner::new(view, ADAPTIVE_WEIGHTING);
+    let (_, rates, _) = adaptive_teapot(&mut planner, budget_deg, px)?;
+    RUNGS
+        .into_iter()
+        .map(|rung| {
+            let start = Instant::now();
+            let mesh = teapot_adaptive(&rates)?;
+            let scene = rung_scene_on(reference, rung, mesh, ADAPTIVE_WEIGHTING, refine)?;
+            let build_ms = elapsed_ms(start);
+            Ok(Row {
+                build_ms,
+                tessellation: None,
+                adaptive_deg: Some(budget_deg),
+                ..measure(&scene, rung, 0, refine, &exact, size)
+            })
+        })
+        .collect()
+}
+
 /// Measures `scene` (rung `rung` at tessellation `n`) against the exact surface.
 fn measure(scene: &Scene, rung: Rung, n: u32, refine: u32, truth: &Truth, size: (u32, u32)) -> Row {
     let (w, h) = size;
@@ -181,6 +242,7 @@ fn measure(scene: &Scene, rung: Rung, n: u32, refine: u32, truth: &Truth, size: 
         geometry: rung.geometry,
         shading: rung.shading(),
         tessellation: (!is_exact).then_some(n),
+        adaptive_deg: None,
         refine: (!is_exact).then_some(if curved { refine } else { 1 }),
         triangles: (!is_exact).then(|| scene.mesh().triangles.len()),
         object_pixels: silhouette.object_pixels,
@@ -222,10 +284,7 @@ pub fn table(
     refine: u32,
     size: (u32, u32),
 ) -> Result<Vec<Row>> {
-    let exact = Truth {
-        mask: world_mask(&reference.world, &reference.camera, size.0, size.1),
-        height: teapot_height(reference),
-    };
+    let exact = Truth::of(reference, size);
     let mut rows = Vec::new();
     for &n in tessellations {
         for rung in RUNGS {
@@ -276,11 +335,15 @@ pub fn table_text(rows: &[Row]) -> String {
     for r in rows {
         let g = serde_json::to_value(r.geometry).unwrap_or_default();
         let opt = |x: Option<u32>| x.map_or("-".into(), |v| v.to_string());
+        let n = match r.adaptive_deg {
+            Some(budget) => format!("{budget}°"),
+            None => opt(r.tessellation),
+        };
         out += &format!(
             "  {:<6} {:<7} {:>2} {:>2} {:>9} {:>7} {:>8.2} {:>9.2e} {:>7.3} {:>7.3} {:>6.2} {:>9.1} {:>7.0}\n",
             g.as_str().unwrap_or(""),
             r.shading,
-            opt(r.tessellation),
+            n,
             opt(r.refine),
             r.triangles.map_or("-".into(), |t| t.to_string()),
             r.silhouette_pixels,
@@ -338,11 +401,6 @@ pub const EXACT: Golden = panel_golden!("ch10_exact", Rung::EXACT);
 /// intersector's figures, and the strip (five panels, each half the image size).
 pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figures> {
     let mut f = Figures::new("ch10_curved_silhouettes");
-    super::common::refuse_adaptive(
-        args,
-        "chapter 10",
-        "sweeps uniform tessellations (chapter 11 measures adaptive ones)",
-    )?;
     let size = measured_size.unwrap_or((args.width, args.height));
     let panel = ((args.width / 2).max(1), (args.height / 2).max(1));
     eprintln!(
@@ -353,7 +411,15 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
         size.1
     );
     let reference = reference_scene()?;
-    let rows = table(&reference, &TESSELLATIONS, args.refine, size)?;
+    let mut rows = table(&reference, &TESSELLATIONS, args.refine, size)?;
+    if let Some(budget) = args.adaptive {
+        // Before the exact surface's row, which stays last.
+        let at = rows.len() - 1;
+        rows.splice(
+            at..at,
+            adaptive_rows(&reference, budget, args.adaptive_px, args.refine, size)?,
+        );
+    }
     let exact = exact_figures(&reference, size)?;
     let mut panels = Vec::new();
     for rung in RUNGS.into_iter().chain([Rung::EXACT]) {

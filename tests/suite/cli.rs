@@ -580,6 +580,8 @@ fn ch10_prints_rows_and_the_exact_figures_as_json() {
             "64",
             "--height",
             "48",
+            "--adaptive",
+            "4",
             "--out",
             out.to_str().unwrap(),
         ],
@@ -587,7 +589,25 @@ fn ch10_prints_rows_and_the_exact_figures_as_json() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
     let rows = v["rows"].as_array().unwrap();
-    assert_eq!(rows.len(), 4 * 5 + 1);
+    assert_eq!(
+        rows.len(),
+        4 * 5 + 4 + 1,
+        "4 rungs × (5 n and the adaptive teapot), exact"
+    );
+    let adaptive: Vec<&serde_json::Value> = rows
+        .iter()
+        .filter(|r| !r["adaptive_deg"].is_null())
+        .collect();
+    assert_eq!(adaptive.len(), 4);
+    for r in &adaptive {
+        assert_eq!(r["adaptive_deg"], 4.0);
+        assert!(r["tessellation"].is_null(), "{r}");
+    }
+    let smooth = adaptive
+        .iter()
+        .find(|r| r["geometry"] == "mesh" && r["shading"] == "smooth")
+        .expect("the smooth adaptive mesh");
+    assert!(smooth["p95_deg"].as_f64().unwrap() <= 4.0, "{smooth}");
     for key in [
         "geometry",
         "tessellation",

@@ -53,7 +53,10 @@ pub fn silhouette_chart(rows: &[Row], exact_ns_per_ray: f64, png: &Path) -> Resu
     let charted = |r: &&Row| r.silhouette_per_mille > 0.0 && r.shading != "flat";
     for r in rows.iter().filter(charted) {
         let g = serde_json::to_value(r.geometry).unwrap_or_default();
-        let name = format!("{} {}", g.as_str().unwrap_or(""), r.shading);
+        let adaptive = r
+            .adaptive_deg
+            .map_or(String::new(), |d| format!(", adaptive {d}°"));
+        let name = format!("{} {}{adaptive}", g.as_str().unwrap_or(""), r.shading);
         let point = (r.ns_per_ray.max(1e-3), r.silhouette_per_mille);
         match series.iter_mut().find(|s| s.name == name) {
             Some(s) => s.points.push(point),

@@ -6,7 +6,8 @@ use glam::Vec3;
 use smoothray::chapters::goldens::{self, golden_render, Golden, TOLERANCE};
 use smoothray::chapters::{
     ch01_cross_product, ch02_flat_shading, ch03_vertex_normals, ch04_uv_vs_barycentric,
-    ch05_smooth_shading, ch06_reflective, ch09_stability, ch10_curved_silhouettes, CHAPTERS,
+    ch05_smooth_shading, ch06_reflective, ch09_stability, ch10_curved_silhouettes, ch11_adaptive,
+    CHAPTERS,
 };
 use smoothray::measure::image_diff::compare;
 use smoothray::tools::golden;
@@ -241,23 +242,32 @@ fn every_golden_file_belongs_to_a_chapter() {
     assert_eq!(files, expected);
 }
 
-/// Rendering is deterministic: the same bytes on 1 thread and on 4.
+/// Rendering is deterministic: the same bytes on 1 thread and on 4, for a plain render and
+/// for chapter 11's adaptive teapot (its rates planned on those threads too).
 #[test]
 fn same_bytes_for_one_thread_or_many() {
-    let on = |threads| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap()
-            .install(|| ch02_flat_shading::GOLDEN.render().unwrap())
-    };
-    let (one, many) = (on(1), on(4));
-    assert_eq!(
-        one.as_raw(),
-        many.as_raw(),
-        "1-thread and 4-thread renders differ"
-    );
-    assert_eq!(one.as_raw(), on(4).as_raw(), "two 4-thread renders differ");
+    for golden in [&ch02_flat_shading::GOLDEN, &ch11_adaptive::ADAPTIVE_WIRE] {
+        let on = |threads| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| golden.render().unwrap())
+        };
+        let (one, many) = (on(1), on(4));
+        assert_eq!(
+            one.as_raw(),
+            many.as_raw(),
+            "{}: 1-thread and 4-thread renders differ",
+            golden.name
+        );
+        assert_eq!(
+            one.as_raw(),
+            on(4).as_raw(),
+            "{}: two 4-thread renders differ",
+            golden.name
+        );
+    }
 }
 
 /// A missing golden is a failure naming the update command, and nothing is written.

@@ -255,15 +255,14 @@ fn same_bytes_for_one_thread_or_many() {
                 .install(|| golden.render().unwrap())
         };
         let (one, many) = (on(1), on(4));
-        assert_eq!(
-            one.as_raw(),
-            many.as_raw(),
+        // assert! rather than assert_eq!: a failure names the image, not a million bytes.
+        assert!(
+            one.as_raw() == many.as_raw(),
             "{}: 1-thread and 4-thread renders differ",
             golden.name
         );
-        assert_eq!(
-            one.as_raw(),
-            on(4).as_raw(),
+        assert!(
+            one.as_raw() == on(4).as_raw(),
             "{}: two 4-thread renders differ",
             golden.name
         );

@@ -1,41 +1,73 @@
 #!/usr/bin/env bash
-# Chapter 8 against Embree 3, side by side in one run: the same 1M-triangle torus, the same
-# camera, the same machine. The Embree side is a small C benchmark of Embree 3's rtcIntersect1
-# (built against Debian's libembree-dev) that prints one `RESULT,embree,...` line per mode;
-# this repository does not ship it yet: point EMBREE_BENCH at its launcher script.
-#   EMBREE_BENCH=path/to/embree-bench.sh benches/embree_compare.sh [TRIANGLES] [ROUNDS]
-# Prints both tracers' figures per round and the ratios the target is judged on:
-# primary-ray throughput on all threads >= 0.5x Embree's rtcIntersect1, build <= 3x Embree's
-# medium-quality build.
+# Chapter 8 against Embree 3, side by side in one run: the same bench torus, the same camera,
+# the same machine, at each triangle count. The Embree side is benches/embree/embree_side.c,
+# built here against Debian's libembree-dev (installed when missing); the crate never links
+# Embree, so the default build does not need it.
+#
+#   benches/embree_compare.sh [ROUNDS] [TRIANGLES ...]     (default: 3 rounds; 4096 100000 1000000)
+#
+# Each round runs both tracers (alternating which goes first) and prints their figures and the
+# ratios issue 14 is judged on: single rays and packets (smoothray / Embree, higher is better),
+# build time, peak memory and hierarchy bytes per triangle (lower is better).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-tris=${1:-1000000}
-rounds=${2:-3}
-anchor=${EMBREE_BENCH:-}
-[ -n "$anchor" ] && [ -f "$anchor" ] || {
-  echo "error: set EMBREE_BENCH to the Embree 3 primary-ray benchmark's launcher script" >&2
-  exit 1
-}
+rounds=${1:-3}
+shift || true
+counts=("$@")
+[ ${#counts[@]} -gt 0 ] || counts=(4096 100000 1000000)
+width=1024 height=768 reps=5 threads=${THREADS:-2}
+
+if ! dpkg -s libembree-dev >/dev/null 2>&1; then
+  echo "installing Debian's libembree-dev (Embree 3) for the comparison" >&2
+  sudo=$([ "$(id -u)" -eq 0 ] || echo sudo)
+  ($sudo apt-get update -qq && $sudo apt-get install -y -qq libembree-dev) >&2
+fi
+embree=target/embree_side
+if [ ! -x "$embree" ] || [ benches/embree/embree_side.c -nt "$embree" ]; then
+  mkdir -p target
+  cc -O3 -march=native -std=c11 -D_GNU_SOURCE -Wall -Wextra -o "$embree" \
+    benches/embree/embree_side.c -lembree3 -lpthread -lm
+fi
 cargo build --release --locked --bin ch08_acceleration >&2
-for round in $(seq 1 "$rounds"); do
-  embree=$(bash "$anchor" --tris "$tris" --w 1024 --h 768 --reps 5 --threads 2 \
-    --quality medium --modes 1 | grep '^RESULT,embree,medium,single')
-  ours=$(./target/release/ch08_acceleration --mesh bench-torus --triangles "$tris" \
-    --width 1024 --height 768 --primary-only --reps 5 --json)
-  python3 - "$embree" "$ours" "$round" <<'PY'
+
+for tris in "${counts[@]}"; do
+  for round in $(seq 1 "$rounds"); do
+    run_embree() { "$embree" --triangles "$tris" --width $width --height $height --reps $reps --threads "$threads"; }
+    run_ours() {
+      RAYON_NUM_THREADS=$threads ./target/release/ch08_acceleration --mesh bench-torus \
+        --triangles "$tris" --width $width --height $height --primary-only --reps $reps --json
+    }
+    if [ $((round % 2)) -eq 1 ]; then e=$(run_embree); o=$(run_ours); else o=$(run_ours); e=$(run_embree); fi
+    python3 - "$e" "$o" "$round" <<'PY'
 import json, sys
-e = sys.argv[1].split(",")
-keys = "tag engine variant mode tris build_ms_1t build_ms_nt mrays_1t mrays_nt hit_frac hits sum_prim sum_t accel_bytes threads".split()
-e = dict(zip(keys, e))
-o = json.loads(sys.argv[2])
-c = o["checksum"]
-print(f"round {sys.argv[3]}: {int(e['tris']):,} triangles, 1024x768, {o['threads']} threads")
-print(f"  {'':10} {'build 1t ms':>12} {'build ms':>9} {'Mrays/s 1t':>11} {'Mrays/s':>8} {'hits':>8} {'sum_prim':>14} {'sum_t':>16}")
-print(f"  {'embree':10} {float(e['build_ms_1t']):12.1f} {float(e['build_ms_nt']):9.1f} {float(e['mrays_1t']):11.2f} {float(e['mrays_nt']):8.2f} {int(e['hits']):8d} {int(e['sum_prim']):14d} {float(e['sum_t']):16.3f}")
-print(f"  {'smoothray':10} {o['build_ms_1t']:12.1f} {o['build_ms']:9.1f} {o['mrays_per_s_1t']:11.2f} {o['mrays_per_s']:8.2f} {c['hits']:8d} {c['sum_prim']:14d} {c['sum_t']:16.3f}")
-print(f"  throughput ratio {o['mrays_per_s'] / float(e['mrays_nt']):.3f} (target >= 0.5), "
-      f"build ratio {o['build_ms'] / float(e['build_ms_nt']):.2f} (target <= 3), "
-      f"same hits: {c['hits'] == int(e['hits'])}, "
-      f"memory {o['accel_bytes_per_triangle']:.1f} B/tri (embree {int(e['accel_bytes']) / int(e['tris']):.1f})")
+e, o, round_ = json.loads(sys.argv[1]), json.loads(sys.argv[2]), sys.argv[3]
+def get(d, k):
+    v = d.get(k)
+    return v if isinstance(v, (int, float)) else None
+rows = [
+    # figure, key, higher is better, target ratio (smoothray / embree)
+    ("single rays, Mrays/s", "mrays_per_s", True, 1.0),
+    ("single rays, 1 thread", "mrays_per_s_1t", True, None),
+    ("16-ray packets, Mrays/s", "mrays_per_s_packet", True, 0.7),
+    ("build, ms", "build_ms", False, 1.5),
+    ("peak memory, MB", "peak_memory_bytes", False, 1.5),
+    ("hierarchy bytes / triangle", "accel_bytes_per_triangle", False, None),
+]
+print(f"{o['triangles']:,} triangles, {o['width']}x{o['height']}, {o['threads']} threads, "
+      f"round {round_} ({e['engine']})")
+print(f"  {'figure':28} {'embree':>10} {'smoothray':>10} {'ratio':>7}  target")
+for name, key, higher, target in rows:
+    a, b = get(e, key), get(o, key)
+    scale = 1e-6 if key == "peak_memory_bytes" else 1.0
+    fa = f"{a * scale:10.1f}" if a is not None else f"{'-':>10}"
+    fb = f"{b * scale:10.1f}" if b is not None else f"{'none':>10}"
+    ratio = f"{b / a:7.2f}" if a and b is not None else f"{'-':>7}"
+    goal = "" if target is None else (f">= {target}" if higher else f"<= {target}")
+    if key == "accel_bytes_per_triangle":
+        goal = f"<= {a:.1f} (embree's)"
+    print(f"  {name:28} {fa} {fb} {ratio}  {goal}")
+eh, oh = e["checksum"]["hits"], o["checksum"]["hits"]
+print(f"  hits: embree {eh}, smoothray {oh}" + ("" if eh == oh else "  (DIFFERENT)"))
 PY
+  done
 done

@@ -14,6 +14,9 @@ pub fn median_time<T>(reps: usize, mut f: impl FnMut() -> T) -> (f64, T) {
     let mut times = Vec::with_capacity(reps.max(1));
     let mut last = None;
     for _ in 0..reps.max(1) {
+        // The previous result goes before the next is made: two hierarchies alive at once
+        // would double the peak memory chapter 8 reports.
+        drop(last.take());
         let start = Instant::now();
         last = Some(f());
         times.push(start.elapsed().as_secs_f64());

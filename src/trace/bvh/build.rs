@@ -23,11 +23,28 @@ impl Primitive {
     }
 }
 
+/// The build's tree above `PARALLEL_THRESHOLD`; below it each subtree is built on one thread
+/// straight into its final layout (`Flat`), so the build makes a few hundred boxes, not one
+/// per node (a boxed node per node cost 64 MB at 10⁶ triangles, and the allocator kept it).
 enum BuildNode {
     /// Primitives `start .. start + count` of the reordered array.
     Leaf(u32, u32, Aabb),
     /// Children, bounds, and the axis the split plane is normal to.
     Interior(Box<BuildNode>, Box<BuildNode>, Aabb, u32),
+    /// A subtree already laid out: its root, and its pairs in depth-first order, the roots'
+    /// and interior nodes' pair indices counted from the start of the vector.
+    Flat(Node, Vec<Pair>),
+}
+
+impl BuildNode {
+    /// Pairs the subtree will have once flattened.
+    fn pair_count(&self) -> usize {
+        match self {
+            BuildNode::Leaf(..) => 0,
+            BuildNode::Interior(l, r, ..) => 1 + l.pair_count() + r.pair_count(),
+            BuildNode::Flat(_, pairs) => pairs.len(),
+        }
+    }
 }
 
 /// SAH bins per axis; 16 is the usual quality/speed balance for binned builds.
@@ -60,7 +77,7 @@ impl Bvh {
             .collect();
         let mut bvh = Bvh {
             root: Node::new(&Aabb::EMPTY, 0, 0),
-            pairs: Vec::with_capacity(triangles.len() / 2),
+            pairs: Vec::new(),
             vertices: Vec::with_capacity(triangles.len()),
             triangle_ids: Vec::with_capacity(triangles.len()),
         };
@@ -70,7 +87,8 @@ impl Bvh {
         let (bounds, centroids) = bounds_of(&prims);
         let root = build_node(&mut prims, 0, 0, bounds, centroids);
         // Flatten depth-first: the layout depends only on the tree, not on thread timing.
-        bvh.root = bvh.flatten(&root);
+        bvh.pairs = Vec::with_capacity(root.pair_count());
+        bvh.root = bvh.flatten(root);
         for p in &prims {
             let t = triangles[p.id() as usize];
             bvh.vertices.push(t.map(|v| positions[v as usize]));
@@ -80,16 +98,38 @@ impl Bvh {
     }
 
     /// The node for `node`, with its descendants' pairs appended.
-    fn flatten(&mut self, node: &BuildNode) -> Node {
+    fn flatten(&mut self, node: BuildNode) -> Node {
         match node {
-            BuildNode::Leaf(start, count, b) => Node::new(b, *start, *count),
+            BuildNode::Leaf(start, count, b) => Node::new(&b, start, count),
             BuildNode::Interior(left, right, b, axis) => {
                 let pair = self.pairs.len();
                 self.pairs.push(Pair([self.root; 2]));
-                self.pairs[pair] = Pair([self.flatten(left), self.flatten(right)]);
-                Node::new(b, pair as u32 | axis << AXIS_SHIFT, 0)
+                self.pairs[pair] = Pair([self.flatten(*left), self.flatten(*right)]);
+                Node::new(&b, pair as u32 | axis << AXIS_SHIFT, 0)
+            }
+            BuildNode::Flat(root, pairs) => {
+                let base = self.pairs.len() as u32;
+                self.pairs
+                    .extend(pairs.iter().map(|p| Pair(p.0.map(|n| n.rebased(base)))));
+                root.rebased(base)
             }
         }
+    }
+}
+
+impl Node {
+    /// An interior node whose pair index moves `base` pairs on (a flattened subtree placed
+    /// in the whole array); a leaf, whose index is a triangle slot, as it is.
+    fn rebased(self, base: u32) -> Node {
+        if self.count() > 0 {
+            return self;
+        }
+        let axis = self.axis() as u32;
+        Node::new(
+            &self.bounds(),
+            (self.first() as u32 + base) | axis << AXIS_SHIFT,
+            0,
+        )
     }
 }
 
@@ -104,31 +144,35 @@ fn bounds_of(prims: &[Primitive]) -> (Aabb, Aabb) {
     (b, c)
 }
 
-/// Builds the subtree over `prims`, which start at slot `offset` of the whole array and have
-/// these bounds and centroid bounds. Reorders `prims` so that every leaf is one run.
-fn build_node(
-    prims: &mut [Primitive],
-    offset: usize,
-    depth: usize,
-    bounds: Aabb,
-    centroids: Aabb,
-) -> BuildNode {
-    let leaf = BuildNode::Leaf(offset as u32, prims.len() as u32, bounds);
+/// How a node over some primitives is made: a leaf, or an interior node whose first `mid`
+/// primitives (after reordering) go left, with each side's bounds and centroid bounds.
+enum Choice {
+    Leaf,
+    Split {
+        axis: u32,
+        mid: usize,
+        sides: [(Aabb, Aabb); 2],
+    },
+}
+
+/// Chooses how to make the node over `prims` (with these bounds and centroid bounds) at
+/// `depth`, reordering `prims` so that each side is one run.
+fn choose(prims: &mut [Primitive], depth: usize, bounds: &Aabb, centroids: &Aabb) -> Choice {
     if prims.len() <= 2 || depth >= MAX_DEPTH {
-        return leaf;
+        return Choice::Leaf;
     }
-    let Some(split) = best_split(prims, &bounds, &centroids) else {
+    let Some(split) = best_split(prims, bounds, centroids) else {
         // All centroids coincide: no plane separates them; split the list in half.
         if prims.len() <= MAX_LEAF {
-            return leaf;
+            return Choice::Leaf;
         }
-        return median_split(prims, offset, depth, bounds, centroids);
+        return median_split(prims, centroids);
     };
     if split.cost >= prims.len() as f32 && prims.len() <= MAX_LEAF {
-        return leaf;
+        return Choice::Leaf;
     }
     // Partition by bin, left of the plane first (the same arithmetic as the binning).
-    let binning = Binning::new(&centroids);
+    let binning = Binning::new(centroids);
     let (mut lo, mut hi) = (0, prims.len());
     while lo < hi {
         if binning.bin(&prims[lo], split.axis) <= split.bin {
@@ -148,72 +192,96 @@ fn build_node(
         prims.len()
     );
     if lo == 0 || lo == prims.len() {
-        return median_split(prims, offset, depth, bounds, centroids);
+        return median_split(prims, centroids);
     }
-    let (l, r) = prims.split_at_mut(lo);
     let centroid_bounds = |p: &[Primitive]| {
         p.iter().fold(Aabb::EMPTY, |mut c, p| {
             c.grow_point(p.centroid2());
             c
         })
     };
-    let (lc, rc) = (centroid_bounds(l), centroid_bounds(r));
-    interior(
-        split.axis as u32,
-        l,
-        r,
-        offset,
-        depth,
-        [(split.left, lc), (split.right, rc)],
-        bounds,
-    )
+    let (l, r) = prims.split_at(lo);
+    Choice::Split {
+        axis: split.axis as u32,
+        mid: lo,
+        sides: [
+            (split.left, centroid_bounds(l)),
+            (split.right, centroid_bounds(r)),
+        ],
+    }
 }
 
 /// Splits `prims` in the middle of the list, as it stands: each half is smaller, so the build
 /// makes progress whatever the primitives.
-fn median_split(
+fn median_split(prims: &[Primitive], centroids: &Aabb) -> Choice {
+    let mid = prims.len() / 2;
+    let (l, r) = prims.split_at(mid);
+    Choice::Split {
+        axis: 0,
+        mid,
+        sides: [(bounds_of(l).0, *centroids), (bounds_of(r).0, *centroids)],
+    }
+}
+
+/// Builds the subtree over `prims`, which start at slot `offset` of the whole array and have
+/// these bounds and centroid bounds. Reorders `prims` so that every leaf is one run. Large
+/// subtrees split on two threads; small ones are laid out on this one.
+fn build_node(
     prims: &mut [Primitive],
     offset: usize,
     depth: usize,
     bounds: Aabb,
     centroids: Aabb,
 ) -> BuildNode {
-    let mid = prims.len() / 2;
-    let (l, r) = prims.split_at_mut(mid);
-    let (lb, rb) = (bounds_of(l).0, bounds_of(r).0);
-    interior(
-        0,
-        l,
-        r,
-        offset,
-        depth,
-        [(lb, centroids), (rb, centroids)],
-        bounds,
-    )
+    if prims.len() < PARALLEL_THRESHOLD {
+        let mut pairs = Vec::new();
+        let root = build_flat(prims, offset, depth, bounds, centroids, &mut pairs);
+        return BuildNode::Flat(root, pairs);
+    }
+    match choose(prims, depth, &bounds, &centroids) {
+        Choice::Leaf => BuildNode::Leaf(offset as u32, prims.len() as u32, bounds),
+        Choice::Split {
+            axis,
+            mid,
+            sides: [(lb, lc), (rb, rc)],
+        } => {
+            let (l, r) = prims.split_at_mut(mid);
+            let (a, b) = rayon::join(
+                || build_node(l, offset, depth + 1, lb, lc),
+                || build_node(r, offset + mid, depth + 1, rb, rc),
+            );
+            BuildNode::Interior(Box::new(a), Box::new(b), bounds, axis)
+        }
+    }
 }
 
-fn interior(
-    axis: u32,
-    l: &mut [Primitive],
-    r: &mut [Primitive],
+/// `build_node` on one thread, straight into `pairs` depth-first (a node's pair, then its
+/// left subtree's, then its right's: the order `Bvh::flatten` lays out), returning the root.
+fn build_flat(
+    prims: &mut [Primitive],
     offset: usize,
     depth: usize,
-    [(lb, lc), (rb, rc)]: [(Aabb, Aabb); 2],
     bounds: Aabb,
-) -> BuildNode {
-    let right_offset = offset + l.len();
-    let (a, b) = if l.len() + r.len() >= PARALLEL_THRESHOLD {
-        rayon::join(
-            || build_node(l, offset, depth + 1, lb, lc),
-            || build_node(r, right_offset, depth + 1, rb, rc),
-        )
-    } else {
-        (
-            build_node(l, offset, depth + 1, lb, lc),
-            build_node(r, right_offset, depth + 1, rb, rc),
-        )
-    };
-    BuildNode::Interior(Box::new(a), Box::new(b), bounds, axis)
+    centroids: Aabb,
+    pairs: &mut Vec<Pair>,
+) -> Node {
+    match choose(prims, depth, &bounds, &centroids) {
+        Choice::Leaf => Node::new(&bounds, offset as u32, prims.len() as u32),
+        Choice::Split {
+            axis,
+            mid,
+            sides: [(lb, lc), (rb, rc)],
+        } => {
+            let pair = pairs.len();
+            let placeholder = Node::new(&Aabb::EMPTY, 0, 0);
+            pairs.push(Pair([placeholder; 2]));
+            let (l, r) = prims.split_at_mut(mid);
+            let a = build_flat(l, offset, depth + 1, lb, lc, pairs);
+            let b = build_flat(r, offset + mid, depth + 1, rb, rc, pairs);
+            pairs[pair] = Pair([a, b]);
+            Node::new(&bounds, pair as u32 | axis << AXIS_SHIFT, 0)
+        }
+    }
 }
 
 /// Maps a primitive's centroid to its bin on each axis.

@@ -236,6 +236,8 @@ fn build_node(
     if prims.len() < PARALLEL_THRESHOLD {
         let mut pairs = Vec::new();
         let root = build_flat(prims, offset, depth, bounds, centroids, &mut pairs);
+        // Growth by doubling leaves a quarter spare on average; give it back.
+        pairs.shrink_to_fit();
         return BuildNode::Flat(root, pairs);
     }
     match choose(prims, depth, &bounds, &centroids) {

@@ -122,6 +122,49 @@ pub fn trace_primary(bvh: &Bvh, eye: &Eye, width: u32, height: u32) -> Checksum 
     bands.into_iter().fold(Checksum::default(), Checksum::add)
 }
 
+/// `trace_primary` with the coherent path: each tile walked in 2 × 2 blocks, four rays per
+/// walk of the tree (`Bvh::intersect4`). The checksum is the single-ray one.
+pub fn trace_primary_packets(bvh: &Bvh, eye: &Eye, width: u32, height: u32) -> Checksum {
+    let bands: Vec<Checksum> = (0..height.div_ceil(TILE))
+        .into_par_iter()
+        .with_max_len(1)
+        .map(|band| {
+            let (y0, y1) = (band * TILE, ((band + 1) * TILE).min(height));
+            let mut sum = Checksum::default();
+            for x0 in (0..width).step_by(TILE as usize) {
+                let x1 = (x0 + TILE).min(width);
+                for y in (y0..y1).step_by(2) {
+                    for x in (x0..x1).step_by(2) {
+                        // Pixels past the image's edge repeat the block's first; not counted.
+                        let pixel = |k: u32| {
+                            let (px, py) = (x + k % 2, y + k / 2);
+                            (px < x1 && py < y1).then_some((px, py))
+                        };
+                        let pixels = [0, 1, 2, 3].map(pixel);
+                        let rays = pixels.map(|p| {
+                            let (px, py) = p.unwrap_or((x, y));
+                            eye.ray(px, py, width, height)
+                        });
+                        for (p, h) in pixels.iter().zip(bvh.intersect4(&rays, f32::INFINITY)) {
+                            if p.is_none() {
+                                continue;
+                            }
+                            sum.rays += 1;
+                            if let Some(h) = h {
+                                sum.hits += 1;
+                                sum.sum_prim += h.triangle as u64;
+                                sum.sum_t += h.t as f64;
+                            }
+                        }
+                    }
+                }
+            }
+            sum
+        })
+        .collect();
+    bands.into_iter().fold(Checksum::default(), Checksum::add)
+}
+
 /// The tutorial's way: every triangle for every ray. Traces every `stride`-th pixel (in
 /// scanline order) so that huge meshes still finish, and returns each one's nearest hit
 /// (triangle, distance).
@@ -174,6 +217,10 @@ pub struct Throughput {
     pub mrays_per_s_1t: f64,
     /// Millions of rays per second, all threads (median pass).
     pub mrays_per_s: f64,
+    /// Millions of rays per second through the coherent path (2 × 2 packets), all threads.
+    pub mrays_per_s_packet: f64,
+    /// Whether the packets found exactly the single rays' hits (the same checksum).
+    pub packet_checksum_matches: bool,
     /// Share of rays that hit the mesh.
     pub hit_fraction: f64,
     /// The pass's checksum.
@@ -203,6 +250,8 @@ pub fn throughput(
             "the checksum differs between 1 thread and all threads",
         ));
     }
+    let packets = || trace_primary_packets(&bvh, eye, width, height);
+    let (trace_packets, packet_sum) = with_threads(0, || median_time(reps, packets))?;
     let rays = sum.rays;
     Ok(Throughput {
         mesh: mesh.name.clone(),
@@ -215,6 +264,8 @@ pub fn throughput(
         rays,
         mrays_per_s_1t: rays as f64 / trace_1t / 1e6,
         mrays_per_s: rays as f64 / trace_nt / 1e6,
+        mrays_per_s_packet: rays as f64 / trace_packets / 1e6,
+        packet_checksum_matches: packet_sum == sum,
         hit_fraction: sum.hit_fraction(),
         checksum: sum,
         accel_bytes: bvh.memory_bytes(),

@@ -122,3 +122,47 @@ fn the_bvh_is_as_good_as_measured() {
         assert!(stats.max_depth < 60, "{name}: depth {}", stats.max_depth);
     }
 }
+
+/// The coherent path finds exactly what single rays find: every 2 × 2 block of primary rays
+/// on the bench meshes and the teapot, bit for bit, and mixed rays that cannot share a walk
+/// (fallen back to one by one). The checksum over a whole image agrees too.
+#[test]
+fn four_ray_packets_find_the_single_rays_hits() {
+    use smoothray::chapters::ch08_acceleration::trace_primary_packets;
+    use smoothray::trace::ray::Ray;
+    for name in ["bench-torus", "bench-sphere", "teapot"] {
+        let (mesh, eye) = mesh_with_triangles(name, 20_000).unwrap();
+        let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
+        let (w, h) = (64, 48);
+        let mut hits = 0;
+        for y in (0..h).step_by(2) {
+            for x in (0..w).step_by(2) {
+                let rays = [0, 1, 2, 3].map(|k| eye.ray(x + k % 2, y + k / 2, w, h));
+                let single = rays.each_ref().map(|r| bvh.intersect(r, f32::INFINITY));
+                assert_eq!(
+                    bvh.intersect4(&rays, f32::INFINITY),
+                    single,
+                    "{name} ({x}, {y})"
+                );
+                hits += single.iter().flatten().count();
+            }
+        }
+        assert!(hits > 100, "{name}: {hits} hits");
+        assert_eq!(
+            trace_primary_packets(&bvh, &eye, 50, 37),
+            trace_primary(&bvh, &eye, 50, 37),
+            "{name}: odd image sizes leave partial blocks"
+        );
+    }
+    let (mesh, _) = mesh_with_triangles("bench-torus", 5_000).unwrap();
+    let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
+    let toward = |d: glam::Vec3| Ray::new(glam::Vec3::new(0.0, 0.0, 4.0) - d * 4.0, d.normalize());
+    let mixed = [
+        toward(glam::Vec3::new(0.1, 0.2, -1.0)),
+        toward(glam::Vec3::new(-0.3, 0.1, -1.0)),
+        toward(glam::Vec3::new(0.0, 0.0, -1.0)),
+        toward(glam::Vec3::new(0.2, -0.4, -1.0)),
+    ];
+    let single = mixed.each_ref().map(|r| bvh.intersect(r, 10.0));
+    assert_eq!(bvh.intersect4(&mixed, 10.0), single);
+}

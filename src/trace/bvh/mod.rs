@@ -7,6 +7,7 @@
 //! tree depends only on the triangles.
 
 pub mod build;
+pub mod packet;
 pub mod traverse;
 
 use glam::{Vec3, Vec4};

@@ -7,11 +7,12 @@ use crate::trace::triangle::{Hit, TriangleTest, WatertightRay};
 use glam::{BVec4A, Vec3, Vec4};
 
 /// Deeper nodes are leaves (see `build::MAX_DEPTH`); the stack holds one entry per level.
-const STACK_SIZE: usize = super::build::MAX_DEPTH + 4;
+pub(super) const STACK_SIZE: usize = super::build::MAX_DEPTH + 4;
 
 /// Slab distances are rounded; widening the far one by 2γ₃ (pbrt-v4, after Ize 2013) keeps a
 /// triangle lying exactly on a box face from being culled by a rounding error.
-const FAR_WIDENING: f32 = 1.0 + 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5);
+pub(super) const FAR_WIDENING: f32 =
+    1.0 + 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5);
 
 /// No triangle has this id: `skip` for traversals that skip none.
 const NO_TRIANGLE: u32 = u32::MAX;

@@ -172,12 +172,17 @@ fn choose(prims: &mut [Primitive], depth: usize, bounds: &Aabb, centroids: &Aabb
         return Choice::Leaf;
     }
     // Partition by bin, left of the plane first (the same arithmetic as the binning).
+    // Each side's centroid bounds are gathered on the way (one pass, not three).
     let binning = Binning::new(centroids);
     let (mut lo, mut hi) = (0, prims.len());
+    let (mut lc, mut rc) = (Aabb::EMPTY, Aabb::EMPTY);
     while lo < hi {
+        let c = prims[lo].centroid2();
         if binning.bin(&prims[lo], split.axis) <= split.bin {
+            lc.grow_point(c);
             lo += 1;
         } else {
+            rc.grow_point(c);
             hi -= 1;
             prims.swap(lo, hi);
         }
@@ -194,20 +199,10 @@ fn choose(prims: &mut [Primitive], depth: usize, bounds: &Aabb, centroids: &Aabb
     if lo == 0 || lo == prims.len() {
         return median_split(prims, centroids);
     }
-    let centroid_bounds = |p: &[Primitive]| {
-        p.iter().fold(Aabb::EMPTY, |mut c, p| {
-            c.grow_point(p.centroid2());
-            c
-        })
-    };
-    let (l, r) = prims.split_at(lo);
     Choice::Split {
         axis: split.axis as u32,
         mid: lo,
-        sides: [
-            (split.left, centroid_bounds(l)),
-            (split.right, centroid_bounds(r)),
-        ],
+        sides: [(split.left, lc), (split.right, rc)],
     }
 }
 

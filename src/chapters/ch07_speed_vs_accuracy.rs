@@ -134,6 +134,22 @@ pub struct SweepConfig {
     /// Budgets (p95 degrees) of the adaptive teapots swept beside the uniform ones; none for
     /// the sphere, which has no patches.
     pub adaptive_budgets: Vec<f64>,
+    /// The adaptive teapots' bound on chord deviation in pixels, if any (`--adaptive-px`).
+    pub adaptive_px: Option<f64>,
+}
+
+/// Chapter 11's budgets, and `--adaptive DEG` among them if given (checked as chapter 11
+/// checks it), largest first.
+pub fn adaptive_budgets(extra: Option<f64>) -> Result<Vec<f64>> {
+    let mut budgets = ADAPTIVE_BUDGETS.to_vec();
+    if let Some(deg) = extra {
+        RatePlanner::rung_of(deg)?;
+        if !budgets.contains(&deg) {
+            budgets.push(deg);
+        }
+    }
+    budgets.sort_by(|a, b| b.total_cmp(a));
+    Ok(budgets)
 }
 
 /// The reference scene for `surface`: the exact surface, framed by the finest mesh. Its
@@ -183,7 +199,7 @@ fn adaptive_entries(reference: &Scene, config: &SweepConfig) -> Result<Vec<Entry
         .adaptive_budgets
         .iter()
         .map(|&budget| {
-            let (mesh, rates, _) = adaptive_teapot(&mut planner, budget, None)?;
+            let (mesh, rates, _) = adaptive_teapot(&mut planner, budget, config.adaptive_px)?;
             let mut base = Scene::standard(mesh);
             frame_like(&mut base, reference);
             Ok(Entry {
@@ -378,11 +394,6 @@ pub fn run(
             "--geometry: chapter 7 sweeps every geometry (mesh, phong, pn, exact) itself",
         ));
     }
-    super::common::refuse_adaptive(
-        args,
-        "chapter 7",
-        "sweeps uniform and adaptive teapots itself",
-    )?;
     let surface = args.mesh_or("teapot");
     if !SURFACES.contains(&surface) {
         return Err(Error::new(format!(
@@ -402,7 +413,8 @@ pub fn run(
         size: sweep_size.unwrap_or((args.width, args.height)),
         samples: args.samples,
         reps,
-        adaptive_budgets: ADAPTIVE_BUDGETS.to_vec(),
+        adaptive_budgets: adaptive_budgets(args.adaptive)?,
+        adaptive_px: args.adaptive_px,
     };
     let points = sweep(&config)?;
     let path = args.out_path("ch07_speed_vs_accuracy");

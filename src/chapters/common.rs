@@ -95,14 +95,6 @@ pub fn tessellation_figure(args: &CommonArgs, default: u32) -> Option<u32> {
         .then(|| args.tessellation_or(default))
 }
 
-/// An error for chapters that sweep tessellations themselves (7 and 10) when given `--adaptive`.
-pub fn refuse_adaptive(args: &CommonArgs, chapter: &str, why: &str) -> Result<()> {
-    match args.adaptive {
-        Some(_) => Err(Error::new(format!("--adaptive: {chapter} {why}"))),
-        None => Ok(()),
-    }
-}
-
 /// The teapot at tessellation 8: the mesh most chapters use unless told otherwise.
 pub const DEFAULT_MESH: (&str, u32) = ("teapot", 8);
 

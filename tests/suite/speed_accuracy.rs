@@ -16,6 +16,7 @@ fn small_sweep() -> Vec<Point> {
         samples: 1,
         reps: 1,
         adaptive_budgets: Vec::new(),
+        adaptive_px: None,
     })
     .unwrap()
 }
@@ -153,6 +154,7 @@ fn adaptive_rungs_meet_their_budgets_in_the_sweep() {
         samples: 1,
         reps: 1,
         adaptive_budgets: vec![4.0, 1.0],
+        adaptive_px: None,
     })
     .unwrap();
     let adaptive: Vec<&Point> = points
@@ -181,6 +183,20 @@ fn adaptive_rungs_meet_their_budgets_in_the_sweep() {
         c.series.iter().all(|s| s.name != "exact"),
         "the exact surface has no triangles"
     );
+}
+
+/// `--adaptive DEG` adds its budget to chapter 11's, once, largest first; a budget chapter
+/// 11 refuses is refused here too.
+#[test]
+fn adaptive_flag_adds_a_budget_to_the_sweep() {
+    use smoothray::chapters::ch07_speed_vs_accuracy::adaptive_budgets;
+    assert_eq!(adaptive_budgets(None).unwrap(), [4.0, 2.0, 1.0, 0.5]);
+    assert_eq!(
+        adaptive_budgets(Some(3.0)).unwrap(),
+        [4.0, 3.0, 2.0, 1.0, 0.5]
+    );
+    assert_eq!(adaptive_budgets(Some(2.0)).unwrap(), [4.0, 2.0, 1.0, 0.5]);
+    assert!(adaptive_budgets(Some(0.1)).is_err());
 }
 
 /// A figure timed several times reports the median, which one slow run does not move.

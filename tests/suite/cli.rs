@@ -655,7 +655,7 @@ fn adaptive_flag_errors_are_one_line() {
             "only the teapot",
         ),
         (CH05, &["--adaptive-px", "1"][..], "--adaptive"),
-        (CH07, &["--adaptive", "2"][..], "chapter 7"),
+        (CH07, &["--adaptive", "0.1"][..], "at least 0.25"),
         (CH11, &["--tessellation", "4"][..], "chapter 11"),
     ] {
         assert_one_line_error(&run(bin, args), says);

@@ -76,6 +76,16 @@ pub struct Checksum {
 }
 
 impl Checksum {
+    /// Counts one ray and, if it hit, its triangle and distance.
+    fn record(&mut self, hit: Option<crate::trace::triangle::Hit>) {
+        self.rays += 1;
+        if let Some(h) = hit {
+            self.hits += 1;
+            self.sum_prim += h.triangle as u64;
+            self.sum_t += h.t as f64;
+        }
+    }
+
     fn add(mut self, o: Checksum) -> Checksum {
         self.rays += o.rays;
         self.hits += o.hits;
@@ -90,13 +100,16 @@ impl Checksum {
     }
 }
 
-/// One primary ray per pixel through the BVH, in parallel over bands of 16 rows (16 × 16
-/// tiles inside). Bands are summed in order, so the checksum is the same for any number of
-/// threads.
-pub fn trace_primary(bvh: &Bvh, eye: &Eye, width: u32, height: u32) -> Checksum {
-    // One job per band of TILE rows, walked tile by tile: the shape Embree's benchmark uses.
-    // Neighbouring tiles share most of their path through the tree, so a band keeps it in
-    // cache; measured 5-9% faster on 2 threads than handing out single tiles.
+/// Sums `tile(x0..x1, y0..y1, sum)` over the image's 16 × 16 tiles, in parallel over bands
+/// of 16 rows. One job per band, walked tile by tile, is the shape Embree's benchmark uses:
+/// neighbouring tiles share most of their path through the tree, so a band keeps it in cache
+/// (measured 5-9% faster on 2 threads than handing out single tiles). Bands are summed in
+/// order, so the checksum is the same for any number of threads.
+fn by_tiles(
+    width: u32,
+    height: u32,
+    tile: impl Fn(std::ops::Range<u32>, std::ops::Range<u32>, &mut Checksum) + Sync,
+) -> Checksum {
     let bands: Vec<Checksum> = (0..height.div_ceil(TILE))
         .into_par_iter()
         .with_max_len(1)
@@ -104,17 +117,7 @@ pub fn trace_primary(bvh: &Bvh, eye: &Eye, width: u32, height: u32) -> Checksum 
             let (y0, y1) = (band * TILE, ((band + 1) * TILE).min(height));
             let mut sum = Checksum::default();
             for x0 in (0..width).step_by(TILE as usize) {
-                for y in y0..y1 {
-                    for x in x0..(x0 + TILE).min(width) {
-                        sum.rays += 1;
-                        if let Some(h) = bvh.intersect(&eye.ray(x, y, width, height), f32::INFINITY)
-                        {
-                            sum.hits += 1;
-                            sum.sum_prim += h.triangle as u64;
-                            sum.sum_t += h.t as f64;
-                        }
-                    }
-                }
+                tile(x0..(x0 + TILE).min(width), y0..y1, &mut sum);
             }
             sum
         })
@@ -122,47 +125,40 @@ pub fn trace_primary(bvh: &Bvh, eye: &Eye, width: u32, height: u32) -> Checksum 
     bands.into_iter().fold(Checksum::default(), Checksum::add)
 }
 
+/// One primary ray per pixel through the BVH (see `by_tiles`).
+pub fn trace_primary(bvh: &Bvh, eye: &Eye, width: u32, height: u32) -> Checksum {
+    by_tiles(width, height, |xs, ys, sum| {
+        for y in ys {
+            for x in xs.clone() {
+                sum.record(bvh.intersect(&eye.ray(x, y, width, height), f32::INFINITY));
+            }
+        }
+    })
+}
+
 /// `trace_primary` with the coherent path: each tile walked in 2 × 2 blocks, four rays per
 /// walk of the tree (`Bvh::intersect4`). The checksum is the single-ray one.
 pub fn trace_primary_packets(bvh: &Bvh, eye: &Eye, width: u32, height: u32) -> Checksum {
-    let bands: Vec<Checksum> = (0..height.div_ceil(TILE))
-        .into_par_iter()
-        .with_max_len(1)
-        .map(|band| {
-            let (y0, y1) = (band * TILE, ((band + 1) * TILE).min(height));
-            let mut sum = Checksum::default();
-            for x0 in (0..width).step_by(TILE as usize) {
-                let x1 = (x0 + TILE).min(width);
-                for y in (y0..y1).step_by(2) {
-                    for x in (x0..x1).step_by(2) {
-                        // Pixels past the image's edge repeat the block's first; not counted.
-                        let pixel = |k: u32| {
-                            let (px, py) = (x + k % 2, y + k / 2);
-                            (px < x1 && py < y1).then_some((px, py))
-                        };
-                        let pixels = [0, 1, 2, 3].map(pixel);
-                        let rays = pixels.map(|p| {
-                            let (px, py) = p.unwrap_or((x, y));
-                            eye.ray(px, py, width, height)
-                        });
-                        for (p, h) in pixels.iter().zip(bvh.intersect4(&rays, f32::INFINITY)) {
-                            if p.is_none() {
-                                continue;
-                            }
-                            sum.rays += 1;
-                            if let Some(h) = h {
-                                sum.hits += 1;
-                                sum.sum_prim += h.triangle as u64;
-                                sum.sum_t += h.t as f64;
-                            }
-                        }
+    by_tiles(width, height, |xs, ys, sum| {
+        for y in ys.clone().step_by(2) {
+            for x in xs.clone().step_by(2) {
+                // Pixels past the tile's edge repeat the block's first; not counted.
+                let pixels = [0, 1, 2, 3].map(|k: u32| {
+                    let (px, py) = (x + k % 2, y + k / 2);
+                    (xs.contains(&px) && ys.contains(&py)).then_some((px, py))
+                });
+                let rays = pixels.map(|p| {
+                    let (px, py) = p.unwrap_or((x, y));
+                    eye.ray(px, py, width, height)
+                });
+                for (p, h) in pixels.iter().zip(bvh.intersect4(&rays, f32::INFINITY)) {
+                    if p.is_some() {
+                        sum.record(h);
                     }
                 }
             }
-            sum
-        })
-        .collect();
-    bands.into_iter().fold(Checksum::default(), Checksum::add)
+        }
+    })
 }
 
 /// The tutorial's way: every triangle for every ray. Traces every `stride`-th pixel (in

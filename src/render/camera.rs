@@ -145,17 +145,43 @@ pub fn par_pixels<T: Send + Clone + Default>(
     out
 }
 
+/// The most samples per axis traced in packets (the command line's limit).
+const MAX_PACKED_SAMPLES: u32 = 16;
+
 /// Renders `scene` with `samples × samples` stratified rays per pixel (1 = pixel centres).
+/// With an even number per axis, each 2 × 2 block of a pixel's camera rays is traced as one
+/// packet: the same image, faster.
 pub fn render(scene: &Scene, width: u32, height: u32, samples: u32) -> Framebuffer {
     let samples = samples.max(1);
     let weight = 1.0 / (samples * samples) as f32;
+    let ray = |x: u32, y: u32, i: u32, j: u32| {
+        let sx = x as f32 + (j as f32 + 0.5) / samples as f32;
+        let sy = y as f32 + (i as f32 + 0.5) / samples as f32;
+        scene.camera.ray(sx, sy, width, height)
+    };
     let pixels = par_pixels(width, height, "render", |x, y| {
         let mut sum = Vec3::ZERO;
-        for i in 0..samples {
-            for j in 0..samples {
-                let sx = x as f32 + (j as f32 + 0.5) / samples as f32;
-                let sy = y as f32 + (i as f32 + 0.5) / samples as f32;
-                sum += scene.trace(&scene.camera.ray(sx, sy, width, height));
+        if samples % 2 == 0 && samples <= MAX_PACKED_SAMPLES {
+            // Each 2 × 2 block of a pixel's samples is one packet (`Scene::trace4`); the
+            // radiances are summed in the same order as one by one, so the pixel is the same.
+            let mut radiance = [Vec3::ZERO; (MAX_PACKED_SAMPLES * MAX_PACKED_SAMPLES) as usize];
+            for i in (0..samples).step_by(2) {
+                for j in (0..samples).step_by(2) {
+                    let block = [(0, 0), (0, 1), (1, 0), (1, 1)];
+                    let rays = block.map(|(di, dj)| ray(x, y, i + di, j + dj));
+                    for ((di, dj), r) in block.iter().zip(scene.trace4(&rays)) {
+                        radiance[((i + di) * samples + j + dj) as usize] = r;
+                    }
+                }
+            }
+            for r in &radiance[..(samples * samples) as usize] {
+                sum += *r;
+            }
+        } else {
+            for i in 0..samples {
+                for j in 0..samples {
+                    sum += scene.trace(&ray(x, y, i, j));
+                }
             }
         }
         sum * weight

@@ -74,7 +74,38 @@ impl Scene {
     /// The radiance along `ray`, which leaves `leaving` (`None`: the camera) after `depth`
     /// reflections.
     fn radiance(&self, ray: &Ray, depth: u32, leaving: Option<Prim>, log: &mut PathLog) -> Vec3 {
-        let Some(nearest) = self.nearest(ray, leaving, log) else {
+        let nearest = self.nearest(ray, leaving, log);
+        self.radiance_at(ray, depth, nearest, log)
+    }
+
+    /// The radiance (linear RGB) along each of four camera rays, their meshes' hits found in
+    /// one walk of the hierarchy (`Bvh::intersect4`): the same as four calls of `trace`, bit
+    /// for bit. Worlds that are not a triangle mesh trace the rays one by one.
+    pub fn trace4(&self, rays: &[Ray; 4]) -> [Vec3; 4] {
+        let Some(bvh) = self.world.bvh() else {
+            return rays.each_ref().map(|r| self.trace(r));
+        };
+        let hits = bvh.intersect4(rays, f32::INFINITY);
+        let mut out = [Vec3::ZERO; 4];
+        for (k, ray) in rays.iter().enumerate() {
+            let log = &mut PathLog::default();
+            // A camera ray leaves nothing, so nothing is excluded: the hit `nearest` would find.
+            let mesh_hit = hits[k].map(WorldHit::Triangle);
+            let nearest = self.nearest_given(ray, None, log, mesh_hit);
+            out[k] = self.radiance_at(ray, 0, nearest, log);
+        }
+        out
+    }
+
+    /// `radiance` once the first thing the ray meets is known.
+    fn radiance_at(
+        &self,
+        ray: &Ray,
+        depth: u32,
+        nearest: Option<Nearest>,
+        log: &mut PathLog,
+    ) -> Vec3 {
+        let Some(nearest) = nearest else {
             return sky(ray.direction);
         };
         // Make the hit a surface point, and find its material.
@@ -139,6 +170,17 @@ impl Scene {
     fn nearest(&self, ray: &Ray, leaving: Option<Prim>, log: &mut PathLog) -> Option<Nearest> {
         let (t_min, exclude) = self.own_exclusion(ray.origin, leaving);
         let mesh_hit = self.world.intersect(ray, t_min, f32::INFINITY, exclude);
+        self.nearest_given(ray, leaving, log, mesh_hit)
+    }
+
+    /// `nearest`, given what the ray meets in the world: the props may still be nearer.
+    fn nearest_given(
+        &self,
+        ray: &Ray,
+        leaving: Option<Prim>,
+        log: &mut PathLog,
+        mesh_hit: Option<WorldHit>,
+    ) -> Option<Nearest> {
         if let Some(WorldHit::Triangle(h)) = mesh_hit {
             if Some(h.triangle) == leaving.and_then(|p| p.triangle()) {
                 log.self_hits += 1;

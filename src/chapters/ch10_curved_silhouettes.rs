@@ -16,7 +16,7 @@ use crate::geometry::teapot::teapot;
 use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
 use crate::io::files::{beside, write_image};
-use crate::measure::adaptive_rates::{adaptive_teapot, RatePlanner, View, ADAPTIVE_WEIGHTING};
+use crate::measure::adaptive_rates::{adaptive_rates, RatePlanner, View, ADAPTIVE_WEIGHTING};
 use crate::measure::cost::elapsed_ms;
 use crate::measure::normal_error::{exact_surface_error, normal_error};
 use crate::measure::position_error::max_distance_to_patches;
@@ -205,7 +205,8 @@ pub fn adaptive_rows(
         height: size.1,
     };
     let mut planner = RatePlanner::new(view, ADAPTIVE_WEIGHTING);
-    let (_, rates, _) = adaptive_teapot(&mut planner, budget_deg, px)?;
+    // The rates only: each rung builds its own mesh, timed, as the uniform rows do.
+    let (rates, _) = adaptive_rates(&mut planner, budget_deg, px)?;
     RUNGS
         .into_iter()
         .map(|rung| {

@@ -150,7 +150,7 @@ const MAX_PACKED_SAMPLES: u32 = 16;
 
 /// Renders `scene` with `samples × samples` stratified rays per pixel (1 = pixel centres).
 /// With an even number per axis, each 2 × 2 block of a pixel's camera rays is traced as one
-/// packet: the same image, faster.
+/// packet: the same image.
 pub fn render(scene: &Scene, width: u32, height: u32, samples: u32) -> Framebuffer {
     let samples = samples.max(1);
     let weight = 1.0 / (samples * samples) as f32;
@@ -162,20 +162,24 @@ pub fn render(scene: &Scene, width: u32, height: u32, samples: u32) -> Framebuff
     let pixels = par_pixels(width, height, "render", |x, y| {
         let mut sum = Vec3::ZERO;
         if samples % 2 == 0 && samples <= MAX_PACKED_SAMPLES {
-            // Each 2 × 2 block of a pixel's samples is one packet (`Scene::trace4`); the
-            // radiances are summed in the same order as one by one, so the pixel is the same.
-            let mut radiance = [Vec3::ZERO; (MAX_PACKED_SAMPLES * MAX_PACKED_SAMPLES) as usize];
+            // Each 2 × 2 block of a pixel's samples is one packet (`Scene::trace4`). A pair
+            // of sample rows is kept and summed row by row, the order of one by one, so the
+            // pixel is the same.
+            let n = samples as usize;
             for i in (0..samples).step_by(2) {
+                let mut rows = [[Vec3::ZERO; MAX_PACKED_SAMPLES as usize]; 2];
                 for j in (0..samples).step_by(2) {
                     let block = [(0, 0), (0, 1), (1, 0), (1, 1)];
                     let rays = block.map(|(di, dj)| ray(x, y, i + di, j + dj));
                     for ((di, dj), r) in block.iter().zip(scene.trace4(&rays)) {
-                        radiance[((i + di) * samples + j + dj) as usize] = r;
+                        rows[*di as usize][(j + dj) as usize] = r;
                     }
                 }
-            }
-            for r in &radiance[..(samples * samples) as usize] {
-                sum += *r;
+                for row in &rows {
+                    for r in &row[..n] {
+                        sum += *r;
+                    }
+                }
             }
         } else {
             for i in 0..samples {

@@ -5,7 +5,7 @@
 //! share it. Möller–Trumbore, the classic test, is kept beside it for comparison (chapter 9).
 
 use crate::trace::ray::Ray;
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 
 /// Where a ray meets a triangle: which one, the distance `t` along the ray, and the
 /// barycentric coordinates, so that the hit point is `b[0] * p0 + b[1] * p1 + b[2] * p2`.
@@ -67,6 +67,7 @@ pub struct WatertightRay {
     origin: Vec3,
     kx: usize,
     ky: usize,
+    kz: usize,
     sx: f32,
     sy: f32,
     sz: f32,
@@ -87,6 +88,7 @@ impl WatertightRay {
             origin: ray.origin,
             kx,
             ky,
+            kz,
             sx: d[kx] / d[kz],
             sy: d[ky] / d[kz],
             sz: 1.0 / d[kz],
@@ -177,6 +179,88 @@ fn sheared<const KX: usize, const KY: usize, const KZ: usize>(
         t,
         barycentric: [u * inv_det, v * inv_det, w * inv_det],
     })
+}
+
+/// Four triangles side by side, for the hierarchy's leaves: corner `c`'s coordinate on axis
+/// `k` is lane `j` of `corners[c][k]` for triangle `j`. Lanes without a triangle hold NaN,
+/// which no test hits.
+pub type Corners4 = [[Vec4; 3]; 3];
+
+/// What the four-wide test found: a bit per lane that hit, and each lane's `t` and
+/// barycentrics (meaningless where the bit is clear).
+pub struct Hits4 {
+    /// Bit `j` set: triangle `j` is hit with `0 < t < t_max`.
+    pub mask: u32,
+    /// Ray parameters.
+    pub t: [f32; 4],
+    /// Weights of the corners, per corner.
+    pub barycentric: [[f32; 4]; 3],
+}
+
+/// The watertight test of four triangles at once, one per SIMD lane. Each lane does the
+/// scalar test's operations in the same order, so a lane's answer is `intersect_watertight`'s
+/// bit for bit (its f64 edge fallback included).
+#[inline(always)]
+pub fn intersect_watertight4(ray: &WatertightRay, corners: &Corners4, t_max: f32) -> Hits4 {
+    let (kx, ky, kz) = (ray.kx, ray.ky, ray.kz);
+    let origin = ray.origin.to_array();
+    let (sx, sy, sz) = (
+        Vec4::splat(ray.sx),
+        Vec4::splat(ray.sy),
+        Vec4::splat(ray.sz),
+    );
+    // Corner c relative to the origin, sheared so that the ray runs along +z: (x, y, z).
+    let sheared = |c: &[Vec4; 3]| {
+        let z = c[kz] - Vec4::splat(origin[kz]);
+        let x = (c[kx] - Vec4::splat(origin[kx])) - sx * z;
+        let y = (c[ky] - Vec4::splat(origin[ky])) - sy * z;
+        (x, y, z)
+    };
+    let (ax, ay, az) = sheared(&corners[0]);
+    let (bx, by, bz) = sheared(&corners[1]);
+    let (cx, cy, cz) = sheared(&corners[2]);
+    let mut u = cx * by - cy * bx;
+    let mut v = ax * cy - ay * cx;
+    let mut w = bx * ay - by * ax;
+    let zero = u.cmpeq(Vec4::ZERO) | v.cmpeq(Vec4::ZERO) | w.cmpeq(Vec4::ZERO);
+    if zero.any() {
+        // Exactly on an edge in f32, in some lane: that lane decides in f64, as the scalar test.
+        (u, v, w) = edges_in_f64(zero.bitmask(), [ax, ay, bx, by, cx, cy], [u, v, w]);
+    }
+    let negative = u.cmplt(Vec4::ZERO) | v.cmplt(Vec4::ZERO) | w.cmplt(Vec4::ZERO);
+    let positive = u.cmpgt(Vec4::ZERO) | v.cmpgt(Vec4::ZERO) | w.cmpgt(Vec4::ZERO);
+    let det = u + v + w;
+    let scaled_t = u * sz * az + v * sz * bz + w * sz * cz;
+    let inv_det = Vec4::ONE / det;
+    let t = scaled_t * inv_det;
+    let hit = !(negative & positive)
+        & det.cmpne(Vec4::ZERO)
+        & t.cmpgt(Vec4::ZERO)
+        & t.cmplt(Vec4::splat(t_max));
+    Hits4 {
+        mask: hit.bitmask(),
+        t: t.to_array(),
+        barycentric: [u * inv_det, v * inv_det, w * inv_det].map(|x| x.to_array()),
+    }
+}
+
+/// `intersect_watertight4`'s edge functions again in f64, in the lanes of `lanes` (the rare
+/// case of an edge function exactly zero in f32).
+#[cold]
+fn edges_in_f64(lanes: u32, sheared: [Vec4; 6], [u, v, w]: [Vec4; 3]) -> (Vec4, Vec4, Vec4) {
+    let (mut u, mut v, mut w) = (u.to_array(), v.to_array(), w.to_array());
+    let sheared = sheared.map(|x| x.to_array());
+    for j in (0..4).filter(|&j| lanes & (1 << j) != 0) {
+        let [ax, ay, bx, by, cx, cy] = sheared.map(|x| x[j] as f64);
+        u[j] = (cx * by - cy * bx) as f32;
+        v[j] = (ax * cy - ay * cx) as f32;
+        w[j] = (bx * ay - by * ax) as f32;
+    }
+    (
+        Vec4::from_array(u),
+        Vec4::from_array(v),
+        Vec4::from_array(w),
+    )
 }
 
 /// Möller & Trumbore, "Fast, Minimum Storage Ray/Triangle Intersection" (1997): the classic test

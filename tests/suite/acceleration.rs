@@ -98,10 +98,11 @@ fn the_bvh_is_the_same_for_any_thread_count() {
 /// every hit, so only these figures catch it. The bounds are the measured values plus 2%.
 #[test]
 fn the_bvh_is_as_good_as_measured() {
-    // Measured: torus SAH 33.2006, 10.693 nodes per ray; teapot 23.9749, 5.645.
+    // Measured: torus SAH 33.2006 (binary tree), 5.799 wide nodes and leaves per ray;
+    // teapot 23.9749, 3.454.
     let cases = [
-        ("bench-torus", 20_000, 33.2006 * 1.02, 10.693 * 1.02),
-        ("teapot", 8_000, 23.9749 * 1.02, 5.645 * 1.02),
+        ("bench-torus", 20_000, 33.2006 * 1.02, 5.799 * 1.02),
+        ("teapot", 8_000, 23.9749 * 1.02, 3.454 * 1.02),
     ];
     for (name, triangles, max_sah, max_visits) in cases {
         let (mesh, eye) = mesh_with_triangles(name, triangles).unwrap();
@@ -165,4 +166,35 @@ fn four_ray_packets_find_the_single_rays_hits() {
     ];
     let single = mixed.each_ref().map(|r| bvh.intersect(r, 10.0));
     assert_eq!(bvh.intersect4(&mixed, 10.0), single);
+}
+
+/// Leaves too large for a node's count (only the build's depth limit makes them) are split
+/// in four until they fit. Forcing the split on every leaf of more than one triangle must
+/// find the same hits, single rays, packets and hit counts alike, in a larger tree.
+#[test]
+fn leaves_split_to_fit_find_the_same_hits() {
+    let (mesh, eye) = mesh_with_triangles("bench-torus", 20_000).unwrap();
+    let whole = Bvh::build(&mesh.positions, &mesh.triangles);
+    let split = Bvh::build_with_leaf_size(&mesh.positions, &mesh.triangles, 1);
+    assert!(
+        split.memory_bytes() > whole.memory_bytes(),
+        "no leaf was split: {} bytes against {}",
+        split.memory_bytes(),
+        whole.memory_bytes()
+    );
+    let (w, h) = (48, 36);
+    for y in (0..h).step_by(2) {
+        for x in (0..w).step_by(2) {
+            let rays = [0, 1, 2, 3].map(|k| eye.ray(x + k % 2, y + k / 2, w, h));
+            let single = rays.each_ref().map(|r| whole.intersect(r, f32::INFINITY));
+            assert_eq!(
+                rays.each_ref().map(|r| split.intersect(r, f32::INFINITY)),
+                single
+            );
+            assert_eq!(split.intersect4(&rays, f32::INFINITY), single);
+            for r in &rays {
+                assert_eq!(split.count_hits(r), whole.count_hits(r));
+            }
+        }
+    }
 }

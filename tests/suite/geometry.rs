@@ -1,6 +1,6 @@
 //! Analytic tests: cross products, intersection, barycentrics, the teapot's patches, welding.
 
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 use proptest::prelude::*;
 use smoothray::geometry::mesh::Mesh;
 use smoothray::geometry::normals::{face_normal, face_normal_written_out};
@@ -9,7 +9,9 @@ use smoothray::geometry::teapot::{teapot, teapot_patches};
 use smoothray::trace::bvh::Bvh;
 use smoothray::trace::ray::{offset_ray_origin, Ray};
 use smoothray::trace::triangle::TriangleTest;
-use smoothray::trace::triangle::{intersect_moller_trumbore, intersect_watertight, WatertightRay};
+use smoothray::trace::triangle::{
+    intersect_moller_trumbore, intersect_watertight, intersect_watertight4, WatertightRay,
+};
 use smoothray::trace::world::{inward_faces, World};
 use std::collections::HashMap;
 
@@ -338,6 +340,52 @@ fn offset_origins_leave_the_surface_at_any_magnitude() {
                 intersect_watertight(&WatertightRay::new(&ray), 0, a, b, c, f32::INFINITY)
                     .is_none(),
                 "scale {scale}, sample {k}"
+            );
+        }
+    }
+}
+
+/// Four triangles side by side, as the hierarchy's leaves hold them (lane j is triangle j).
+fn corners4(triangles: &[[Vec3; 3]; 4]) -> [[Vec4; 3]; 3] {
+    std::array::from_fn(|c| {
+        std::array::from_fn(|axis| Vec4::from_array(triangles.map(|t| t[c][axis])))
+    })
+}
+
+/// A point on a small integer grid: rays through such points meet vertices and edges
+/// exactly, so edge functions of exactly zero (the f64 re-check) come up often.
+fn grid_point() -> impl Strategy<Value = Vec3> {
+    (-3i32..=3, -3i32..=3, -3i32..=3).prop_map(|(x, y, z)| Vec3::new(x as f32, y as f32, z as f32))
+}
+
+proptest! {
+    /// The four-wide watertight test gives each lane the scalar test's answer, bit for bit:
+    /// hit or miss, `t` and barycentrics, on edges and vertices too (grid points), with lanes
+    /// shrunk by `t_max` and an empty lane (NaN corners) that never hits.
+    #[test]
+    fn the_four_wide_test_is_the_scalar_test_in_each_lane(
+        points in proptest::collection::vec(grid_point(), 12),
+        origin in grid_point(), target in grid_point(), t_max in prop_oneof![Just(f32::INFINITY), 0.5f32..2.0],
+        empty in 0usize..5,
+    ) {
+        prop_assume!(target != origin);
+        let ray = Ray::new(origin, target - origin);
+        let prepared = WatertightRay::new(&ray);
+        let mut triangles: [[Vec3; 3]; 4] = std::array::from_fn(|j| {
+            [points[3 * j], points[3 * j + 1], points[3 * j + 2]]
+        });
+        if empty < 4 {
+            triangles[empty] = [Vec3::NAN; 3];
+        }
+        let hits = intersect_watertight4(&prepared, &corners4(&triangles), t_max);
+        for (j, [a, b, c]) in triangles.iter().enumerate() {
+            let scalar = intersect_watertight(&prepared, 7, *a, *b, *c, t_max);
+            let lane = (hits.mask & (1 << j) != 0).then(|| (hits.t[j], [0, 1, 2].map(|k| hits.barycentric[k][j])));
+            let bits = |(t, b): (f32, [f32; 3])| (t.to_bits(), b.map(f32::to_bits));
+            prop_assert_eq!(
+                lane.map(bits),
+                scalar.map(|h| bits((h.t, h.barycentric))),
+                "lane {}", j
             );
         }
     }

@@ -3,7 +3,7 @@
 //! threads; min, max and counts do not depend on order, so the tree is the same for any thread
 //! count.
 
-use super::{Aabb, Bvh, Node, Pair, AXIS_SHIFT};
+use super::{binary_stats, wide, Aabb, Bvh, Node, Pair, TreeStats, AXIS_SHIFT};
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
@@ -63,6 +63,18 @@ const PARALLEL_BINNING: usize = 32 * 1024;
 impl Bvh {
     /// Builds the hierarchy. Triangles are given by vertex positions and index triples.
     pub fn build(positions: &[Vec3], triangles: &[[u32; 3]]) -> Bvh {
+        Bvh::build_with_leaf_size(positions, triangles, wide::MAX_LEAF)
+    }
+
+    /// `build`, with leaves of at most `max_leaf` triangles (at least 1): larger ones are
+    /// split in four until they fit. Only the depth limit makes leaves too large for a node's
+    /// count of blocks (`u16`); tests call this with 1 to exercise that split on any mesh.
+    #[doc(hidden)]
+    pub fn build_with_leaf_size(
+        positions: &[Vec3],
+        triangles: &[[u32; 3]],
+        max_leaf: usize,
+    ) -> Bvh {
         let mut prims: Vec<Primitive> = triangles
             .par_iter()
             .enumerate()
@@ -76,34 +88,55 @@ impl Bvh {
             })
             .collect();
         let mut bvh = Bvh {
-            root: Node::new(&Aabb::EMPTY, 0, 0),
-            pairs: Vec::new(),
-            vertices: Vec::with_capacity(triangles.len()),
-            triangle_ids: Vec::with_capacity(triangles.len()),
+            nodes: Vec::new(),
+            stats: TreeStats {
+                interior_nodes: 0,
+                leaves: 0,
+                max_depth: 0,
+                sah_cost: 0.0,
+            },
+            blocks: Vec::new(),
+            depth: 0,
         };
         if prims.is_empty() {
             return bvh;
         }
         let (bounds, centroids) = bounds_of(&prims);
         let root = build_node(&mut prims, 0, 0, bounds, centroids);
+        // The mesh index in each slot is all that is left to know of the primitives.
+        let ids: Vec<u32> = prims.iter().map(Primitive::id).collect();
+        drop(prims);
         // Flatten depth-first: the layout depends only on the tree, not on thread timing.
-        bvh.pairs = Vec::with_capacity(root.pair_count());
-        bvh.root = bvh.flatten(root);
-        for p in &prims {
-            let t = triangles[p.id() as usize];
-            bvh.vertices.push(t.map(|v| positions[v as usize]));
-            bvh.triangle_ids.push(p.id());
-        }
+        let mut binary = Binary {
+            pairs: Vec::with_capacity(root.pair_count()),
+        };
+        let root = binary.flatten(root);
+        bvh.stats = binary_stats(&root, &binary.pairs);
+        let runs;
+        (bvh.nodes, runs, bvh.depth) =
+            wide::collapse(&root, &binary.pairs, max_leaf.clamp(1, wide::MAX_LEAF));
+        drop(binary);
+        bvh.blocks = wide::fill_blocks(&runs, |s| {
+            let id = ids[s];
+            (id, triangles[id as usize].map(|v| positions[v as usize]))
+        });
         bvh
     }
+}
 
+/// The binary tree, laid out: interior nodes' children by pair.
+struct Binary {
+    pairs: Vec<Pair>,
+}
+
+impl Binary {
     /// The node for `node`, with its descendants' pairs appended.
     fn flatten(&mut self, node: BuildNode) -> Node {
         match node {
             BuildNode::Leaf(start, count, b) => Node::new(&b, start, count),
             BuildNode::Interior(left, right, b, axis) => {
                 let pair = self.pairs.len();
-                self.pairs.push(Pair([self.root; 2]));
+                self.pairs.push(Pair([Node::new(&Aabb::EMPTY, 0, 0); 2]));
                 self.pairs[pair] = Pair([self.flatten(*left), self.flatten(*right)]);
                 Node::new(&b, pair as u32 | axis << AXIS_SHIFT, 0)
             }

@@ -2,17 +2,20 @@
 //! build in [`build`], the traversal and every query in [`traverse`].
 //!
 //! The tutorial tests every triangle for every ray; chapter 8 shows why that cannot scale.
-//! Children of an interior node sit next to each other, so a node is 32 bytes and a traversal
-//! step reads one 64-byte cache line. The build is parallel (rayon) and deterministic: the
-//! tree depends only on the triangles.
+//! The build makes a binary SAH tree and collapses it four-wide ([`wide`]): a traversal step
+//! tests a node's four child boxes in one SIMD step, and a leaf's triangles, four to a block,
+//! in another. The build is parallel (rayon) and deterministic: the tree depends only on the
+//! triangles.
 
 pub mod build;
 pub mod packet;
 pub mod traverse;
+mod wide;
 
+use crate::trace::triangle::Corners4;
 use glam::{Vec3, Vec4};
 
-/// A node: its box, with the child or leaf index in `min.w` and the leaf's triangle count in
+/// A node of the binary tree the build makes (then collapses four-wide): its box, with the child or leaf index in `min.w` and the leaf's triangle count in
 /// `max.w` (as bit patterns), so a node is two SIMD loads and 32 bytes: two to a cache line.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[repr(C, align(32))]
@@ -56,17 +59,50 @@ impl Node {
 #[repr(C, align(64))]
 struct Pair([Node; 2]);
 
-/// A BVH over a fixed set of triangles, with their vertices copied in leaf order. Two trees
-/// compare equal when every node and every leaf slot is the same.
+/// A BVH over a fixed set of triangles, with their vertices copied in leaf order, four to a
+/// block. Two trees compare equal when every node and every block is the same, bit for bit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bvh {
-    root: Node,
-    /// Interior nodes' children, by pair: a node's `first` names its pair.
-    pairs: Vec<Pair>,
-    /// Triangle vertices in leaf order, so a leaf reads one contiguous run.
-    vertices: Vec<[Vec3; 3]>,
-    /// Mesh index of each slot.
-    triangle_ids: Vec<u32>,
+    /// The four-wide nodes the traversal walks, the root first; none for no triangles.
+    nodes: Vec<wide::Wide>,
+    /// The leaves' triangles, four to a block, in the order the leaves were laid out.
+    blocks: Vec<Block>,
+    /// The binary tree's figures, measured when it was built.
+    stats: TreeStats,
+    /// Levels of wide nodes on the longest path: a walk's stack holds at most three
+    /// children per level.
+    depth: usize,
+}
+
+/// Four triangles of a leaf side by side, so that one SIMD test checks all four; a leaf
+/// with fewer leaves lanes empty (NaN corners, which no ray hits).
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(16))]
+struct Block {
+    corners: Corners4,
+    /// Each lane's mesh index (`u32::MAX` for an empty lane).
+    ids: [u32; 4],
+}
+
+/// Blocks are equal when their bits are: empty lanes' NaN corners compare equal.
+impl PartialEq for Block {
+    fn eq(&self, other: &Block) -> bool {
+        let bits = |b: &Block| b.corners.map(|c| c.map(|v| v.to_array().map(f32::to_bits)));
+        self.ids == other.ids && bits(self) == bits(other)
+    }
+}
+
+impl Block {
+    /// Triangle `lane`'s corners.
+    fn corners(&self, lane: usize) -> [Vec3; 3] {
+        self.corners.map(|c| {
+            Vec3::new(
+                c[0].to_array()[lane],
+                c[1].to_array()[lane],
+                c[2].to_array()[lane],
+            )
+        })
+    }
 }
 
 /// A box; the w lanes are ignored.
@@ -115,39 +151,46 @@ pub struct TreeStats {
 }
 
 impl Bvh {
-    /// Bytes held: nodes, the reordered vertices and their mesh ids.
+    /// Bytes held: nodes, and the blocks of reordered vertices and their mesh ids.
     pub fn memory_bytes(&self) -> usize {
-        (self.pairs.len() * std::mem::size_of::<Pair>() + std::mem::size_of::<Node>())
-            + self.vertices.len() * std::mem::size_of::<[Vec3; 3]>()
-            + self.triangle_ids.len() * 4
+        self.nodes.len() * std::mem::size_of::<wide::Wide>()
+            + self.blocks.len() * std::mem::size_of::<Block>()
     }
 
-    /// The tree's size, depth and SAH cost (`build::TRAVERSAL_COST` per interior node).
+    /// The binary tree's size, depth and SAH cost (`build::TRAVERSAL_COST` per interior
+    /// node), as built, before it was collapsed four-wide.
     pub fn stats(&self) -> TreeStats {
-        let mut stats = TreeStats {
-            interior_nodes: 0,
-            leaves: 0,
-            max_depth: 0,
-            sah_cost: 0.0,
-        };
-        if self.vertices.is_empty() {
-            return stats;
+        self.stats
+    }
+}
+
+/// The figures of the binary tree `root` over `pairs`, in one pass from the last pair to
+/// the first (a pair's children's pairs come after it).
+fn binary_stats(root: &Node, pairs: &[Pair]) -> TreeStats {
+    let root_area = root.bounds().half_area().max(f32::MIN_POSITIVE) as f64;
+    let cost = |n: &Node| {
+        let area = n.bounds().half_area() as f64 / root_area;
+        area * match n.count() {
+            0 => build::TRAVERSAL_COST as f64,
+            count => count as f64,
         }
-        let root_area = self.root.bounds().half_area().max(f32::MIN_POSITIVE) as f64;
-        let mut stack = vec![(self.root, 0usize)];
-        while let Some((node, depth)) = stack.pop() {
-            let area = node.bounds().half_area() as f64 / root_area;
-            if node.count() > 0 {
-                stats.leaves += 1;
-                stats.max_depth = stats.max_depth.max(depth);
-                stats.sah_cost += area * node.count() as f64;
-            } else {
-                stats.interior_nodes += 1;
-                stats.sah_cost += area * build::TRAVERSAL_COST as f64;
-                let [l, r] = self.pairs[node.first()].0;
-                stack.extend([(l, depth + 1), (r, depth + 1)]);
-            }
-        }
-        stats
+    };
+    // Per pair, the height of the taller of its two subtrees (a leaf's is 0).
+    let mut heights = vec![0usize; pairs.len()];
+    let height = |n: &Node, heights: &[usize]| match n.count() {
+        0 => 1 + heights[n.first()],
+        _ => 0,
+    };
+    let mut sah_cost = 0.0;
+    for p in (0..pairs.len()).rev() {
+        let [l, r] = &pairs[p].0;
+        heights[p] = height(l, &heights).max(height(r, &heights));
+        sah_cost += cost(l) + cost(r);
+    }
+    TreeStats {
+        interior_nodes: pairs.len(),
+        leaves: pairs.len() + 1,
+        max_depth: height(root, &heights),
+        sah_cost: sah_cost + cost(root),
     }
 }

@@ -1,30 +1,35 @@
 //! Four coherent rays at once (a 2 × 2 block of pixels): one walk of the tree for all four,
-//! each box tested for the four rays in one SIMD step (the rays' coordinates side by side in
-//! a `Vec4`, one lane per ray). Each ray keeps its own nearest hit.
+//! each child box tested for the four rays in one SIMD step (the rays' coordinates side by
+//! side in a `Vec4`, one lane per ray). Each ray keeps its own nearest hit.
 //!
 //! The answers are the single-ray walk's, bit for bit: the box arithmetic is the same per
-//! lane, the children are taken in the same order (the side the rays come from, which the
-//! four must agree on, else they are traced one by one), and a lane tests a leaf only when
-//! its own box test let it in. Nodes a lone ray would have skipped hold no nearer hit.
+//! lane, the children are taken in the same order (the binary tree's for the rays' octant,
+//! which the four must share, else they are traced one by one), and a ray tests a leaf only
+//! when it entered the leaf's box and every box above it itself.
 
-use super::traverse::FAR_WIDENING;
-use super::{Bvh, Node};
+use super::traverse::{Entry, DEEPEST, FAR_WIDENING, SHALLOW};
+use super::wide::{Wide, WIDTH};
+use super::Bvh;
 use crate::trace::ray::Ray;
-use crate::trace::triangle::{Hit, TriangleTest, WatertightRay};
-use glam::{BVec4A, Vec3, Vec4};
+use crate::trace::triangle::{intersect_watertight4, Hit, WatertightRay};
+use glam::{Vec3, Vec4};
 
 /// Rays per packet.
 pub const PACKET: usize = 4;
 
-/// The four rays' origins and inverse directions, lane k for ray k.
+/// The four rays' origins and inverse directions, lane k for ray k, and the planes of a box
+/// they meet first (they share their direction's signs).
 struct Lanes {
     origin: [Vec4; 3],
     inv_dir: [Vec4; 3],
+    near_plane: [usize; 3],
+    far_plane: [usize; 3],
 }
 
 impl Lanes {
-    fn new(rays: &[Ray; PACKET]) -> Lanes {
+    fn new(rays: &[Ray; PACKET], negative: [bool; 3]) -> Lanes {
         let axis = |f: &dyn Fn(&Ray) -> f32| Vec4::from_array(rays.each_ref().map(f));
+        let inv = rays.each_ref().map(|r| Vec3::ONE / r.direction);
         Lanes {
             origin: [
                 axis(&|r| r.origin.x),
@@ -32,27 +37,40 @@ impl Lanes {
                 axis(&|r| r.origin.z),
             ],
             inv_dir: [
-                axis(&|r| r.direction.x).recip(),
-                axis(&|r| r.direction.y).recip(),
-                axis(&|r| r.direction.z).recip(),
+                Vec4::from_array(inv.map(|i| i.x)),
+                Vec4::from_array(inv.map(|i| i.y)),
+                Vec4::from_array(inv.map(|i| i.z)),
             ],
+            near_plane: [0, 1, 2].map(|k| if negative[k] { 3 + k } else { k }),
+            far_plane: [0, 1, 2].map(|k| if negative[k] { k } else { 3 + k }),
         }
     }
 
-    /// Which rays enter `n` before their `t_max`: the single-ray slab test, lane by lane.
-    #[inline]
-    fn enter(&self, n: &Node, t_max: Vec4) -> BVec4A {
-        let (lo, hi) = (n.min.to_array(), n.max.to_array());
-        let mut near = Vec4::ZERO;
-        let mut far = t_max;
-        for k in 0..3 {
-            let t0 = (Vec4::splat(lo[k]) - self.origin[k]) * self.inv_dir[k];
-            let t1 = (Vec4::splat(hi[k]) - self.origin[k]) * self.inv_dir[k];
-            near = near.max(t0.min(t1));
-            far = far.min(t0.max(t1));
-        }
-        near.cmple(far * FAR_WIDENING)
+    /// Which rays enter child `k` of `wide` before their `t_max` (a bit per ray), and where:
+    /// the single-ray slab test, lane by lane.
+    #[inline(always)]
+    fn enter(&self, wide: &Wide, k: usize, t_max: Vec4) -> (u32, Vec4) {
+        let plane = |p: usize, axis: usize| {
+            (Vec4::splat(wide.bounds[p].to_array()[k]) - self.origin[axis]) * self.inv_dir[axis]
+        };
+        let near = plane(self.near_plane[0], 0)
+            .max(plane(self.near_plane[1], 1))
+            .max(plane(self.near_plane[2], 2))
+            .max(Vec4::ZERO);
+        let far = plane(self.far_plane[0], 0)
+            .min(plane(self.far_plane[1], 1))
+            .min(plane(self.far_plane[2], 2))
+            .min(t_max);
+        (near.cmple(far * FAR_WIDENING).bitmask(), near)
     }
+}
+
+/// A child still to visit by some of the rays: which, and where each enters it.
+#[derive(Clone, Copy)]
+struct PacketEntry {
+    entry: Entry,
+    rays: u32,
+    near: Vec4,
 }
 
 impl Bvh {
@@ -65,83 +83,101 @@ impl Bvh {
         let coherent = rays
             .iter()
             .all(|r| sign(r.direction) == sign(d0) && !r.direction.cmpeq(Vec3::ZERO).any());
-        if !coherent || self.vertices.is_empty() {
+        if !coherent || self.nodes.is_empty() {
             return rays.each_ref().map(|r| self.intersect(r, t_max));
         }
-        let dir_is_neg = sign(d0);
-        let lanes = Lanes::new(rays);
-        let prepared = rays.each_ref().map(WatertightRay::new);
-        let test = TriangleTest::Watertight;
-        let mut best: [Option<Hit>; PACKET] = [None; PACKET];
-        let mut t = Vec4::splat(t_max);
-        let mut stack = [0u32; super::traverse::STACK_SIZE];
-        let mut depth = 0usize;
-        let mut node = &self.root;
-        let mut active = lanes.enter(node, t);
-        if !active.any() {
-            return best;
+        let root = PacketEntry {
+            entry: Entry::ROOT,
+            rays: (1 << PACKET) - 1,
+            near: Vec4::ZERO,
+        };
+        if self.depth <= SHALLOW {
+            self.intersect4_on(&mut [root; 3 * SHALLOW], rays, t_max)
+        } else {
+            self.intersect4_on(&mut [root; 3 * DEEPEST], rays, t_max)
         }
+    }
+
+    /// `intersect4` of coherent rays, with `stack` (three entries per level).
+    #[inline(always)]
+    fn intersect4_on<const N: usize>(
+        &self,
+        stack: &mut [PacketEntry; N],
+        rays: &[Ray; PACKET],
+        t_max: f32,
+    ) -> [Option<Hit>; PACKET] {
+        let d0 = rays[0].direction;
+        let negative = [d0.x < 0.0, d0.y < 0.0, d0.z < 0.0];
+        let octant =
+            negative[0] as usize | (negative[1] as usize) << 1 | (negative[2] as usize) << 2;
+        let lanes = Lanes::new(rays, negative);
+        let prepared = rays.each_ref().map(WatertightRay::new);
+        let mut best: [Option<Hit>; PACKET] = [None; PACKET];
+        let mut t = [t_max; PACKET];
+        let mut depth = 0usize;
+        let mut current = stack[0];
         loop {
-            if node.count() > 0 {
-                let first = node.first();
-                let mask = active.bitmask();
-                for slot in first..first + node.count() {
-                    let id = self.triangle_ids[slot];
-                    let corners = self.vertices[slot];
-                    for k in (0..PACKET).filter(|k| mask & (1 << k) != 0) {
-                        let limit = t.to_array()[k];
-                        if let Some(hit) =
-                            test.intersect(&rays[k], &prepared[k], id, corners, limit)
-                        {
-                            best[k] = Some(hit);
-                            let mut ts = t.to_array();
-                            ts[k] = hit.t;
-                            t = Vec4::from_array(ts);
+            if current.entry.blocks == 0 {
+                let wide = &self.nodes[current.entry.child as usize];
+                let t_vec = Vec4::from_array(t);
+                let order = wide.order[octant];
+                let mut next: Option<PacketEntry> = None;
+                for position in (0..WIDTH).rev() {
+                    let k = (order >> (2 * position) & 3) as usize;
+                    // A ray follows only paths it entered itself.
+                    let (entered, near) = lanes.enter(wide, k, t_vec);
+                    let entered = entered & current.rays;
+                    if entered != 0 {
+                        let child = PacketEntry {
+                            entry: Entry::child(wide, k, 0.0),
+                            rays: entered,
+                            near,
+                        };
+                        if let Some(later) = next.replace(child) {
+                            stack[depth] = later;
+                            depth += 1;
                         }
                     }
                 }
+                if let Some(child) = next {
+                    current = child;
+                    continue;
+                }
             } else {
-                let pair = node.first();
-                let [left, right] = &self.pairs[pair].0;
-                // A ray follows only paths it entered itself.
-                let (l, r) = (
-                    lanes.enter(left, t) & active,
-                    lanes.enter(right, t) & active,
-                );
-                match (l.any(), r.any()) {
-                    (true, true) => {
-                        let (near, near_mask, far) = if !dir_is_neg[node.axis()] {
-                            (left, l, 2 * pair as u32 + 1)
-                        } else {
-                            (right, r, 2 * pair as u32)
-                        };
-                        stack[depth] = far;
-                        depth += 1;
-                        (node, active) = (near, near_mask);
-                        continue;
+                let first = current.entry.child as usize;
+                for block in &self.blocks[first..first + current.entry.blocks as usize] {
+                    let mut rays_left = current.rays;
+                    while rays_left != 0 {
+                        let k = rays_left.trailing_zeros() as usize;
+                        rays_left &= rays_left - 1;
+                        let hits = intersect_watertight4(&prepared[k], &block.corners, t[k]);
+                        let mut mask = hits.mask;
+                        while mask != 0 {
+                            let lane = mask.trailing_zeros() as usize;
+                            mask &= mask - 1;
+                            if hits.t[lane] < t[k] {
+                                let b = &hits.barycentric;
+                                t[k] = hits.t[lane];
+                                best[k] = Some(Hit {
+                                    triangle: block.ids[lane],
+                                    t: t[k],
+                                    barycentric: [b[0][lane], b[1][lane], b[2][lane]],
+                                });
+                            }
+                        }
                     }
-                    (true, false) => {
-                        (node, active) = (left, l);
-                        continue;
-                    }
-                    (false, true) => {
-                        (node, active) = (right, r);
-                        continue;
-                    }
-                    (false, false) => {}
                 }
             }
-            // Pop the next node some ray still enters before its nearest hit.
+            // Pop the next child some ray still enters before its nearest hit.
             loop {
                 if depth == 0 {
                     return best;
                 }
                 depth -= 1;
-                let entry = stack[depth] as usize;
-                let candidate = &self.pairs[entry / 2].0[entry % 2];
-                let mask = lanes.enter(candidate, t);
-                if mask.any() {
-                    (node, active) = (candidate, mask);
+                let e = stack[depth];
+                let still = e.near.cmple(Vec4::from_array(t) * FAR_WIDENING).bitmask() & e.rays;
+                if still != 0 {
+                    current = PacketEntry { rays: still, ..e };
                     break;
                 }
             }

@@ -1,13 +1,19 @@
-//! Traversal: a ray walks the tree nearer child first with a small stack, and every query
+//! Traversal: a ray walks the four-wide tree in the binary tree's order with a small stack, and every query
 //! (nearest hit, any hit, hits counted) is one walk with a different answer to each hit.
 
-use super::{Bvh, Node};
+use super::wide::{Wide, BLOCK, WIDTH};
+use super::{Block, Bvh};
 use crate::trace::ray::Ray;
-use crate::trace::triangle::{Hit, TriangleTest, WatertightRay};
-use glam::{BVec4A, Vec3, Vec4};
+use crate::trace::triangle::{intersect_watertight4, Hit, TriangleTest, WatertightRay};
+use glam::{Vec3, Vec4};
 
-/// Deeper nodes are leaves (see `build::MAX_DEPTH`); the stack holds one entry per level.
-pub(super) const STACK_SIZE: usize = super::build::MAX_DEPTH + 4;
+/// A wide node pushes at most three children, so a walk's stack holds at most three entries
+/// per level. Trees at most this many levels deep (every mesh here: the 10⁶-triangle torus
+/// has 11) walk with a short stack, which costs less to set up than the deepest tree's.
+pub(super) const SHALLOW: usize = 16;
+/// The most levels a tree has: one more than the binary tree's depth limit, and a few for
+/// leaves too large for one count (split in four until they fit).
+pub(super) const DEEPEST: usize = super::build::MAX_DEPTH + 8;
 
 /// Slab distances are rounded; widening the far one by 2γ₃ (pbrt-v4, after Ize 2013) keeps a
 /// triangle lying exactly on a box face from being culled by a rounding error.
@@ -99,7 +105,8 @@ impl Bvh {
 
     /// Visits every leaf the ray reaches before `t_max`, nearer child first, and calls `on_hit`
     /// for each triangle hit; its answer says whether to stop, shrink `t_max` to the hit, or go on.
-    /// Cost per node: six multiply-adds and a few min/max on the slab distances.
+    /// Cost per node: four boxes in one SIMD slab test (see `Slabs`); per leaf block, four
+    /// triangles in one SIMD watertight test.
     #[inline]
     fn traverse(
         &self,
@@ -112,7 +119,7 @@ impl Bvh {
         self.walk(ray, t_max, test, &mut 0, on_hit);
     }
 
-    /// `traverse`, adding the number of nodes it enters to `visited`.
+    /// `traverse`, adding the number of nodes and leaves it enters to `visited`.
     #[inline]
     fn walk(
         &self,
@@ -120,108 +127,241 @@ impl Bvh {
         t_max: &mut f32,
         test: TriangleTest,
         visited: &mut usize,
-        mut on_hit: impl FnMut(Hit) -> Visit,
+        on_hit: impl FnMut(Hit) -> Visit,
     ) {
-        if self.vertices.is_empty() {
+        if self.nodes.is_empty() {
             return;
         }
+        if self.depth <= SHALLOW {
+            self.walk_on(
+                &mut [Entry::ROOT; 3 * SHALLOW],
+                ray,
+                t_max,
+                test,
+                visited,
+                on_hit,
+            );
+        } else {
+            self.walk_on(
+                &mut [Entry::ROOT; 3 * DEEPEST],
+                ray,
+                t_max,
+                test,
+                visited,
+                on_hit,
+            );
+        }
+    }
+
+    /// `walk` with `stack` (at least three entries per level) for the children to come.
+    #[inline(always)]
+    fn walk_on<const N: usize>(
+        &self,
+        stack: &mut [Entry; N],
+        ray: &Ray,
+        t_max: &mut f32,
+        test: TriangleTest,
+        visited: &mut usize,
+        mut on_hit: impl FnMut(Hit) -> Visit,
+    ) {
+        let slabs = Slabs::new(ray);
         let prepared = WatertightRay::new(ray);
-        let d = ray.direction;
-        let inv_dir = Vec4::new(d.x, d.y, d.z, 1.0).recip();
-        // w lanes: origin 0 and inverse 0 make lane w of t0 and t1 zero, which clamps `near`
-        // at the ray's start; `far` takes t_max in that lane instead.
-        let inv_dir = inv_dir * Vec4::new(1.0, 1.0, 1.0, 0.0);
-        let origin = ray.origin.extend(0.0);
-        let xyz = BVec4A::new(true, true, true, false);
-        // A ray with a zero direction component (axis-aligned, common in tests) would make
-        // 0 × ∞ = NaN on a slab plane through its origin; it takes an exact scalar path.
-        let axis_parallel = d.cmpeq(Vec3::ZERO).any();
-        let dir_is_neg = [d.x < 0.0, d.y < 0.0, d.z < 0.0];
-        let slab = |n: &Node, t_max: f32| -> Option<f32> {
-            if axis_parallel {
-                return slab_axis_parallel(n, ray, t_max);
-            }
-            let t0 = (n.min - origin) * inv_dir;
-            let t1 = (n.max - origin) * inv_dir;
-            let near = t0.min(t1).max_element();
-            let far = Vec4::select(xyz, t0.max(t1), Vec4::splat(t_max)).min_element();
-            (near <= far * FAR_WIDENING).then_some(near)
-        };
-        let Some(root_near) = slab(&self.root, *t_max) else {
-            return;
-        };
-        // Nodes still to visit, with their entry distance: skipped once a hit is nearer.
-        // An entry names a node by its pair and side: `2 * pair + side`.
-        let mut stack = [0u32; STACK_SIZE];
-        let _ = root_near;
+        // Children still to visit, with their entry distance: skipped once a hit is nearer.
         let mut depth = 0usize;
-        let mut node = &self.root;
+        let mut current = Entry::ROOT;
         loop {
             *visited += 1;
-            if node.count() > 0 {
-                let first = node.first();
-                for slot in first..first + node.count() {
-                    let id = self.triangle_ids[slot];
-                    let hit = test.intersect(ray, &prepared, id, self.vertices[slot], *t_max);
-                    if let Some(hit) = hit {
-                        match on_hit(hit) {
-                            Visit::Stop => return,
-                            Visit::Shrink => *t_max = hit.t,
-                            Visit::Continue => {}
+            if current.blocks == 0 {
+                let wide = &self.nodes[current.child as usize];
+                let (entered, near) = slabs.enter4(wide, *t_max);
+                // The entered children in the binary tree's order: the first now, the rest
+                // pushed, the last deepest.
+                let order = wide.order[slabs.octant];
+                let mut next = None;
+                for position in (0..WIDTH).rev() {
+                    let k = (order >> (2 * position) & 3) as usize;
+                    if entered & (1 << k) != 0 {
+                        if let Some(later) = next.replace(k) {
+                            stack[depth] = Entry::child(wide, later, near[later]);
+                            depth += 1;
                         }
                     }
                 }
+                if let Some(k) = next {
+                    current = Entry::child(wide, k, near[k]);
+                    continue;
+                }
             } else {
-                // Go to the nearer child; remember the farther one.
-                let pair = node.first();
-                let [left, right] = &self.pairs[pair].0;
-                match (slab(left, *t_max), slab(right, *t_max)) {
-                    (Some(_), Some(_)) => {
-                        // The child on the side the ray comes from first (pbrt's choice): a
-                        // branch coherent rays agree on, where comparing entry distances is
-                        // a coin toss for the branch predictor.
-                        let (near, far) = if !dir_is_neg[node.axis()] {
-                            (left, 2 * pair as u32 + 1)
-                        } else {
-                            (right, 2 * pair as u32)
-                        };
-                        stack[depth] = far;
-                        depth += 1;
-                        node = near;
-                        continue;
+                let first = current.child as usize;
+                for block in &self.blocks[first..first + current.blocks as usize] {
+                    if self.test_block(ray, &prepared, block, test, t_max, &mut on_hit) {
+                        return;
                     }
-                    (Some(_), None) => {
-                        node = left;
-                        continue;
-                    }
-                    (None, Some(_)) => {
-                        node = right;
-                        continue;
-                    }
-                    (None, None) => {}
                 }
             }
-            // Pop the next node that is still in front of the nearest hit.
+            // Pop the next child that is still in front of the nearest hit.
             loop {
                 if depth == 0 {
                     return;
                 }
                 depth -= 1;
-                let entry = stack[depth] as usize;
-                let candidate = &self.pairs[entry / 2].0[entry % 2];
-                if slab(candidate, *t_max).is_some() {
-                    node = candidate;
+                if stack[depth].near <= *t_max * FAR_WIDENING {
+                    current = stack[depth];
                     break;
                 }
             }
         }
     }
+
+    /// Tests a block's triangles in slot order, calling `on_hit` for each hit nearer than
+    /// `t_max` (which it may shrink); true when `on_hit` says stop.
+    #[inline(always)]
+    fn test_block(
+        &self,
+        ray: &Ray,
+        prepared: &WatertightRay,
+        block: &Block,
+        test: TriangleTest,
+        t_max: &mut f32,
+        on_hit: &mut impl FnMut(Hit) -> Visit,
+    ) -> bool {
+        let mut answer = |hit: Hit, t_max: &mut f32| match on_hit(hit) {
+            Visit::Stop => true,
+            Visit::Shrink => {
+                *t_max = hit.t;
+                false
+            }
+            Visit::Continue => false,
+        };
+        if test == TriangleTest::Watertight {
+            let hits = intersect_watertight4(prepared, &block.corners, *t_max);
+            let mut mask = hits.mask;
+            while mask != 0 {
+                let lane = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                // An earlier lane's hit may be nearer: the scalar test's `t < t_max`.
+                let t = hits.t[lane];
+                if t < *t_max {
+                    let b = &hits.barycentric;
+                    let hit = Hit {
+                        triangle: block.ids[lane],
+                        t,
+                        barycentric: [b[0][lane], b[1][lane], b[2][lane]],
+                    };
+                    if answer(hit, t_max) {
+                        return true;
+                    }
+                }
+            }
+            return false;
+        }
+        for lane in (0..BLOCK).filter(|&lane| block.ids[lane] != u32::MAX) {
+            let (id, corners) = (block.ids[lane], block.corners(lane));
+            if let Some(hit) = test.intersect(ray, prepared, id, corners, *t_max) {
+                if answer(hit, t_max) {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+}
+
+/// A child still to visit: an interior node (`blocks` 0) or a leaf's blocks, and where the
+/// ray enters its box.
+#[derive(Clone, Copy)]
+pub(super) struct Entry {
+    pub child: u32,
+    pub blocks: u16,
+    pub near: f32,
+}
+
+impl Entry {
+    pub const ROOT: Entry = Entry {
+        child: 0,
+        blocks: 0,
+        near: 0.0,
+    };
+    #[inline(always)]
+    pub fn child(wide: &Wide, k: usize, near: f32) -> Entry {
+        Entry {
+            child: wide.child[k],
+            blocks: wide.blocks[k],
+            near,
+        }
+    }
+}
+
+/// A ray's slab tests against a node's four child boxes at once. Its direction's signs say,
+/// per axis, which plane of a box the ray meets first (`near_plane`), so each box costs six
+/// multiply-subtracts and a few min/max, with no per-box comparison of planes.
+pub(super) struct Slabs<'r> {
+    ray: &'r Ray,
+    origin: [Vec4; 3],
+    inv_dir: [Vec4; 3],
+    /// Per axis, the index in `Wide::bounds` of the plane met first (min, or max when the
+    /// direction is negative), and of the other.
+    near_plane: [usize; 3],
+    far_plane: [usize; 3],
+    /// Bit k set: direction component k is negative.
+    pub octant: usize,
+    /// A ray with a zero direction component (axis-aligned, common in tests) would make
+    /// 0 × ∞ = NaN on a slab plane through its origin; it takes an exact scalar path.
+    axis_parallel: bool,
+}
+
+impl<'r> Slabs<'r> {
+    #[inline(always)]
+    pub(super) fn new(ray: &'r Ray) -> Slabs<'r> {
+        let (o, d) = (ray.origin, ray.direction);
+        let inv = Vec3::ONE / d;
+        let negative = [d.x < 0.0, d.y < 0.0, d.z < 0.0];
+        Slabs {
+            ray,
+            origin: [o.x, o.y, o.z].map(Vec4::splat),
+            inv_dir: [inv.x, inv.y, inv.z].map(Vec4::splat),
+            near_plane: [0, 1, 2].map(|k| if negative[k] { 3 + k } else { k }),
+            far_plane: [0, 1, 2].map(|k| if negative[k] { k } else { 3 + k }),
+            octant: negative[0] as usize
+                | (negative[1] as usize) << 1
+                | (negative[2] as usize) << 2,
+            axis_parallel: d.cmpeq(Vec3::ZERO).any(),
+        }
+    }
+
+    /// Which of `wide`'s children the ray enters before `t_max` (a bit per child), and the
+    /// distance where it enters each.
+    #[inline(always)]
+    pub(super) fn enter4(&self, wide: &Wide, t_max: f32) -> (u32, [f32; WIDTH]) {
+        if self.axis_parallel {
+            let mut near = [0.0; WIDTH];
+            let mut mask = 0;
+            for (k, near) in near.iter_mut().enumerate() {
+                let (lo, hi) = wide.child_bounds(k);
+                if let Some(t) = slab_axis_parallel(lo, hi, self.ray, t_max) {
+                    *near = t;
+                    mask |= 1 << k;
+                }
+            }
+            return (mask, near);
+        }
+        let b = &wide.bounds;
+        let plane = |p: usize, k: usize| (b[p] - self.origin[k]) * self.inv_dir[k];
+        let near = plane(self.near_plane[0], 0)
+            .max(plane(self.near_plane[1], 1))
+            .max(plane(self.near_plane[2], 2))
+            .max(Vec4::ZERO);
+        let far = plane(self.far_plane[0], 0)
+            .min(plane(self.far_plane[1], 1))
+            .min(plane(self.far_plane[2], 2))
+            .min(Vec4::splat(t_max));
+        (near.cmple(far * FAR_WIDENING).bitmask(), near.to_array())
+    }
 }
 
 /// The slab test for a ray parallel to an axis: on that axis the ray is inside the slab for
 /// every t (if its origin is between the planes, boundaries included) or for none.
-fn slab_axis_parallel(n: &Node, ray: &Ray, t_max: f32) -> Option<f32> {
-    let (lo, hi) = (n.min.truncate().to_array(), n.max.truncate().to_array());
+fn slab_axis_parallel(lo: [f32; 3], hi: [f32; 3], ray: &Ray, t_max: f32) -> Option<f32> {
     let (o, d) = (ray.origin.to_array(), ray.direction.to_array());
     let (mut near, mut far) = (0.0f32, t_max);
     for k in 0..3 {

@@ -1,79 +1,264 @@
 //! The four-wide hierarchy the traversal walks: the binary tree of the build collapsed so that
 //! each node holds up to four children's boxes side by side (`Vec4` lanes), tested for a ray
-//! in one SIMD step. A node is 128 bytes, two cache lines, and there are about a third as
-//! many as binary nodes.
+//! in one SIMD step. A node is 128 bytes, two cache lines.
+//!
+//! A subtree of at most four triangles becomes one leaf, its triangles one [`Block`] tested
+//! in one SIMD step too; larger binary leaves take several blocks.
 //!
 //! Each node remembers, for each octant of ray direction, the order the binary tree would
-//! have visited its children in (the nearer side of every split it collapsed first), so the
-//! wide walk meets the leaves in the binary walk's order and finds the same hit, ties
-//! included.
+//! have visited its children in (the nearer side of every split it collapsed first). Single
+//! rays and packets take children in that order, so a ray meets the leaves in the same order
+//! whichever path traces it, and finds the same hit, ties included.
 
-use super::{Aabb, Node, Pair};
-use glam::Vec4;
+use super::{Aabb, Block, Node, Pair};
+use glam::{Vec3, Vec4};
+use rayon::prelude::*;
 
 /// Children per node.
 pub const WIDTH: usize = 4;
+/// Triangles per block.
+pub const BLOCK: usize = 4;
 
 /// A node: its children's boxes by axis, what each child is, and the visiting orders.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[repr(C, align(64))]
 pub(super) struct Wide {
-    /// `[min x, min y, min z, max x, max y, max z]`, lane k for child k.
+    /// `[min x, min y, min z, max x, max y, max z]`, lane k for child k. Lanes without a
+    /// child hold an empty box, which no ray enters.
     pub bounds: [Vec4; 6],
-    /// Per child: a leaf's first triangle slot, or an interior child's node index.
+    /// Per child: a leaf's first block, or an interior child's node index.
     pub child: [u32; WIDTH],
-    /// Per child: a leaf's triangle count; 0 for an interior child.
-    pub count: [u8; WIDTH],
-    /// Children in use: the first `used`.
-    pub used: u8,
-    /// Per octant (bit k set: direction component k negative), the children in visiting
-    /// order, two bits each, first in the low bits.
+    /// Per child: a leaf's number of blocks; 0 for an interior child.
+    pub blocks: [u16; WIDTH],
+    /// Per octant (bit k set: direction component k negative), the four lanes in visiting
+    /// order, two bits each, first in the low bits; lanes without a child come last.
     pub order: [u8; 8],
 }
 
 impl Wide {
-    /// Child `k`'s box.
+    /// Child `k`'s box, as `(min, max)`.
     pub fn child_bounds(&self, k: usize) -> ([f32; 3], [f32; 3]) {
-        let lane = |v: Vec4| v.to_array()[k];
-        let b = &self.bounds;
-        (
-            [lane(b[0]), lane(b[1]), lane(b[2])],
-            [lane(b[3]), lane(b[4]), lane(b[5])],
-        )
+        let lane = |axis: usize| self.bounds[axis].to_array()[k];
+        ([lane(0), lane(1), lane(2)], [lane(3), lane(4), lane(5)])
     }
 }
 
-/// The most triangles a child's count holds; larger leaves (only ever made at the build's
-/// depth limit) become a chain of nodes over runs of it, in slot order.
-const MAX_COUNT: usize = u8::MAX as usize;
+/// The most triangles a leaf child holds (its count of blocks is a `u16`); larger leaves
+/// (only ever made at the build's depth limit) are split in four, in slot order, until each
+/// run fits.
+pub(super) const MAX_LEAF: usize = u16::MAX as usize * BLOCK;
 
-/// A node over leaf `leaf`'s triangles in runs of at most `MAX_COUNT`, every child with the
-/// leaf's box, visited in slot order; a fourth run too long continues in another such node.
-fn place_big_leaf(nodes: &mut Vec<Wide>, leaf: &Node) -> u32 {
-    let (first, count) = (leaf.first(), leaf.count());
-    let runs: Vec<Node> = (0..WIDTH)
-        .map(|k| k * MAX_COUNT)
-        .take_while(|&start| start < count)
-        .map(|start| {
-            let rest = count - start;
-            let n = if rest > MAX_COUNT && start + MAX_COUNT * 2 > WIDTH * MAX_COUNT {
-                rest // the fourth run keeps the rest: a chain node of its own below
-            } else {
-                rest.min(MAX_COUNT)
-            };
-            Node::new(&leaf.bounds(), (first + start) as u32, n as u32)
+/// The wide nodes for a binary tree (`root` and its `pairs`), depth first, the root's node
+/// first; the slots each block will hold (first slot, count), in block order; and the levels
+/// of nodes on the longest path.
+pub(super) fn collapse(
+    root: &Node,
+    pairs: &[Pair],
+    max_leaf: usize,
+) -> (Vec<Wide>, Vec<(u32, u8)>, usize) {
+    // Triangles under each side of each pair; a pair's children's pairs come after it.
+    let mut sizes = vec![[0u32; 2]; pairs.len()];
+    for p in (0..pairs.len()).rev() {
+        sizes[p] = pairs[p].0.map(|n| match n.count() {
+            0 => sizes[n.first()].iter().sum(),
+            count => count as u32,
+        });
+    }
+    let mut c = Collapse {
+        pairs,
+        sizes,
+        nodes: Vec::with_capacity(pairs.len() / 3 + 1),
+        runs: Vec::with_capacity(pairs.len() / 2 + 1),
+        depth: 0,
+        max_leaf,
+    };
+    if c.is_leaf(root) {
+        c.place(&[*root], &Shape::single(), 1);
+    } else {
+        let (children, shape) = c.widen(root);
+        c.place(&children, &shape, 1);
+    }
+    let (mut nodes, mut runs) = (c.nodes, c.runs);
+    nodes.shrink_to_fit();
+    runs.shrink_to_fit();
+    (nodes, runs, c.depth)
+}
+
+/// The blocks over `runs` (first slot, count), in order, built in parallel; `slot(s)` is the
+/// mesh index and corners of the triangle in slot `s`.
+pub(super) fn fill_blocks(
+    runs: &[(u32, u8)],
+    slot: impl Fn(usize) -> (u32, [Vec3; 3]) + Sync,
+) -> Vec<Block> {
+    runs.par_iter()
+        .map(|&(start, count)| {
+            let mut corners = [[[f32::NAN; BLOCK]; 3]; 3];
+            let mut ids = [u32::MAX; BLOCK];
+            for lane in 0..count as usize {
+                let (id, p) = slot(start as usize + lane);
+                ids[lane] = id;
+                for (c, p) in p.iter().enumerate() {
+                    for (axis, x) in p.to_array().into_iter().enumerate() {
+                        corners[c][axis][lane] = x;
+                    }
+                }
+            }
+            Block {
+                corners: corners.map(|c| c.map(Vec4::from_array)),
+                ids,
+            }
         })
-        .collect();
-    // Runs in slot order whatever the ray's direction: a chain of splits on no axis (3).
-    let mut shape = Shape::single();
-    for k in 1..runs.len() {
-        if k == 1 {
-            shape = Shape::pair(3);
-        } else {
-            shape.split(k - 1, 3, k);
+        .collect()
+}
+
+struct Collapse<'a> {
+    pairs: &'a [Pair],
+    sizes: Vec<[u32; 2]>,
+    nodes: Vec<Wide>,
+    /// Per block, its first slot and its number of triangles.
+    runs: Vec<(u32, u8)>,
+    /// Levels of nodes on the longest path from the root.
+    depth: usize,
+    /// The most triangles a leaf child has (`MAX_LEAF`, or fewer in tests).
+    max_leaf: usize,
+}
+
+impl Collapse<'_> {
+    /// Triangles under `node`.
+    fn size(&self, node: &Node) -> usize {
+        match node.count() {
+            0 => self.sizes[node.first()].iter().sum::<u32>() as usize,
+            count => count,
         }
     }
-    place(nodes, &runs, &shape, &[])
+
+    /// Whether `node` becomes a leaf: a binary leaf, or a subtree that fits one block.
+    fn is_leaf(&self, node: &Node) -> bool {
+        node.count() > 0 || self.size(node) <= BLOCK
+    }
+
+    /// The first slot under `node` (its triangles are one run of slots).
+    fn first_slot(&self, node: &Node) -> usize {
+        let mut n = *node;
+        while n.count() == 0 {
+            n = self.pairs[n.first()].0[0];
+        }
+        n.first()
+    }
+
+    /// The children of interior node `node`, its interior children opened into theirs, the
+    /// largest first, until there are four; and how they came out of the binary tree.
+    fn widen(&self, node: &Node) -> (Vec<Node>, Shape) {
+        let [l, r] = self.pairs[node.first()].0;
+        let mut children = Vec::with_capacity(WIDTH);
+        children.extend([l, r]);
+        let mut shape = Shape::pair(node.axis());
+        while children.len() < WIDTH {
+            let widest = children
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| !self.is_leaf(c))
+                .max_by(|(i, a), (j, b)| {
+                    let (a, b) = (a.bounds().half_area(), b.bounds().half_area());
+                    a.total_cmp(&b).then(j.cmp(i))
+                })
+                .map(|(i, _)| i);
+            let Some(k) = widest else { break };
+            let opened = children[k];
+            let [l, r] = self.pairs[opened.first()].0;
+            children[k] = l;
+            children.push(r);
+            shape.split(k, opened.axis(), children.len() - 1);
+        }
+        (children, shape)
+    }
+
+    /// Appends the node over `children` at `level` (the root's is 1), and after it their
+    /// subtrees; returns its index.
+    fn place(&mut self, children: &[Node], shape: &Shape, level: usize) -> u32 {
+        let index = self.nodes.len();
+        self.depth = self.depth.max(level);
+        self.nodes.push(shell(children, shape));
+        for (k, c) in children.iter().enumerate() {
+            let (child, blocks) = if self.is_leaf(c) {
+                self.place_leaf(&c.bounds(), self.first_slot(c), self.size(c), level + 1)
+            } else {
+                let (grandchildren, shape) = self.widen(c);
+                (self.place(&grandchildren, &shape, level + 1), 0)
+            };
+            self.nodes[index].child[k] = child;
+            self.nodes[index].blocks[k] = blocks;
+        }
+        index as u32
+    }
+
+    /// The child for a leaf over `count` slots from `first`: its first block and number of
+    /// blocks, or, for a leaf too large for one count, a node over its runs at `level` (and 0).
+    fn place_leaf(
+        &mut self,
+        bounds: &Aabb,
+        first: usize,
+        count: usize,
+        level: usize,
+    ) -> (u32, u16) {
+        let blocks = count.div_ceil(BLOCK);
+        if count <= self.max_leaf {
+            let start = self.runs.len() as u32;
+            for run in (first..first + count).step_by(BLOCK) {
+                let end = (first + count).min(run + BLOCK);
+                self.runs.push((run as u32, (end - run) as u8));
+            }
+            return (start, blocks as u16);
+        }
+        // Four runs in slot order whatever the ray's direction (splits on no axis, 3), each
+        // a leaf or split again: the levels this adds grow with the log of the leaf's size.
+        let run = count.div_ceil(WIDTH);
+        let runs: Vec<(usize, usize)> = (first..first + count)
+            .step_by(run)
+            .map(|start| (start, (start + run).min(first + count)))
+            .collect();
+        let mut shape = Shape::single();
+        for k in 1..runs.len() {
+            if k == 1 {
+                shape = Shape::pair(3);
+            } else {
+                shape.split(k - 1, 3, k);
+            }
+        }
+        let index = self.nodes.len();
+        self.depth = self.depth.max(level);
+        self.nodes
+            .push(shell(&vec![Node::new(bounds, 0, 1); runs.len()], &shape));
+        for (k, &(start, end)) in runs.iter().enumerate() {
+            let (child, blocks) = self.place_leaf(bounds, start, end - start, level + 1);
+            self.nodes[index].child[k] = child;
+            self.nodes[index].blocks[k] = blocks;
+        }
+        (index as u32, 0)
+    }
+}
+
+/// The node over `children` with their boxes and visiting orders; what each child is comes
+/// when it is placed.
+fn shell(children: &[Node], shape: &Shape) -> Wide {
+    let boxes: [Aabb; WIDTH] =
+        std::array::from_fn(|k| children.get(k).map_or(Aabb::EMPTY, |c| c.bounds()));
+    // Plane p of every box: min x, y, z, then max x, y, z.
+    let lanes: [[f32; WIDTH]; 6] =
+        std::array::from_fn(|p| boxes.map(|b| if p < 3 { b.min[p] } else { b.max[p - 3] }));
+    let mut order = [0u8; 8];
+    for (octant, order) in order.iter_mut().enumerate() {
+        // Lanes without a child follow, so every lane appears once.
+        *order = (children.len()..WIDTH).fold(shape.order(octant), |packed, k| {
+            packed | (k as u8) << (2 * k)
+        });
+    }
+    Wide {
+        bounds: lanes.map(Vec4::from_array),
+        child: [0; WIDTH],
+        blocks: [0; WIDTH],
+        order,
+    }
 }
 
 /// How a node's children came out of the binary tree: up to three splits, each with its
@@ -89,7 +274,7 @@ struct Shape {
 const SPLIT: u8 = 4;
 
 impl Shape {
-    /// One split on `axis` between child slots 0 and 1.
+    /// One split on `axis` between child slots 0 and 1 (axis 3: slot order always).
     fn pair(axis: usize) -> Shape {
         Shape {
             splits: [(axis as u8, 0, 1); WIDTH - 1],
@@ -150,83 +335,4 @@ impl Shape {
         self.splits[self.count] = (axis as u8, k as u8, new as u8);
         self.count += 1;
     }
-}
-
-/// The wide nodes for a binary tree (`root` and its `pairs`), depth first, the root's first.
-pub(super) fn collapse(root: &Node, pairs: &[Pair]) -> Vec<Wide> {
-    let mut nodes = Vec::with_capacity(pairs.len() / 2 + 1);
-    if root.count() > 0 {
-        // A tree that is one leaf: a node with one child.
-        place(&mut nodes, &[*root], &Shape::single(), pairs);
-    } else {
-        let (children, shape) = widen(root, pairs);
-        place(&mut nodes, &children, &shape, pairs);
-    }
-    nodes
-}
-
-/// The children of interior node `node`, its interior children opened into theirs, the
-/// largest first, until there are four; and how they came out of the binary tree.
-fn widen(node: &Node, pairs: &[Pair]) -> (Vec<Node>, Shape) {
-    let [l, r] = pairs[node.first()].0;
-    let mut children = Vec::with_capacity(WIDTH);
-    children.extend([l, r]);
-    let mut shape = Shape::pair(node.axis());
-    while children.len() < WIDTH {
-        let widest = children
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| c.count() == 0)
-            .max_by(|(i, a), (j, b)| {
-                let (a, b) = (a.bounds().half_area(), b.bounds().half_area());
-                a.total_cmp(&b).then(j.cmp(i))
-            })
-            .map(|(i, _)| i);
-        let Some(k) = widest else { break };
-        let opened = children[k];
-        let [l, r] = pairs[opened.first()].0;
-        children[k] = l;
-        children.push(r);
-        shape.split(k, opened.axis(), children.len() - 1);
-    }
-    (children, shape)
-}
-
-/// Appends the node over `children` (and, after it, their subtrees); returns its index.
-fn place(nodes: &mut Vec<Wide>, children: &[Node], shape: &Shape, pairs: &[Pair]) -> u32 {
-    let index = nodes.len();
-    let mut wide = Wide {
-        bounds: [Vec4::ZERO; 6],
-        child: [0; WIDTH],
-        count: [0; WIDTH],
-        used: children.len() as u8,
-        order: [0; 8],
-    };
-    let mut lanes = [[0.0f32; WIDTH]; 6];
-    for k in 0..WIDTH {
-        // Unused lanes hold an empty box; `used` keeps them out of every test.
-        let b = children.get(k).map_or(Aabb::EMPTY, |c| c.bounds());
-        let (lo, hi) = (b.min.to_array(), b.max.to_array());
-        for axis in 0..3 {
-            lanes[axis][k] = lo[axis];
-            lanes[3 + axis][k] = hi[axis];
-        }
-    }
-    wide.bounds = lanes.map(Vec4::from_array);
-    for (octant, order) in wide.order.iter_mut().enumerate() {
-        *order = shape.order(octant);
-    }
-    nodes.push(wide);
-    for (k, c) in children.iter().enumerate() {
-        if c.count() > MAX_COUNT {
-            nodes[index].child[k] = place_big_leaf(nodes, c);
-        } else if c.count() > 0 {
-            nodes[index].child[k] = c.first() as u32;
-            nodes[index].count[k] = c.count() as u8;
-        } else {
-            let (grandchildren, shape) = widen(c, pairs);
-            nodes[index].child[k] = place(nodes, &grandchildren, &shape, pairs);
-        }
-    }
-    index as u32
 }

@@ -16,6 +16,11 @@ pub struct Props {
     pub ground: Option<Ground>,
 }
 
+/// The clearance, relative to the squared distance from the centre, past which a ray's line
+/// surely misses a sphere (`Sphere::intersect`): 10⁻⁴, some 10³ times the rounding of either
+/// test.
+const CLEAR_MARGIN: f32 = 1e-4;
+
 /// A sphere prop, exact, so the mirror has something round to show.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sphere {
@@ -32,11 +37,23 @@ impl Sphere {
     /// taken from the ray's closest approach, which does not cancel far from the sphere
     /// (Haines et al., "Precision Improvements for Ray/Sphere Intersection", Ray Tracing Gems 2019).
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<f32> {
+        let f = ray.origin - self.center;
+        let r2 = self.radius * self.radius;
+        // Most rays pass well clear: their line's squared distance from the centre, times
+        // |d|², exceeds r² by a margin far above this test's rounding and the exact test's
+        // (a few ulps of |f|²), so it rejects only rays the exact test would miss, without a
+        // square root or a division. NaN or overflow falls through to the exact test.
+        let (ff, dd, fd) = (
+            f.length_squared(),
+            ray.direction.length_squared(),
+            f.dot(ray.direction),
+        );
+        if ff * dd - fd * fd > (r2 + CLEAR_MARGIN * ff) * dd {
+            return None;
+        }
         let length = ray.direction.length();
         let d = ray.direction / length;
-        let f = ray.origin - self.center;
         let b = -f.dot(d);
-        let r2 = self.radius * self.radius;
         let discriminant = r2 - (f + b * d).length_squared();
         if discriminant.is_nan() || discriminant < 0.0 {
             return None;

@@ -98,11 +98,11 @@ fn the_bvh_is_the_same_for_any_thread_count() {
 /// every hit, so only these figures catch it. The bounds are the measured values plus 2%.
 #[test]
 fn the_bvh_is_as_good_as_measured() {
-    // Measured: torus SAH 33.2006 (binary tree), 5.799 wide nodes and leaves per ray;
-    // teapot 23.9749, 3.454.
+    // Measured: torus SAH 108.108 (binary tree, 4 per traversal step), 5.416 wide nodes
+    // and leaves per ray; teapot 76.866, 3.280.
     let cases = [
-        ("bench-torus", 20_000, 33.2006 * 1.02, 5.799 * 1.02),
-        ("teapot", 8_000, 23.9749 * 1.02, 3.454 * 1.02),
+        ("bench-torus", 20_000, 108.108 * 1.02, 5.416 * 1.02),
+        ("teapot", 8_000, 76.866 * 1.02, 3.280 * 1.02),
     ];
     for (name, triangles, max_sah, max_visits) in cases {
         let (mesh, eye) = mesh_with_triangles(name, triangles).unwrap();

@@ -51,10 +51,14 @@ impl BuildNode {
 const BINS: usize = 16;
 /// Leaves never hold more than this many triangles (unless their centroids coincide).
 const MAX_LEAF: usize = 8;
-/// Deeper nodes become leaves, so the traversal stack (64 entries) never overflows.
+/// Deeper nodes become leaves, which bounds the traversal's stack (`traverse::DEEPEST`).
 pub(super) const MAX_DEPTH: usize = 60;
-/// Cost of visiting a node, relative to one triangle test.
-pub const TRAVERSAL_COST: f32 = 1.0;
+/// Cost of visiting a node, relative to one triangle test. Four, chosen by measurement on the
+/// bench torus (4k to 10⁶ triangles) once leaves were tested four triangles at a time: against
+/// 1, single rays and packets are as fast (within the noise, 2-6% slower at 4k), the build is
+/// 29% faster at 10⁶ and the hierarchy 59.5 bytes per triangle instead of 71.4 (larger leaves
+/// fill their blocks).
+pub const TRAVERSAL_COST: f32 = 4.0;
 /// Subtrees at least this large are built on another thread.
 const PARALLEL_THRESHOLD: usize = 4096;
 /// Nodes at least this large are binned in parallel chunks of this size.

@@ -210,12 +210,12 @@ fn choose(prims: &mut [Primitive], depth: usize, bounds: &Aabb, centroids: &Aabb
     }
     // Partition by bin, left of the plane first (the same arithmetic as the binning).
     // Each side's centroid bounds are gathered on the way (one pass, not three).
-    let binning = Binning::new(centroids);
+    let left = Binning::new(centroids).left_of(split.axis, split.bin);
     let (mut lo, mut hi) = (0, prims.len());
     let (mut lc, mut rc) = (Aabb::EMPTY, Aabb::EMPTY);
     while lo < hi {
         let c = prims[lo].centroid2();
-        if binning.bin(&prims[lo], split.axis) <= split.bin {
+        if left.holds(&prims[lo]) {
             lc.grow_point(c);
             lo += 1;
         } else {
@@ -337,16 +337,43 @@ impl Binning {
             scale,
         }
     }
-    #[inline]
-    fn bin(&self, p: &Primitive, axis: usize) -> usize {
-        let c = p.bounds.min.to_array()[axis] + p.bounds.max.to_array()[axis];
-        let x = (c - self.lo.to_array()[axis]) * self.scale.to_array()[axis];
-        (x.max(0.0) as usize).min(BINS - 1)
+    /// The side of the plane after bin `bin` on `axis` (below the last bin): the binning's
+    /// own arithmetic, compared with the plane instead of rounded to a bin.
+    fn left_of(&self, axis: usize, bin: usize) -> LeftOf {
+        LeftOf {
+            axis,
+            lo: self.lo[axis],
+            scale: self.scale[axis],
+            plane: (bin + 1) as f32,
+        }
     }
     #[inline]
     fn bins(&self, p: &Primitive) -> [usize; 3] {
-        let b = ((p.centroid2() - self.lo) * self.scale).max(Vec4::ZERO);
-        [b.x, b.y, b.z].map(|x| (x as usize).min(BINS - 1))
+        // Clamped before the conversion, which then needs no saturation (NaN clamps to 0).
+        let b = ((p.centroid2() - self.lo) * self.scale)
+            .max(Vec4::ZERO)
+            .min(Vec4::splat((BINS - 1) as f32));
+        let b = b.as_ivec4();
+        [b.x, b.y, b.z].map(|x| x as usize)
+    }
+}
+
+/// Which primitives fall in a bin at or before a split plane's.
+struct LeftOf {
+    axis: usize,
+    lo: f32,
+    scale: f32,
+    plane: f32,
+}
+
+impl LeftOf {
+    /// Whether `p`'s bin is at or before the plane's: `floor(x) <= bin` is `x < bin + 1`, and
+    /// a NaN or negative `x` is bin 0, as `Binning::bins` rounds them.
+    #[inline]
+    fn holds(&self, p: &Primitive) -> bool {
+        let c = p.bounds.min[self.axis] + p.bounds.max[self.axis];
+        let x = (c - self.lo) * self.scale;
+        !(x >= self.plane)
     }
 }
 

@@ -378,25 +378,35 @@ impl LeftOf {
 }
 
 /// Per axis, per bin: the bounds and the number of primitives.
-type Bins = [[(Aabb, u32); BINS]; 3];
+/// (Bounds and counts apart: a pair would pad each count to 16 bytes.)
+struct Bins {
+    bounds: [[Aabb; BINS]; 3],
+    counts: [[u32; BINS]; 3],
+}
+
+impl Bins {
+    const EMPTY: Bins = Bins {
+        bounds: [[Aabb::EMPTY; BINS]; 3],
+        counts: [[0; BINS]; 3],
+    };
+}
 
 fn bin_primitives(prims: &[Primitive], binning: &Binning) -> Bins {
-    let mut bins = [[(Aabb::EMPTY, 0u32); BINS]; 3];
+    let mut bins = Bins::EMPTY;
     for p in prims {
         for (axis, bin) in binning.bins(p).into_iter().enumerate() {
-            let slot = &mut bins[axis][bin];
-            slot.0.grow(&p.bounds);
-            slot.1 += 1;
+            bins.bounds[axis][bin].grow(&p.bounds);
+            bins.counts[axis][bin] += 1;
         }
     }
     bins
 }
 
 fn merge_bins(mut a: Bins, b: Bins) -> Bins {
-    for (axis, bins) in b.iter().enumerate() {
-        for (bin, (bounds, count)) in bins.iter().enumerate() {
-            a[axis][bin].0.grow(bounds);
-            a[axis][bin].1 += count;
+    for axis in 0..3 {
+        for bin in 0..BINS {
+            a.bounds[axis][bin].grow(&b.bounds[axis][bin]);
+            a.counts[axis][bin] += b.counts[axis][bin];
         }
     }
     a
@@ -419,12 +429,12 @@ fn best_split(prims: &[Primitive], bounds: &Aabb, centroids: &Aabb) -> Option<Sp
         prims
             .par_chunks(PARALLEL_BINNING)
             .map(|chunk| bin_primitives(chunk, &binning))
-            .reduce(|| [[(Aabb::EMPTY, 0); BINS]; 3], merge_bins)
+            .reduce(|| Bins::EMPTY, merge_bins)
     } else {
         bin_primitives(prims, &binning)
     };
     let mut best: Option<Split> = None;
-    for (axis, bins) in bins.iter().enumerate() {
+    for (axis, (bins, counts)) in bins.bounds.iter().zip(&bins.counts).enumerate() {
         if binning.scale[axis] == 0.0 {
             continue;
         }
@@ -436,12 +446,12 @@ fn best_split(prims: &[Primitive], bounds: &Aabb, centroids: &Aabb) -> Option<Sp
             } else {
                 (Aabb::EMPTY, 0)
             };
-            right[i] = (next.0.union(&bins[i].0), next.1 + bins[i].1);
+            right[i] = (next.0.union(&bins[i]), next.1 + counts[i]);
         }
         let (mut left, mut n) = (Aabb::EMPTY, 0);
         for i in 0..BINS - 1 {
-            left.grow(&bins[i].0);
-            n += bins[i].1;
+            left.grow(&bins[i]);
+            n += counts[i];
             let (right_bounds, right_count) = right[i + 1];
             if n == 0 || right_count == 0 {
                 continue;

@@ -373,7 +373,7 @@ impl LeftOf {
     fn holds(&self, p: &Primitive) -> bool {
         let c = p.bounds.min[self.axis] + p.bounds.max[self.axis];
         let x = (c - self.lo) * self.scale;
-        !(x >= self.plane)
+        x < self.plane || x.is_nan()
     }
 }
 

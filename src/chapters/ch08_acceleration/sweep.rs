@@ -30,8 +30,10 @@ pub struct SweepPoint {
     pub disagreements: u64,
 }
 
-/// Brute force is timed on at most this many triangle tests per point.
-const BRUTE_FORCE_BUDGET: usize = 200_000_000;
+/// Brute force is timed on at most this many triangle tests per point: about 0.1 s on 2 threads,
+/// plenty for a figure three orders of magnitude below the BVH's (it was 2 × 10⁸, and took
+/// two thirds of the chapter's time).
+const BRUTE_FORCE_BUDGET: usize = 50_000_000;
 
 /// Measures one mesh both ways at `width × height`.
 pub fn sweep_point(mesh: &Mesh, eye: &Eye, width: u32, height: u32, reps: usize) -> SweepPoint {

@@ -54,10 +54,11 @@ pub fn peak_memory_bytes() -> Option<u64> {
 
 /// Median ns per evaluation of a hit's normals (the face's and the shading normal) over a
 /// fixed interior point of up to 4096 triangles, as the criterion bench `normals` measures it
-/// (one thread, 5 batches).
+/// (one thread, 5 batches of about 10⁵ evaluations: 1-3 ms each, a thousand times the
+/// clock's resolution; chapter 7 times some 120 points, and 2 × 10⁵ took 2.4 s of its 14).
 pub fn ns_per_normal(mesh: &Mesh, normals: &ShadingNormals) -> f64 {
     let hits = sample_hits(mesh, 4096);
-    let rounds = (200_000 / hits.len()).max(1);
+    let rounds = (100_000 / hits.len()).max(1);
     let (per_batch, _) = median_time(5, || {
         for _ in 0..rounds {
             let mut sum = glam::Vec3::ZERO;

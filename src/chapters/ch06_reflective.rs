@@ -27,7 +27,7 @@ use image::RgbImage;
 pub mod acne;
 pub mod terminator;
 
-pub use acne::{acne_row, acne_table, acne_text, AcneRow};
+pub use acne::{acne_row, acne_table, acne_text, oracle_render, AcneRow};
 pub use terminator::{terminator_row, terminator_table, terminator_text, Near, TerminatorRow};
 
 /// The chapter's mirror: chrome, reflectance 0.8.

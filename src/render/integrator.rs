@@ -9,6 +9,7 @@ use crate::render::props::sky;
 use crate::render::scene::{Scene, Shader};
 use crate::render::surface_point::{gamma, world_point, Prim, SurfacePoint};
 use crate::trace::ray::{offset_ray_origin, Ray};
+use crate::trace::triangle::{intersect_watertight, WatertightRay};
 use crate::trace::world::WorldHit;
 use glam::Vec3;
 
@@ -29,6 +30,10 @@ pub struct Integrator {
     /// Never let a secondary ray hit what it leaves: the oracle chapter 6's acne count
     /// compares against (a flat triangle or a convex sphere cannot truly be met again).
     pub exclude_own: bool,
+    /// Count in the path log the secondary rays that meet the triangle or sphere they leave
+    /// (`PathLog::own_met`): the oracle traces the same path wherever none does, so chapter 6
+    /// re-traces only the other pixels. Costs one triangle or sphere test per shadow ray.
+    pub count_own: bool,
 }
 
 impl Default for Integrator {
@@ -39,6 +44,7 @@ impl Default for Integrator {
             bend_reflections: true,
             terminator: Terminator::Flat,
             exclude_own: false,
+            count_own: false,
         }
     }
 }
@@ -50,6 +56,11 @@ pub struct PathLog {
     pub below_surface: u32,
     /// Reflection rays whose first hit was the triangle they left.
     pub self_hits: u32,
+    /// With `Integrator::count_own`, on a triangle mesh: reflection rays whose nearest mesh
+    /// hit is the triangle they left or that hit the sphere they left, and shadow rays the
+    /// triangle or sphere they leave blocks. Where it is 0, `exclude_own` changes nothing: a
+    /// nearest hit or a blocker that is not the excluded one stays the answer.
+    pub own_met: u32,
 }
 
 /// The first thing a ray meets, and where.
@@ -135,7 +146,7 @@ impl Scene {
                 g.surface_point(ray, t)
             }
         };
-        let local = self.shade(&sp, ray, &material);
+        let local = self.shade(&sp, ray, &material, log);
         if material.reflectance <= 0.0 {
             return local;
         }
@@ -184,6 +195,7 @@ impl Scene {
         if let Some(WorldHit::Triangle(h)) = mesh_hit {
             if Some(h.triangle) == leaving.and_then(|p| p.triangle()) {
                 log.self_hits += 1;
+                log.own_met += self.integrator.count_own as u32;
             }
         }
         let mut best = mesh_hit.map(|h| (h.t(), Nearest::World(h)));
@@ -195,6 +207,9 @@ impl Scene {
                 continue;
             }
             if let Some(t) = sphere.intersect(ray, best.map_or(f32::INFINITY, |b| b.0)) {
+                if leaving == Some(Prim::Sphere(i)) {
+                    log.own_met += self.integrator.count_own as u32;
+                }
                 best = Some((t, Nearest::Sphere(i, t)));
             }
         }
@@ -233,7 +248,7 @@ impl Scene {
     }
 
     /// Phong lighting at a surface point: ambient plus each light it can see.
-    fn shade(&self, sp: &SurfacePoint, ray: &Ray, m: &Phong) -> Vec3 {
+    fn shade(&self, sp: &SurfacePoint, ray: &Ray, m: &Phong, log: &mut PathLog) -> Vec3 {
         let to_eye = -ray.direction.normalize();
         let mut color = m.ambient * m.color;
         let origin = self.shadow_origin(sp);
@@ -245,7 +260,11 @@ impl Scene {
             }
             let to_light = light.position - origin;
             let distance = to_light.length();
-            if self.occluded(&Ray::new(origin, to_light / distance), distance, sp.prim) {
+            let shadow = Ray::new(origin, to_light / distance);
+            if self.integrator.count_own && self.blocks_itself(&shadow, distance, sp.prim) {
+                log.own_met += 1;
+            }
+            if self.occluded(&shadow, distance, sp.prim) {
                 continue;
             }
             color += m.direct(sp.shading_normal, l, to_eye) * light.intensity;
@@ -278,6 +297,19 @@ impl Scene {
             sp.geometric_normal,
             sp.position_error + gamma(3) * (p - sp.position).abs(),
         )
+    }
+
+    /// Whether `leaving` itself, a triangle of this mesh or a sphere, blocks `ray` before
+    /// `distance`: the test the hierarchy or the sphere does, on that one primitive.
+    fn blocks_itself(&self, ray: &Ray, distance: f32, leaving: Prim) -> bool {
+        match leaving {
+            Prim::Triangle { index, .. } if self.world.bvh().is_some() => {
+                let [a, b, c] = self.mesh().corners(index as usize);
+                intersect_watertight(&WatertightRay::new(ray), index, a, b, c, distance).is_some()
+            }
+            Prim::Sphere(i) => self.props.spheres[i].intersect(ray, distance).is_some(),
+            _ => false,
+        }
     }
 
     /// Whether the mesh, a sphere or the ground blocks `ray` (leaving `leaving`) before

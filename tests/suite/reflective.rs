@@ -5,8 +5,8 @@
 use glam::{DVec3, Vec3};
 use proptest::prelude::*;
 use smoothray::chapters::ch06_reflective::{
-    acne_table, below_surface, differing_pixels, render_logged, scene, terminator_table,
-    DEFAULT_REFLECTANCE, TRANSLATIONS,
+    acne_table, below_surface, differing_pixels, oracle_render, render_logged, scene,
+    terminator_table, DEFAULT_REFLECTANCE, TRANSLATIONS,
 };
 use smoothray::measure::image_diff::compare;
 use smoothray::render::camera::render;
@@ -55,6 +55,42 @@ fn robust_offsets_have_no_acne_and_the_naive_one_does() {
         assert!(of(RayOffset::ErrorBound) * 10.0 < of(RayOffset::WaechterBinder));
     }
     insta::assert_json_snapshot!("acne_table", rows);
+}
+
+/// The acne oracle re-traces only the pixels where a secondary ray met what it left; every
+/// other pixel must be what the whole oracle render gives. Checked on every offset, shading
+/// and translation (the naive offset far out meets itself in hundreds of pixels), spheres
+/// included.
+#[test]
+fn the_oracle_retraced_where_rays_meet_themselves_is_the_whole_oracle() {
+    let (w, h) = (80, 60);
+    let mut retraced = 0;
+    for offset in [
+        RayOffset::Naive,
+        RayOffset::WaechterBinder,
+        RayOffset::ErrorBound,
+    ] {
+        for smooth in [false, true] {
+            for t in TRANSLATIONS {
+                let moved = teapot().transformed(1.0, Vec3::splat(t));
+                let mut s = scene(moved, smooth, DEFAULT_REFLECTANCE, DEFAULT_DEPTH);
+                s.integrator.offset = offset;
+                s.integrator.count_own = true;
+                let (image, logs) = render_logged(&s, w, h);
+                s.integrator.count_own = false;
+                s.integrator.exclude_own = true;
+                let (whole, _) = render_logged(&s, w, h);
+                let oracle = oracle_render(&s, &image, &logs, (w, h));
+                assert!(
+                    oracle == whole,
+                    "{offset:?}, smooth {smooth}, at {t}: {} pixels differ",
+                    differing_pixels(&oracle, &whole)
+                );
+                retraced += logs.iter().filter(|l| l.own_met > 0).count();
+            }
+        }
+    }
+    assert!(retraced > 100, "only {retraced} pixels were traced again");
 }
 
 /// Smooth normals reflect some rays into the surface; bending fixes every one. Flat normals

@@ -4,11 +4,13 @@
 use super::{differing_pixels, render_logged, scene, DEFAULT_REFLECTANCE, TRANSLATIONS};
 use crate::error::Result;
 use crate::geometry::mesh::Mesh;
-use crate::render::camera::par_pixels;
-use crate::render::integrator::{RayOffset, DEFAULT_DEPTH};
+use crate::render::camera::{encode_srgb, par_pixels};
+use crate::render::integrator::{PathLog, RayOffset, DEFAULT_DEPTH};
 use crate::render::scene::Scene;
 use crate::trace::world::Geometry;
 use glam::Vec3;
+use image::RgbImage;
+use rayon::prelude::*;
 
 /// One line of the acne table.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -45,9 +47,11 @@ pub fn acne_row(
     let mut s =
         scene(moved, smooth, DEFAULT_REFLECTANCE, DEFAULT_DEPTH).with_geometry(geometry, refine)?;
     s.integrator.offset = offset;
+    s.integrator.count_own = true;
     let (image, logs) = render_logged(&s, size.0, size.1);
+    s.integrator.count_own = false;
     s.integrator.exclude_own = true;
-    let (oracle, _) = render_logged(&s, size.0, size.1);
+    let oracle = oracle_render(&s, &image, &logs, size);
     Ok(AcneRow {
         offset,
         shading: match (geometry, smooth) {
@@ -61,6 +65,41 @@ pub fn acne_row(
         self_hit_pixels: logs.iter().filter(|l| l.self_hits > 0).count(),
         mean_offset: mean_offset(&s, size),
     })
+}
+
+/// The oracle's image (`scene` with `exclude_own`), given the image and logs of the same
+/// scene traced without it and with `count_own`. On a triangle mesh only the pixels where a
+/// secondary ray met what it left are traced again: elsewhere the oracle's path is the same
+/// (`PathLog::own_met`). The exact surface excludes a neighbourhood, not a primitive, so its
+/// oracle is traced whole.
+pub fn oracle_render(
+    scene: &Scene,
+    image: &RgbImage,
+    logs: &[PathLog],
+    size: (u32, u32),
+) -> RgbImage {
+    if scene.world.bvh().is_none() {
+        return render_logged(scene, size.0, size.1).0;
+    }
+    let (w, h) = size;
+    let again: Vec<u32> = (0..w * h)
+        .filter(|&p| logs[p as usize].own_met > 0)
+        .collect();
+    let traced: Vec<[u8; 3]> = again
+        .par_iter()
+        .map(|&p| {
+            let ray = scene
+                .camera
+                .ray((p % w) as f32 + 0.5, (p / w) as f32 + 0.5, w, h);
+            let color = scene.trace_logged(&ray, &mut PathLog::default());
+            color.to_array().map(encode_srgb)
+        })
+        .collect();
+    let mut oracle = image.clone();
+    for (&p, rgb) in again.iter().zip(traced) {
+        oracle.put_pixel(p % w, p / w, image::Rgb(rgb));
+    }
+    oracle
 }
 
 /// The mean distance `scene.offset` moves the origins of rays leaving primary mesh hits.

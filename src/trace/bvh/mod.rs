@@ -2,7 +2,7 @@
 //! build in [`build`], the traversal and every query in [`traverse`].
 //!
 //! The tutorial tests every triangle for every ray; chapter 8 shows why that cannot scale.
-//! The build makes a binary SAH tree and collapses it four-wide ([`wide`]): a traversal step
+//! The build makes a binary SAH tree and collapses it four-wide (`wide.rs`): a traversal step
 //! tests a node's four child boxes in one SIMD step, and a leaf's triangles, four to a block,
 //! in another. The build is parallel (rayon) and deterministic: the tree depends only on the
 //! triangles.

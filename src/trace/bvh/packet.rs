@@ -7,7 +7,7 @@
 //! which the four must share, else they are traced one by one), and a ray tests a leaf only
 //! when it entered the leaf's box and every box above it itself.
 
-use super::traverse::{Entry, DEEPEST, FAR_WIDENING, SHALLOW};
+use super::traverse::{planes, slab_lanes, Entry, DEEPEST, FAR_WIDENING, SHALLOW};
 use super::wide::{Wide, WIDTH};
 use super::Bvh;
 use crate::trace::ray::Ray;
@@ -22,8 +22,7 @@ pub const PACKET: usize = 4;
 struct Lanes {
     origin: [Vec4; 3],
     inv_dir: [Vec4; 3],
-    near_plane: [usize; 3],
-    far_plane: [usize; 3],
+    planes: [[usize; 3]; 2],
 }
 
 impl Lanes {
@@ -41,8 +40,7 @@ impl Lanes {
                 Vec4::from_array(inv.map(|i| i.y)),
                 Vec4::from_array(inv.map(|i| i.z)),
             ],
-            near_plane: [0, 1, 2].map(|k| if negative[k] { 3 + k } else { k }),
-            far_plane: [0, 1, 2].map(|k| if negative[k] { k } else { 3 + k }),
+            planes: planes(negative),
         }
     }
 
@@ -50,18 +48,13 @@ impl Lanes {
     /// the single-ray slab test, lane by lane.
     #[inline(always)]
     fn enter(&self, wide: &Wide, k: usize, t_max: Vec4) -> (u32, Vec4) {
-        let plane = |p: usize, axis: usize| {
-            (Vec4::splat(wide.bounds[p].to_array()[k]) - self.origin[axis]) * self.inv_dir[axis]
-        };
-        let near = plane(self.near_plane[0], 0)
-            .max(plane(self.near_plane[1], 1))
-            .max(plane(self.near_plane[2], 2))
-            .max(Vec4::ZERO);
-        let far = plane(self.far_plane[0], 0)
-            .min(plane(self.far_plane[1], 1))
-            .min(plane(self.far_plane[2], 2))
-            .min(t_max);
-        (near.cmple(far * FAR_WIDENING).bitmask(), near)
+        slab_lanes(
+            |p, axis| {
+                (Vec4::splat(wide.bounds[p].to_array()[k]) - self.origin[axis]) * self.inv_dir[axis]
+            },
+            &self.planes,
+            t_max,
+        )
     }
 }
 

@@ -299,10 +299,8 @@ pub(super) struct Slabs<'r> {
     ray: &'r Ray,
     origin: [Vec4; 3],
     inv_dir: [Vec4; 3],
-    /// Per axis, the index in `Wide::bounds` of the plane met first (min, or max when the
-    /// direction is negative), and of the other.
-    near_plane: [usize; 3],
-    far_plane: [usize; 3],
+    /// The near and far planes per axis (`planes`).
+    planes: [[usize; 3]; 2],
     /// Bit k set: direction component k is negative.
     pub octant: usize,
     /// A ray with a zero direction component (axis-aligned, common in tests) would make
@@ -320,8 +318,7 @@ impl<'r> Slabs<'r> {
             ray,
             origin: [o.x, o.y, o.z].map(Vec4::splat),
             inv_dir: [inv.x, inv.y, inv.z].map(Vec4::splat),
-            near_plane: [0, 1, 2].map(|k| if negative[k] { 3 + k } else { k }),
-            far_plane: [0, 1, 2].map(|k| if negative[k] { k } else { 3 + k }),
+            planes: planes(negative),
             octant: negative[0] as usize
                 | (negative[1] as usize) << 1
                 | (negative[2] as usize) << 2,
@@ -346,17 +343,43 @@ impl<'r> Slabs<'r> {
             return (mask, near);
         }
         let b = &wide.bounds;
-        let plane = |p: usize, k: usize| (b[p] - self.origin[k]) * self.inv_dir[k];
-        let near = plane(self.near_plane[0], 0)
-            .max(plane(self.near_plane[1], 1))
-            .max(plane(self.near_plane[2], 2))
-            .max(Vec4::ZERO);
-        let far = plane(self.far_plane[0], 0)
-            .min(plane(self.far_plane[1], 1))
-            .min(plane(self.far_plane[2], 2))
-            .min(Vec4::splat(t_max));
-        (near.cmple(far * FAR_WIDENING).bitmask(), near.to_array())
+        let (entered, near) = slab_lanes(
+            |p, k| (b[p] - self.origin[k]) * self.inv_dir[k],
+            &self.planes,
+            Vec4::splat(t_max),
+        );
+        (entered, near.to_array())
     }
+}
+
+/// Per axis, the index in `Wide::bounds` of the plane a ray with these direction signs meets
+/// first (min, or max when the direction is negative), and of the other.
+pub(super) fn planes(negative: [bool; 3]) -> [[usize; 3]; 2] {
+    [
+        [0, 1, 2].map(|k| if negative[k] { 3 + k } else { k }),
+        [0, 1, 2].map(|k| if negative[k] { k } else { 3 + k }),
+    ]
+}
+
+/// The slab test in four lanes (four boxes for a ray, or a box for four rays): `distance(p,
+/// k)` is each lane's distance to plane `p` of `Wide::bounds` on axis `k`, `planes` the near
+/// and far ones. A bit per lane that enters before `t_max`, and where each enters; the same
+/// arithmetic however the lanes are filled, so single rays and packets agree bit for bit.
+#[inline(always)]
+pub(super) fn slab_lanes(
+    distance: impl Fn(usize, usize) -> Vec4,
+    [near_plane, far_plane]: &[[usize; 3]; 2],
+    t_max: Vec4,
+) -> (u32, Vec4) {
+    let near = distance(near_plane[0], 0)
+        .max(distance(near_plane[1], 1))
+        .max(distance(near_plane[2], 2))
+        .max(Vec4::ZERO);
+    let far = distance(far_plane[0], 0)
+        .min(distance(far_plane[1], 1))
+        .min(distance(far_plane[2], 2))
+        .min(t_max);
+    (near.cmple(far * FAR_WIDENING).bitmask(), near)
 }
 
 /// The slab test for a ray parallel to an axis: on that axis the ray is inside the slab for

@@ -27,7 +27,10 @@ use image::RgbImage;
 pub mod acne;
 pub mod terminator;
 
-pub use acne::{acne_row, acne_table, acne_text, oracle_render, AcneRow};
+pub use acne::{
+    acne_row, acne_row_and_image, acne_table, acne_table_and_strip, acne_text, oracle_render,
+    AcneRow,
+};
 pub use terminator::{terminator_row, terminator_table, terminator_text, Near, TerminatorRow};
 
 /// The chapter's mirror: chrome, reflectance 0.8.
@@ -263,19 +266,30 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
     write_image(&flat_path, &render(&flat, w, h, args.samples).to_rgb8())?;
 
     eprintln!("acne: 3 offsets x 2 shadings x 3 translations, each against its oracle");
-    let acne = acne_table(&mesh, (args.geometry, args.refine), (w, h))?;
+    let (acne, strip) = acne_table_and_strip(&mesh, (args.geometry, args.refine), (w, h))?;
     let acne_of = |robust: bool| -> usize {
         acne.iter()
             .filter(|r| (r.offset != RayOffset::Naive) == robust)
             .map(|r| r.acne_pixels)
             .sum()
     };
-    // The strip: robust and naive at 1e5, and where they differ.
-    let far = mesh.transformed(1.0, Vec3::splat(TRANSLATIONS[2]));
-    let mut far_scene = with_geometry(scene(far, true, reflectance, depth), args)?;
-    let (robust_far, _) = render_logged(&far_scene, w, h);
-    far_scene.integrator.offset = RayOffset::Naive;
-    let (naive_far, _) = render_logged(&far_scene, w, h);
+    // The strip: robust and naive at 1e5, and where they differ. The table rendered both
+    // when the chapter's reflectance and depth are its own.
+    let (robust_far, naive_far) = match strip {
+        [Some(robust), Some(naive)]
+            if reflectance == DEFAULT_REFLECTANCE && depth == DEFAULT_DEPTH =>
+        {
+            (robust, naive)
+        }
+        _ => {
+            let far = mesh.transformed(1.0, Vec3::splat(TRANSLATIONS[2]));
+            let mut far_scene = with_geometry(scene(far, true, reflectance, depth), args)?;
+            let (robust_far, _) = render_logged(&far_scene, w, h);
+            far_scene.integrator.offset = RayOffset::Naive;
+            let (naive_far, _) = render_logged(&far_scene, w, h);
+            (robust_far, naive_far)
+        }
+    };
     let acne_path = beside(&path, "acne_1e5", "png");
     write_image(
         &acne_path,

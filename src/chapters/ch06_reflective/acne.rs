@@ -43,6 +43,18 @@ pub fn acne_row(
     translation: f32,
     size: (u32, u32),
 ) -> Result<AcneRow> {
+    Ok(acne_row_and_image(mesh, smooth, (geometry, refine), offset, translation, size)?.0)
+}
+
+/// `acne_row`, and the render it compared with the oracle.
+pub fn acne_row_and_image(
+    mesh: &Mesh,
+    smooth: bool,
+    (geometry, refine): (Geometry, u32),
+    offset: RayOffset,
+    translation: f32,
+    size: (u32, u32),
+) -> Result<(AcneRow, RgbImage)> {
     let moved = mesh.transformed(1.0, Vec3::splat(translation));
     let mut s =
         scene(moved, smooth, DEFAULT_REFLECTANCE, DEFAULT_DEPTH).with_geometry(geometry, refine)?;
@@ -52,7 +64,7 @@ pub fn acne_row(
     s.integrator.count_own = false;
     s.integrator.exclude_own = true;
     let oracle = oracle_render(&s, &image, &logs, size);
-    Ok(AcneRow {
+    let row = AcneRow {
         offset,
         shading: match (geometry, smooth) {
             (Geometry::Exact, _) => "exact",
@@ -64,7 +76,8 @@ pub fn acne_row(
         acne_pixels: differing_pixels(&image, &oracle),
         self_hit_pixels: logs.iter().filter(|l| l.self_hits > 0).count(),
         mean_offset: mean_offset(&s, size),
-    })
+    };
+    Ok((row, image))
 }
 
 /// The oracle's image (`scene` with `exclude_own`), given the image and logs of the same
@@ -128,12 +141,24 @@ pub fn acne_table(
     geometry: (Geometry, u32),
     size: (u32, u32),
 ) -> Result<Vec<AcneRow>> {
+    Ok(acne_table_and_strip(mesh, geometry, size)?.0)
+}
+
+/// `acne_table`, and its smooth renders at the farthest translation with the error bound and
+/// the naive offset: the chapter's strip, when it is drawn with the table's reflectance and
+/// depth.
+pub fn acne_table_and_strip(
+    mesh: &Mesh,
+    geometry: (Geometry, u32),
+    size: (u32, u32),
+) -> Result<(Vec<AcneRow>, [Option<RgbImage>; 2])> {
     let shadings: &[bool] = if geometry.0 == Geometry::Exact {
         &[true]
     } else {
         &[false, true]
     };
-    let mut rows = Vec::new();
+    let far = TRANSLATIONS[TRANSLATIONS.len() - 1];
+    let (mut rows, mut strip) = (Vec::new(), [None, None]);
     for offset in [
         RayOffset::Naive,
         RayOffset::WaechterBinder,
@@ -141,11 +166,19 @@ pub fn acne_table(
     ] {
         for &smooth in shadings {
             for t in TRANSLATIONS {
-                rows.push(acne_row(mesh, smooth, geometry, offset, t, size)?);
+                let (row, image) = acne_row_and_image(mesh, smooth, geometry, offset, t, size)?;
+                rows.push(row);
+                if smooth && t == far {
+                    match offset {
+                        RayOffset::ErrorBound => strip[0] = Some(image),
+                        RayOffset::Naive => strip[1] = Some(image),
+                        RayOffset::WaechterBinder => {}
+                    }
+                }
             }
         }
     }
-    Ok(rows)
+    Ok((rows, strip))
 }
 
 /// The acne table for people.

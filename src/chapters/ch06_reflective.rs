@@ -27,10 +27,7 @@ use image::RgbImage;
 pub mod acne;
 pub mod terminator;
 
-pub use acne::{
-    acne_row, acne_row_and_image, acne_table, acne_table_and_strip, acne_text, oracle_render,
-    AcneRow,
-};
+pub use acne::{acne_row, acne_table, acne_table_and_strip, acne_text, oracle_render, AcneRow};
 pub use terminator::{terminator_row, terminator_table, terminator_text, Near, TerminatorRow};
 
 /// The chapter's mirror: chrome, reflectance 0.8.

@@ -302,6 +302,7 @@ fn the_exact_mirror_has_no_acne() {
             (96, 72),
         )
         .unwrap()
+        .0
     };
     for offset in [RayOffset::ErrorBound, RayOffset::WaechterBinder] {
         for translation in [0.0, 1e3, 1e5] {

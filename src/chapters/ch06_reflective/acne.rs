@@ -34,20 +34,8 @@ pub struct AcneRow {
 }
 
 /// Acne of the mirror scene built from `mesh` moved by `translation`, traced as `geometry`
-/// (with its `--refine`), with `offset`.
+/// (with its `--refine`), with `offset`; and the render it compared with the oracle.
 pub fn acne_row(
-    mesh: &Mesh,
-    smooth: bool,
-    (geometry, refine): (Geometry, u32),
-    offset: RayOffset,
-    translation: f32,
-    size: (u32, u32),
-) -> Result<AcneRow> {
-    Ok(acne_row_and_image(mesh, smooth, (geometry, refine), offset, translation, size)?.0)
-}
-
-/// `acne_row`, and the render it compared with the oracle.
-pub fn acne_row_and_image(
     mesh: &Mesh,
     smooth: bool,
     (geometry, refine): (Geometry, u32),
@@ -166,7 +154,7 @@ pub fn acne_table_and_strip(
     ] {
         for &smooth in shadings {
             for t in TRANSLATIONS {
-                let (row, image) = acne_row_and_image(mesh, smooth, geometry, offset, t, size)?;
+                let (row, image) = acne_row(mesh, smooth, geometry, offset, t, size)?;
                 rows.push(row);
                 if smooth && t == far {
                     match offset {

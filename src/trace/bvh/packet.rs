@@ -7,11 +7,11 @@
 //! which the four must share, else they are traced one by one), and a ray tests a leaf only
 //! when it entered the leaf's box and every box above it itself.
 
-use super::traverse::{planes, slab_lanes, Entry, DEEPEST, FAR_WIDENING, SHALLOW};
+use super::traverse::{planes, slab_lanes, Entry, Visit, DEEPEST, FAR_WIDENING, SHALLOW};
 use super::wide::{Wide, WIDTH};
 use super::Bvh;
 use crate::trace::ray::Ray;
-use crate::trace::triangle::{intersect_watertight4, Hit, WatertightRay};
+use crate::trace::triangle::{Hit, TriangleTest, WatertightRay};
 use glam::{Vec3, Vec4};
 
 /// Rays per packet.
@@ -143,21 +143,14 @@ impl Bvh {
                     while rays_left != 0 {
                         let k = rays_left.trailing_zeros() as usize;
                         rays_left &= rays_left - 1;
-                        let hits = intersect_watertight4(&prepared[k], &block.corners, t[k]);
-                        let mut mask = hits.mask;
-                        while mask != 0 {
-                            let lane = mask.trailing_zeros() as usize;
-                            mask &= mask - 1;
-                            if hits.t[lane] < t[k] {
-                                let b = &hits.barycentric;
-                                t[k] = hits.t[lane];
-                                best[k] = Some(Hit {
-                                    triangle: block.ids[lane],
-                                    t: t[k],
-                                    barycentric: [b[0][lane], b[1][lane], b[2][lane]],
-                                });
-                            }
-                        }
+                        // The single-ray leaf test, so each ray keeps the same nearest hit.
+                        let mut nearer = |hit| {
+                            best[k] = Some(hit);
+                            Visit::Shrink
+                        };
+                        let watertight = TriangleTest::Watertight;
+                        let (ray, ready) = (&rays[k], &prepared[k]);
+                        self.test_block(ray, ready, block, watertight, &mut t[k], &mut nearer);
                     }
                 }
             }

@@ -216,7 +216,7 @@ impl Bvh {
     /// Tests a block's triangles in slot order, calling `on_hit` for each hit nearer than
     /// `t_max` (which it may shrink); true when `on_hit` says stop.
     #[inline(always)]
-    fn test_block(
+    pub(super) fn test_block(
         &self,
         ray: &Ray,
         prepared: &WatertightRay,
@@ -401,7 +401,7 @@ fn slab_axis_parallel(lo: [f32; 3], hi: [f32; 3], ray: &Ray, t_max: f32) -> Opti
     (near <= far * FAR_WIDENING).then_some(near)
 }
 
-enum Visit {
+pub(super) enum Visit {
     Stop,
     Shrink,
     Continue,

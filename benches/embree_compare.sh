@@ -48,7 +48,7 @@ rows = [
     # figure, key, higher is better, target ratio (smoothray / embree)
     ("single rays, Mrays/s", "mrays_per_s", True, 1.0),
     ("single rays, 1 thread", "mrays_per_s_1t", True, None),
-    ("packets (embree 16, ours 4)", "mrays_per_s_packet", True, 0.7),
+    ("packets (16 rays, both)", "mrays_per_s_packet", True, 0.7),
     ("build, ms", "build_ms", False, 1.5),
     ("peak memory, MB", "peak_memory_bytes", False, 1.5),
     ("hierarchy bytes / triangle", "accel_bytes_per_triangle", False, None),

@@ -136,24 +136,29 @@ pub fn trace_primary(bvh: &Bvh, eye: &Eye, width: u32, height: u32) -> Checksum 
     })
 }
 
-/// `trace_primary` with the coherent path: each tile walked in 2 × 2 blocks, four rays per
-/// walk of the tree (`Bvh::intersect4`). The checksum is the single-ray one.
+/// `trace_primary` with the coherent path: each tile walked in 4 × 4 blocks, sixteen rays per
+/// walk of the tree (`Bvh::intersect16`). The checksum is the single-ray one.
 pub fn trace_primary_packets(bvh: &Bvh, eye: &Eye, width: u32, height: u32) -> Checksum {
     by_tiles(width, height, |xs, ys, sum| {
-        for y in ys.clone().step_by(2) {
-            for x in xs.clone().step_by(2) {
+        for y in ys.clone().step_by(4) {
+            for x in xs.clone().step_by(4) {
                 // Pixels past the tile's edge repeat the block's first; not counted.
-                let pixels = [0, 1, 2, 3].map(|k: u32| {
-                    let (px, py) = (x + k % 2, y + k / 2);
-                    (xs.contains(&px) && ys.contains(&py)).then_some((px, py))
+                let pixels: [[Option<(u32, u32)>; 4]; 4] = std::array::from_fn(|row| {
+                    std::array::from_fn(|column| {
+                        let (px, py) = (x + column as u32, y + row as u32);
+                        (xs.contains(&px) && ys.contains(&py)).then_some((px, py))
+                    })
                 });
-                let rays = pixels.map(|p| {
-                    let (px, py) = p.unwrap_or((x, y));
-                    eye.ray(px, py, width, height)
+                let rays = pixels.map(|row| {
+                    row.map(|p| {
+                        let (px, py) = p.unwrap_or((x, y));
+                        eye.ray(px, py, width, height)
+                    })
                 });
-                for (p, h) in pixels.iter().zip(bvh.intersect4(&rays, f32::INFINITY)) {
+                let hits = bvh.intersect16(&rays, f32::INFINITY);
+                for (p, h) in pixels.as_flattened().iter().zip(hits.as_flattened()) {
                     if p.is_some() {
-                        sum.record(h);
+                        sum.record(*h);
                     }
                 }
             }
@@ -213,7 +218,7 @@ pub struct Throughput {
     pub mrays_per_s_1t: f64,
     /// Millions of rays per second, all threads (median pass).
     pub mrays_per_s: f64,
-    /// Millions of rays per second through the coherent path (2 × 2 packets), all threads.
+    /// Millions of rays per second through the coherent path (4 × 4 packets), all threads.
     pub mrays_per_s_packet: f64,
     /// Whether the packets found exactly the single rays' hits (the same checksum).
     pub packet_checksum_matches: bool,

@@ -198,3 +198,47 @@ fn leaves_split_to_fit_find_the_same_hits() {
         }
     }
 }
+
+/// Sixteen rays with different origins and directions (a tile of secondary rays, say) walk
+/// the tree together on interval bounds and still find exactly the single rays' hits. The
+/// bounds must cover every ray's own slab distances: dropping the spread of the origins (or
+/// of the directions) culls boxes some ray enters, and the hits differ.
+#[test]
+fn sixteen_ray_packets_with_spread_origins_find_the_single_rays_hits() {
+    use glam::Vec3;
+    use smoothray::trace::ray::Ray;
+    let (mesh, _) = mesh_with_triangles("bench-torus", 20_000).unwrap();
+    let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
+    // A small deterministic generator: the same rays on every run.
+    let mut state = 0x2545_f491_u32;
+    let mut uniform = move || {
+        state ^= state << 13;
+        state ^= state >> 17;
+        state ^= state << 5;
+        state as f32 / u32::MAX as f32 - 0.5
+    };
+    let (mut packets, mut hits) = (0, 0);
+    for spread in [0.0, 0.01, 0.1, 0.5] {
+        for _ in 0..200 {
+            let centre = Vec3::new(uniform(), uniform(), 4.0) * Vec3::new(2.0, 2.0, 1.0);
+            let aim = Vec3::new(uniform(), uniform(), uniform() * 0.4) * 1.5 - centre;
+            let rays: [[Ray; 4]; 4] = std::array::from_fn(|_| {
+                std::array::from_fn(|_| {
+                    let jitter = Vec3::new(uniform(), uniform(), uniform()) * spread;
+                    let turn = Vec3::new(uniform(), uniform(), uniform()) * 0.1;
+                    Ray::new(centre + jitter, aim + turn * aim.length())
+                })
+            });
+            let t_max = if uniform() > 0.0 { f32::INFINITY } else { 4.0 };
+            let single = rays.map(|row| row.map(|r| bvh.intersect(&r, t_max)));
+            assert_eq!(
+                bvh.intersect16(&rays, t_max),
+                single,
+                "spread {spread}, centre {centre}, aim {aim}"
+            );
+            packets += 1;
+            hits += single.as_flattened().iter().flatten().count();
+        }
+    }
+    assert!(hits > packets * 4, "{hits} hits in {packets} packets");
+}

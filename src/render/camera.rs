@@ -145,12 +145,43 @@ pub fn par_pixels<T: Send + Clone + Default>(
     out
 }
 
+/// Evaluates `tile(x, y)` for every 4 × 4 tile of pixels (its top left corner, rows of four
+/// in the answer) in parallel over bands of four rows. Past the image's right and bottom
+/// edges the tile's answers are dropped. Each pixel has one writer: the same bytes for one
+/// thread or many.
+pub fn par_tiles<T: Send + Clone + Default>(
+    width: u32,
+    height: u32,
+    label: &str,
+    tile: impl Fn(u32, u32) -> [[T; 4]; 4] + Sync,
+) -> Vec<T> {
+    let mut out = vec![T::default(); width as usize * height as usize];
+    let progress = Progress::new(height.div_ceil(4) as u64, label);
+    out.par_chunks_mut(4 * width.max(1) as usize)
+        .enumerate()
+        .for_each(|(band, rows)| {
+            let y = 4 * band as u32;
+            for x in (0..width).step_by(4) {
+                let answers = tile(x, y);
+                for (dy, line) in rows.chunks_mut(width as usize).enumerate() {
+                    let columns = (width - x).min(4) as usize;
+                    let start = x as usize;
+                    line[start..start + columns].clone_from_slice(&answers[dy][..columns]);
+                }
+            }
+            progress.inc();
+        });
+    progress.finish();
+    out
+}
+
 /// The most samples per axis traced in packets (the command line's limit).
 const MAX_PACKED_SAMPLES: u32 = 16;
 
 /// Renders `scene` with `samples × samples` stratified rays per pixel (1 = pixel centres).
-/// With an even number per axis, each 2 × 2 block of a pixel's camera rays is traced as one
-/// packet: the same image.
+/// Camera rays are traced in packets, the same image as one by one: each 4 × 4 tile's pixel
+/// centres (one sample), or each 2 × 2 block of a pixel's samples (an even number per axis;
+/// measured faster than a packet of four pixels' samples at two per axis).
 pub fn render(scene: &Scene, width: u32, height: u32, samples: u32) -> Framebuffer {
     let samples = samples.max(1);
     let weight = 1.0 / (samples * samples) as f32;
@@ -159,6 +190,27 @@ pub fn render(scene: &Scene, width: u32, height: u32, samples: u32) -> Framebuff
         let sy = y as f32 + (i as f32 + 0.5) / samples as f32;
         scene.camera.ray(sx, sy, width, height)
     };
+    if samples == 1 {
+        // Each 4 × 4 tile's pixel centres are one packet. Pixels past the edges repeat the
+        // image's last column or row (and are dropped).
+        let pixels = par_tiles(width, height, "render", |x, y| {
+            let rows: [[Ray; 4]; 4] = std::array::from_fn(|dy| {
+                std::array::from_fn(|dx| {
+                    let (px, py) = (x + dx as u32, y + dy as u32);
+                    ray(px.min(width - 1), py.min(height - 1), 0, 0)
+                })
+            });
+            // The sum of one sample, as below, so that the pixel is the same.
+            scene
+                .trace_rows(&rows)
+                .map(|row| row.map(|c| (Vec3::ZERO + c) * weight))
+        });
+        return Framebuffer {
+            width,
+            height,
+            pixels,
+        };
+    }
     let pixels = par_pixels(width, height, "render", |x, y| {
         let mut sum = Vec3::ZERO;
         if samples % 2 == 0 && samples <= MAX_PACKED_SAMPLES {

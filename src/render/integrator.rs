@@ -6,8 +6,9 @@
 
 use crate::render::material::Phong;
 use crate::render::props::sky;
-use crate::render::scene::{Scene, Shader};
+use crate::render::scene::{Light, Scene, Shader};
 use crate::render::surface_point::{gamma, world_point, Prim, SurfacePoint};
+use crate::trace::bvh::Bvh;
 use crate::trace::ray::{offset_ray_origin, Ray};
 use crate::trace::triangle::{intersect_watertight, WatertightRay};
 use crate::trace::world::WorldHit;
@@ -93,19 +94,126 @@ impl Scene {
     /// one walk of the hierarchy (`Bvh::intersect4`): the same as four calls of `trace`, bit
     /// for bit. Worlds that are not a triangle mesh trace the rays one by one.
     pub fn trace4(&self, rays: &[Ray; 4]) -> [Vec3; 4] {
+        let [colours] = self.trace_rows(std::array::from_ref(rays));
+        colours
+    }
+
+    /// `trace4` for `G` rows of four camera rays (a 4 × 4 tile: `G` = 4): one walk for all
+    /// their hits, and one per light for the shadow rays from those hits
+    /// (`Bvh::occluded_rows`). The same as calls of `trace`, bit for bit.
+    pub fn trace_rows<const G: usize>(&self, rows: &[[Ray; 4]; G]) -> [[Vec3; 4]; G] {
         let Some(bvh) = self.world.bvh() else {
-            return rays.each_ref().map(|r| self.trace(r));
+            return rows
+                .each_ref()
+                .map(|row| row.each_ref().map(|r| self.trace(r)));
         };
-        let hits = bvh.intersect4(rays, f32::INFINITY);
-        let mut out = [Vec3::ZERO; 4];
-        for (k, ray) in rays.iter().enumerate() {
-            let log = &mut PathLog::default();
-            // A camera ray leaves nothing, so nothing is excluded: the hit `nearest` would find.
-            let mesh_hit = hits[k].map(WorldHit::Triangle);
-            let nearest = self.nearest_given(ray, None, log, mesh_hit);
-            out[k] = self.radiance_at(ray, 0, nearest, log);
+        let hits = bvh.intersect_rows(rows, f32::INFINITY);
+        // A camera ray leaves nothing, so nothing is excluded: the hit `nearest` would find.
+        let surfaces: [[Surface; 4]; G] = std::array::from_fn(|g| {
+            std::array::from_fn(|r| {
+                let mesh_hit = hits[g][r].map(WorldHit::Triangle);
+                let nearest =
+                    self.nearest_given(&rows[g][r], None, &mut PathLog::default(), mesh_hit);
+                self.surface(&rows[g][r], nearest)
+            })
+        });
+        let origins = surfaces.each_ref().map(|row| {
+            row.each_ref().map(|s| match s {
+                Surface::Lit(sp, _) => self.shadow_origin(sp),
+                Surface::Shown(_) => Vec3::ZERO,
+            })
+        });
+        let blocked = self.mesh_shadows(bvh, &surfaces, &origins);
+        std::array::from_fn(|g| {
+            std::array::from_fn(|r| {
+                let (ray, log) = (&rows[g][r], &mut PathLog::default());
+                match &surfaces[g][r] {
+                    Surface::Shown(colour) => *colour,
+                    Surface::Lit(sp, m) => {
+                        let local = match &blocked {
+                            Some(blocked) => {
+                                let origin = origins[g][r];
+                                self.shade_given(sp, origin, ray, m, log, |light, shadow, d| {
+                                    self.props_block(shadow, d, sp.prim)
+                                        || blocked[light][g] & (1 << r) != 0
+                                })
+                            }
+                            None => self.shade(sp, ray, m, log),
+                        };
+                        self.mirrored(ray, 0, sp, m, local, log)
+                    }
+                }
+            })
+        })
+    }
+
+    /// For each light (bit `r` of row `g`), whether the mesh blocks the shadow ray from the
+    /// surface `surfaces[g][r]` to it, the rays toward one light traced as one packet; `None`
+    /// where shadow rays are not traced this way (more lights than `MAX_PACKED_LIGHTS`, or the
+    /// acne oracle's exclusions).
+    fn mesh_shadows<const G: usize>(
+        &self,
+        bvh: &Bvh,
+        surfaces: &[[Surface; 4]; G],
+        origins: &[[Vec3; 4]; G],
+    ) -> Option<[[u32; G]; MAX_PACKED_LIGHTS]> {
+        if self.lights.len() > MAX_PACKED_LIGHTS || self.integrator.exclude_own {
+            return None;
         }
-        out
+        let mut blocked = [[0; G]; MAX_PACKED_LIGHTS];
+        for (light, blocked) in self.lights.iter().zip(&mut blocked) {
+            let mut rays = [[Ray::new(Vec3::ZERO, Vec3::Z); 4]; G];
+            let mut distances = [[0.0; 4]; G];
+            let mut active = [0; G];
+            for g in 0..G {
+                for r in 0..4 {
+                    let Surface::Lit(sp, _) = &surfaces[g][r] else {
+                        continue;
+                    };
+                    if let Some((shadow, distance)) = self.shadow_ray(sp, origins[g][r], light) {
+                        (rays[g][r], distances[g][r]) = (shadow, distance);
+                        active[g] |= 1 << r;
+                    }
+                }
+            }
+            *blocked = bvh.occluded_rows(&rays, &distances, active);
+        }
+        Some(blocked)
+    }
+
+    /// What `ray` shows where it meets `nearest`: a colour (the sky, or a shader that is not
+    /// lit), or a surface point to light and its material.
+    fn surface(&self, ray: &Ray, nearest: Option<Nearest>) -> Surface {
+        let Some(nearest) = nearest else {
+            return Surface::Shown(sky(ray.direction));
+        };
+        match nearest {
+            Nearest::World(hit) => {
+                let sp = world_point(&self.world, &hit, ray, &self.normals);
+                if self.shader == Shader::FaceNormalColor {
+                    // The raw face normal, unflipped: inward faces show their true colour.
+                    let n = if sp.front_face {
+                        sp.geometric_normal
+                    } else {
+                        -sp.geometric_normal
+                    };
+                    return Surface::Shown((n + Vec3::ONE) * 0.5);
+                }
+                Surface::Lit(sp, self.material)
+            }
+            Nearest::Sphere(i, t) => {
+                let s = &self.props.spheres[i];
+                Surface::Lit(s.surface_point(ray, t, i), s.material)
+            }
+            Nearest::Ground(t) => {
+                let g = self
+                    .props
+                    .ground
+                    .expect("a ground distance comes from a ground");
+                let (sp, m) = g.surface_point(ray, t);
+                Surface::Lit(sp, m)
+            }
+        }
     }
 
     /// `radiance` once the first thing the ray meets is known.
@@ -116,37 +224,25 @@ impl Scene {
         nearest: Option<Nearest>,
         log: &mut PathLog,
     ) -> Vec3 {
-        let Some(nearest) = nearest else {
-            return sky(ray.direction);
-        };
-        // Make the hit a surface point, and find its material.
-        let (sp, material) = match nearest {
-            Nearest::World(hit) => {
-                let sp = world_point(&self.world, &hit, ray, &self.normals);
-                if self.shader == Shader::FaceNormalColor {
-                    // The raw face normal, unflipped: inward faces show their true colour.
-                    let n = if sp.front_face {
-                        sp.geometric_normal
-                    } else {
-                        -sp.geometric_normal
-                    };
-                    return (n + Vec3::ONE) * 0.5;
-                }
-                (sp, self.material)
+        match self.surface(ray, nearest) {
+            Surface::Shown(colour) => colour,
+            Surface::Lit(sp, material) => {
+                let local = self.shade(&sp, ray, &material, log);
+                self.mirrored(ray, depth, &sp, &material, local, log)
             }
-            Nearest::Sphere(i, t) => {
-                let s = &self.props.spheres[i];
-                (s.surface_point(ray, t, i), s.material)
-            }
-            Nearest::Ground(t) => {
-                let g = self
-                    .props
-                    .ground
-                    .expect("a ground distance comes from a ground");
-                g.surface_point(ray, t)
-            }
-        };
-        let local = self.shade(&sp, ray, &material, log);
+        }
+    }
+
+    /// The lit colour `local` at `sp`, blended with what the mirror reflection sees.
+    fn mirrored(
+        &self,
+        ray: &Ray,
+        depth: u32,
+        sp: &SurfacePoint,
+        material: &Phong,
+        local: Vec3,
+        log: &mut PathLog,
+    ) -> Vec3 {
         if material.reflectance <= 0.0 {
             return local;
         }
@@ -249,27 +345,56 @@ impl Scene {
 
     /// Phong lighting at a surface point: ambient plus each light it can see.
     fn shade(&self, sp: &SurfacePoint, ray: &Ray, m: &Phong, log: &mut PathLog) -> Vec3 {
+        self.shade_given(
+            sp,
+            self.shadow_origin(sp),
+            ray,
+            m,
+            log,
+            |_, shadow, distance| self.occluded(shadow, distance, sp.prim),
+        )
+    }
+
+    /// `shade`, with shadow rays from `origin` (`shadow_origin(sp)`) and `occluded(light,
+    /// shadow ray, distance)` answering whether the one toward light number `light` is blocked.
+    fn shade_given(
+        &self,
+        sp: &SurfacePoint,
+        origin: Vec3,
+        ray: &Ray,
+        m: &Phong,
+        log: &mut PathLog,
+        occluded: impl Fn(usize, &Ray, f32) -> bool,
+    ) -> Vec3 {
         let to_eye = -ray.direction.normalize();
         let mut color = m.ambient * m.color;
-        let origin = self.shadow_origin(sp);
-        for light in &self.lights {
-            // Lit as seen from the hit itself; only the shadow ray leaves from `origin`.
-            let l = (light.position - sp.position).normalize();
-            if sp.shading_normal.dot(l) <= 0.0 || self.self_shadowed(sp, l) {
+        for (i, light) in self.lights.iter().enumerate() {
+            let Some((shadow, distance)) = self.shadow_ray(sp, origin, light) else {
                 continue;
-            }
-            let to_light = light.position - origin;
-            let distance = to_light.length();
-            let shadow = Ray::new(origin, to_light / distance);
+            };
             if self.integrator.count_own && self.blocks_itself(&shadow, distance, sp.prim) {
                 log.own_met += 1;
             }
-            if self.occluded(&shadow, distance, sp.prim) {
+            if occluded(i, &shadow, distance) {
                 continue;
             }
+            // Lit as seen from the hit itself; only the shadow ray leaves from `origin`.
+            let l = (light.position - sp.position).normalize();
             color += m.direct(sp.shading_normal, l, to_eye) * light.intensity;
         }
         color
+    }
+
+    /// The shadow ray from `origin` (`shadow_origin(sp)`) to `light`, and the distance to the
+    /// light; `None` where the surface faces away from the light, which then adds nothing.
+    fn shadow_ray(&self, sp: &SurfacePoint, origin: Vec3, light: &Light) -> Option<(Ray, f32)> {
+        let l = (light.position - sp.position).normalize();
+        if sp.shading_normal.dot(l) <= 0.0 || self.self_shadowed(sp, l) {
+            return None;
+        }
+        let to_light = light.position - origin;
+        let distance = to_light.length();
+        Some((Ray::new(origin, to_light / distance), distance))
     }
 
     /// Whether the flat facet itself faces away from the light `l`: then a shadow ray from
@@ -315,17 +440,32 @@ impl Scene {
     /// Whether the mesh, a sphere or the ground blocks `ray` (leaving `leaving`) before
     /// `distance`. With `exclude_own`, `leaving` itself never does.
     pub fn occluded(&self, ray: &Ray, distance: f32, leaving: Prim) -> bool {
+        let (t_min, exclude) = self.own_exclusion(ray.origin, Some(leaving));
+        self.props_block(ray, distance, leaving)
+            || self.world.occluded(ray, t_min, distance, exclude)
+    }
+
+    /// Whether the ground or a sphere blocks `ray` (leaving `leaving`) before `distance`.
+    fn props_block(&self, ray: &Ray, distance: f32, leaving: Prim) -> bool {
         let exclude_own = self.integrator.exclude_own;
         let ground = self.props.ground.is_some_and(|g| {
             ray.origin.y > g.height && g.distance(ray).is_some_and(|t| t < distance)
         });
-        let sphere = self.props.spheres.iter().enumerate().any(|(i, s)| {
-            !(exclude_own && leaving == Prim::Sphere(i)) && s.intersect(ray, distance).is_some()
-        });
-        let (t_min, exclude) = self.own_exclusion(ray.origin, Some(leaving));
-        ground || sphere || self.world.occluded(ray, t_min, distance, exclude)
+        ground
+            || self.props.spheres.iter().enumerate().any(|(i, s)| {
+                !(exclude_own && leaving == Prim::Sphere(i)) && s.intersect(ray, distance).is_some()
+            })
     }
 }
+
+/// What a ray shows where it meets something: a colour already, or a surface point to light.
+enum Surface {
+    Shown(Vec3),
+    Lit(SurfacePoint, Phong),
+}
+
+/// The most lights whose shadow rays a tile traces as packets (scenes here have one or two).
+const MAX_PACKED_LIGHTS: usize = 4;
 
 /// The acne oracle's neighbourhood of a point on the exact surface, as a fraction of the
 /// object's size: secondary rays that hit the world nearer than this to where they start are

@@ -200,11 +200,12 @@ fn leaves_split_to_fit_find_the_same_hits() {
 }
 
 /// Sixteen rays with different origins and directions (a tile of secondary rays, say) walk
-/// the tree together on interval bounds and still find exactly the single rays' hits. The
-/// bounds must cover every ray's own slab distances: dropping the spread of the origins (or
-/// of the directions) culls boxes some ray enters, and the hits differ.
+/// the tree together on interval bounds and still find exactly the single rays' hits, and as
+/// shadow rays (each its own distance, some left out) the single rays' answers. The bounds
+/// must cover every ray's own slab distances: dropping the spread of the origins (or of the
+/// directions) culls boxes some ray enters, and the hits differ.
 #[test]
-fn sixteen_ray_packets_with_spread_origins_find_the_single_rays_hits() {
+fn sixteen_ray_packets_with_spread_origins_find_the_single_rays_hits_and_shadows() {
     use glam::Vec3;
     use smoothray::trace::ray::Ray;
     let (mesh, _) = mesh_with_triangles("bench-torus", 20_000).unwrap();
@@ -217,7 +218,7 @@ fn sixteen_ray_packets_with_spread_origins_find_the_single_rays_hits() {
         state ^= state << 5;
         state as f32 / u32::MAX as f32 - 0.5
     };
-    let (mut packets, mut hits) = (0, 0);
+    let (mut packets, mut hits, mut blocked) = (0, 0, 0);
     for spread in [0.0, 0.01, 0.1, 0.5] {
         for _ in 0..200 {
             let centre = Vec3::new(uniform(), uniform(), 4.0) * Vec3::new(2.0, 2.0, 1.0);
@@ -236,9 +237,31 @@ fn sixteen_ray_packets_with_spread_origins_find_the_single_rays_hits() {
                 single,
                 "spread {spread}, centre {centre}, aim {aim}"
             );
+            // The same rays as shadow rays, each with its own distance, some not traced.
+            let distances = rays.map(|row| row.map(|_| 2.0 + 4.0 * (uniform() + 0.5)));
+            let active = [0, 1, 2, 3].map(|_| ((uniform() + 0.5) * 16.0) as u32 & 15);
+            let occluded: [u32; 4] = std::array::from_fn(|g| {
+                (0..4)
+                    .filter(|&r| active[g] & (1 << r) != 0)
+                    .filter(|&r| bvh.occluded(&rays[g][r], distances[g][r]))
+                    .fold(0, |mask, r| mask | 1 << r)
+            });
+            assert_eq!(
+                bvh.occluded_rows(&rays, &distances, active),
+                occluded,
+                "shadow rays: spread {spread}, centre {centre}, aim {aim}, active {active:?}"
+            );
             packets += 1;
+            blocked += occluded
+                .iter()
+                .map(|m| m.count_ones() as usize)
+                .sum::<usize>();
             hits += single.as_flattened().iter().flatten().count();
         }
     }
     assert!(hits > packets * 4, "{hits} hits in {packets} packets");
+    assert!(
+        blocked > packets,
+        "{blocked} shadow rays blocked in {packets} packets"
+    );
 }

@@ -292,3 +292,60 @@ proptest! {
         prop_assert!(sphere.intersect(&beside, f32::INFINITY).is_none());
     }
 }
+
+/// Renders trace camera rays in packets (4 × 4 tiles of pixel centres; 2 × 2 blocks of a
+/// pixel's samples), their shadow rays toward each light too: the image must be the one
+/// traced ray by ray, bit for bit, on scenes with a mirror, props, a ground, the acne
+/// oracle's exclusions and the face-colour shader, at sizes that leave partial tiles.
+#[test]
+fn packet_renders_are_the_ray_by_ray_image() {
+    use smoothray::render::scene::{Scene, Shader};
+    let one_by_one = |s: &Scene, w: u32, h: u32, samples: u32| -> Vec<glam::Vec3> {
+        let n = samples as f32;
+        (0..w * h)
+            .map(|p| {
+                let (x, y) = (p % w, p / w);
+                let mut sum = glam::Vec3::ZERO;
+                for i in 0..samples {
+                    for j in 0..samples {
+                        let (sx, sy) = (
+                            x as f32 + (j as f32 + 0.5) / n,
+                            y as f32 + (i as f32 + 0.5) / n,
+                        );
+                        sum += s.trace(&s.camera.ray(sx, sy, w, h));
+                    }
+                }
+                sum * (1.0 / (samples * samples) as f32)
+            })
+            .collect()
+    };
+    let mut oracle = scene(teapot(), false, 0.5, DEFAULT_DEPTH);
+    oracle.integrator.exclude_own = true;
+    let mut face_colours = Scene::standard(teapot());
+    face_colours.shader = Shader::FaceNormalColor;
+    let scenes = [
+        (
+            "mirror teapot, props",
+            scene(teapot(), true, 0.8, DEFAULT_DEPTH),
+        ),
+        ("flat teapot", Scene::standard(teapot())),
+        ("acne oracle", oracle),
+        ("face colours", face_colours),
+    ];
+    for (name, s) in &scenes {
+        for (w, h, samples) in [(37, 29, 1), (18, 13, 2)] {
+            let image = render(s, w, h, samples);
+            let expected = one_by_one(s, w, h, samples);
+            let differ = image
+                .pixels
+                .iter()
+                .zip(&expected)
+                .filter(|(a, b)| a != b)
+                .count();
+            assert_eq!(
+                differ, 0,
+                "{name}, {w}x{h}, {samples} samples: pixels differ"
+            );
+        }
+    }
+}

@@ -70,17 +70,18 @@ impl Interval {
     fn new(groups: &[Lanes]) -> Option<(Interval, usize)> {
         let (o, i) = (&groups[0].origin, &groups[0].inv_dir);
         let (mut o_lo, mut o_hi, mut i_lo, mut i_hi) = (*o, *o, *i, *i);
-        let mut usable = true;
+        // Lanes whose origin and inverse direction are finite (x · 0 = 0), the latter non-zero.
+        let mut usable = Vec4::ZERO.cmpeq(Vec4::ZERO);
         for g in groups {
             for k in 0..3 {
                 (o_lo[k], o_hi[k]) = (o_lo[k].min(g.origin[k]), o_hi[k].max(g.origin[k]));
                 (i_lo[k], i_hi[k]) = (i_lo[k].min(g.inv_dir[k]), i_hi[k].max(g.inv_dir[k]));
-                let size = g.inv_dir[k].abs();
-                usable &= g.origin[k].is_finite()
-                    && size.cmpgt(Vec4::ZERO).all()
-                    && size.cmplt(Vec4::INFINITY).all();
+                let (o, i) = (g.origin[k], g.inv_dir[k]);
+                usable &=
+                    (o * 0.0).cmpeq(Vec4::ZERO) & (i * 0.0).cmpeq(Vec4::ZERO) & i.cmpne(Vec4::ZERO);
             }
         }
+        let usable = usable.all();
         let negative = [0, 1, 2].map(|k| i_hi[k].cmplt(Vec4::ZERO).all());
         let positive = [0, 1, 2].map(|k| i_lo[k].cmpgt(Vec4::ZERO).all());
         if !usable || (0..3).any(|k| negative[k] == positive[k]) {
@@ -165,9 +166,7 @@ impl Bvh {
     /// four calls of `intersect`. Rays that do not agree on the sign of every direction
     /// component, or run parallel to an axis, are traced one by one.
     pub fn intersect4(&self, rays: &[Ray; PACKET], t_max: f32) -> [Option<Hit>; PACKET] {
-        let mut hits = [None; PACKET];
-        let (groups, out) = (std::array::from_ref(rays), std::array::from_mut(&mut hits));
-        self.intersect_groups(groups, t_max, out);
+        let [hits] = self.intersect_rows(std::array::from_ref(rays), t_max);
         hits
     }
 
@@ -177,61 +176,132 @@ impl Bvh {
         rows: &[[Ray; PACKET]; PACKET],
         t_max: f32,
     ) -> [[Option<Hit>; PACKET]; PACKET] {
-        let mut hits = [[None; PACKET]; PACKET];
-        self.intersect_groups(rows, t_max, &mut hits);
-        hits
+        self.intersect_rows(rows, t_max)
     }
 
-    /// The nearest hits of `G` groups of rays into `hits`.
-    #[inline(always)]
-    fn intersect_groups<const G: usize>(
+    /// `intersect4` for `G` rows of four rays: one walk for them all.
+    pub fn intersect_rows<const G: usize>(
         &self,
-        groups: &[[Ray; PACKET]; G],
+        rows: &[[Ray; PACKET]; G],
         t_max: f32,
-        hits: &mut [[Option<Hit>; PACKET]; G],
-    ) {
-        let lanes = groups.each_ref().map(Lanes::new);
-        let bounds = Interval::new(&lanes).filter(|_| !self.nodes.is_empty());
-        let Some((interval, octant)) = bounds else {
-            for (group, hits) in groups.iter().zip(hits.iter_mut()) {
-                *hits = group.each_ref().map(|r| self.intersect(r, t_max));
-            }
-            return;
+    ) -> [[Option<Hit>; PACKET]; G] {
+        let mut best = [[None; PACKET]; G];
+        let mut t = [[t_max; PACKET]; G];
+        let walked = self.walk_packet(rows, &mut t, |g, r, hit| {
+            best[g][r] = Some(hit);
+            Visit::Shrink
+        });
+        if !walked {
+            return rows
+                .each_ref()
+                .map(|row| row.each_ref().map(|r| self.intersect(r, t_max)));
+        }
+        best
+    }
+
+    /// For `G` rows of four rays, whether anything blocks ray `r` of row `g` before
+    /// `t_max[g][r]` (bit `r` of answer `g`), the same as calls of `occluded`: shadow rays
+    /// from a tile's hits toward one light. Only the rays in `active` (a bit per ray) are
+    /// traced; the others answer false.
+    pub fn occluded_rows<const G: usize>(
+        &self,
+        rows: &[[Ray; PACKET]; G],
+        t_max: &[[f32; PACKET]; G],
+        active: [u32; G],
+    ) -> [u32; G] {
+        let Some(first) = (0..G * PACKET).find(|&i| active[i / PACKET] & (1 << (i % PACKET)) != 0)
+        else {
+            return [0; G];
+        };
+        // Inactive rays repeat an active one, so that they leave the packet's bounds alone.
+        let stand_in = rows[first / PACKET][first % PACKET];
+        let rows: [[Ray; PACKET]; G] = std::array::from_fn(|g| {
+            std::array::from_fn(|r| match active[g] & (1 << r) {
+                0 => stand_in,
+                _ => rows[g][r],
+            })
+        });
+        let mut blocked = [0; G];
+        let mut t: [[f32; PACKET]; G] = std::array::from_fn(|g| {
+            std::array::from_fn(|r| match active[g] & (1 << r) {
+                0 => f32::NEG_INFINITY,
+                _ => t_max[g][r],
+            })
+        });
+        let walked = self.walk_packet(&rows, &mut t, |g, r, _| {
+            blocked[g] |= 1 << r;
+            Visit::Stop
+        });
+        if !walked {
+            return std::array::from_fn(|g| {
+                (0..PACKET)
+                    .filter(|&r| {
+                        active[g] & (1 << r) != 0 && self.occluded(&rows[g][r], t_max[g][r])
+                    })
+                    .fold(0, |mask, r| mask | 1 << r)
+            });
+        }
+        blocked
+    }
+
+    /// One walk of the tree for `G` rows of rays, calling `on_hit(g, r, hit)` for each
+    /// triangle ray `r` of row `g` hits nearer than its `t[g][r]`. A `Shrink` answer lowers
+    /// that `t`; a `Stop` answer ends the ray's walk and sets it to -∞ (as a ray that starts
+    /// with -∞ never walks). False, having done nothing, when the rays cannot share a walk
+    /// (see `Interval::new`).
+    #[inline(always)]
+    fn walk_packet<const G: usize>(
+        &self,
+        rows: &[[Ray; PACKET]; G],
+        t: &mut [[f32; PACKET]; G],
+        on_hit: impl FnMut(usize, usize, Hit) -> Visit,
+    ) -> bool {
+        let lanes = rows.each_ref().map(Lanes::new);
+        let Some((interval, octant)) = Interval::new(&lanes).filter(|_| !self.nodes.is_empty())
+        else {
+            return false;
         };
         let packet = Packet {
-            groups,
+            rows,
             lanes: &lanes,
             interval: &interval,
             octant,
         };
         if self.depth <= SHALLOW {
-            self.intersect_on(&mut [Pending::ROOT; 3 * SHALLOW], &packet, t_max, hits)
+            self.walk_packet_on(&mut [Pending::ROOT; 3 * SHALLOW], &packet, t, on_hit);
         } else {
-            self.intersect_on(&mut [Pending::ROOT; 3 * DEEPEST], &packet, t_max, hits)
+            self.walk_packet_on(&mut [Pending::ROOT; 3 * DEEPEST], &packet, t, on_hit);
         }
+        true
     }
 
-    /// The walk of a coherent packet, with `stack` (three entries per level).
+    /// `walk_packet` of coherent rays, with `stack` (three entries per level).
     #[inline(always)]
-    fn intersect_on<const G: usize, const N: usize>(
+    fn walk_packet_on<const G: usize, const N: usize>(
         &self,
         stack: &mut [Pending; N],
         packet: &Packet<G>,
-        t_max: f32,
-        best: &mut [[Option<Hit>; PACKET]; G],
+        t: &mut [[f32; PACKET]; G],
+        mut on_hit: impl FnMut(usize, usize, Hit) -> Visit,
     ) {
         let Packet {
-            groups,
+            rows,
             lanes,
             interval,
             octant,
         } = packet;
-        let prepared = groups
+        let prepared = rows
             .each_ref()
             .map(|g| g.each_ref().map(WatertightRay::new));
-        let mut t = [[t_max; PACKET]; G];
-        // The farthest of the rays' nearest hits: the packet culls nothing nearer.
-        let mut t_far = t_max;
+        // The farthest of the active rays' nearest hits: the packet culls nothing nearer.
+        // The farthest of the rays' nearest hits: the packet culls nothing nearer. A ray
+        // whose walk is over has t = -∞, so it enters no box and counts for nothing here.
+        let farthest = |t: &[[f32; PACKET]; G]| {
+            t.iter()
+                .fold(Vec4::NEG_INFINITY, |far, t| far.max(Vec4::from_array(*t)))
+                .max_element()
+        };
+        let mut t_far = farthest(t);
         let mut depth = 0usize;
         let mut current = Pending::ROOT;
         loop {
@@ -270,30 +340,28 @@ impl Bvh {
                     while rays_in != 0 {
                         let r = rays_in.trailing_zeros() as usize;
                         rays_in &= rays_in - 1;
-                        let mut nearer = |hit| {
-                            best[g][r] = Some(hit);
-                            Visit::Shrink
-                        };
-                        let (ray, ready) = (&groups[g][r], &prepared[g][r]);
-                        let watertight = TriangleTest::Watertight;
+                        let (ray, ready) = (&rows[g][r], &prepared[g][r]);
+                        let mut answer = |hit| on_hit(g, r, hit);
                         for block in blocks {
-                            self.test_block(
+                            let watertight = TriangleTest::Watertight;
+                            if self.test_block(
                                 ray,
                                 ready,
                                 block,
                                 watertight,
                                 &mut t[g][r],
-                                &mut nearer,
-                            );
+                                &mut answer,
+                            ) {
+                                t[g][r] = f32::NEG_INFINITY;
+                                break;
+                            }
                         }
                     }
                 }
-                t_far = t
-                    .iter()
-                    .fold(Vec4::splat(f32::NEG_INFINITY), |a, t| {
-                        a.max(Vec4::from_array(*t))
-                    })
-                    .max_element();
+                t_far = farthest(t);
+                if t_far == f32::NEG_INFINITY {
+                    return;
+                }
             }
             // Pop the next child some ray may still enter before its nearest hit.
             loop {
@@ -310,10 +378,10 @@ impl Bvh {
     }
 }
 
-/// A coherent packet: its rays in groups, each group's lanes, the bounds of them all, and
+/// A coherent packet: its rays in rows, each row's lanes, the bounds of them all, and
 /// their octant.
 struct Packet<'p, const G: usize> {
-    groups: &'p [[Ray; PACKET]; G],
+    rows: &'p [[Ray; PACKET]; G],
     lanes: &'p [Lanes; G],
     interval: &'p Interval,
     octant: usize,

@@ -102,18 +102,31 @@ impl Scene {
     /// their hits, and one per light for the shadow rays from those hits
     /// (`Bvh::occluded_rows`). The same as calls of `trace`, bit for bit.
     pub fn trace_rows<const G: usize>(&self, rows: &[[Ray; 4]; G]) -> [[Vec3; 4]; G] {
+        self.trace_rows_logged(rows)
+            .map(|row| row.map(|(colour, _)| colour))
+    }
+
+    /// `trace_rows`, with what each ray's secondary rays did: the same as calls of
+    /// `trace_logged`.
+    pub fn trace_rows_logged<const G: usize>(
+        &self,
+        rows: &[[Ray; 4]; G],
+    ) -> [[(Vec3, PathLog); 4]; G] {
         let Some(bvh) = self.world.bvh() else {
-            return rows
-                .each_ref()
-                .map(|row| row.each_ref().map(|r| self.trace(r)));
+            return rows.each_ref().map(|row| {
+                row.each_ref().map(|r| {
+                    let mut log = PathLog::default();
+                    (self.trace_logged(r, &mut log), log)
+                })
+            });
         };
         let hits = bvh.intersect_rows(rows, f32::INFINITY);
+        let mut logs = [[PathLog::default(); 4]; G];
         // A camera ray leaves nothing, so nothing is excluded: the hit `nearest` would find.
         let surfaces: [[Surface; 4]; G] = std::array::from_fn(|g| {
             std::array::from_fn(|r| {
                 let mesh_hit = hits[g][r].map(WorldHit::Triangle);
-                let nearest =
-                    self.nearest_given(&rows[g][r], None, &mut PathLog::default(), mesh_hit);
+                let nearest = self.nearest_given(&rows[g][r], None, &mut logs[g][r], mesh_hit);
                 self.surface(&rows[g][r], nearest)
             })
         });
@@ -126,23 +139,31 @@ impl Scene {
         let blocked = self.mesh_shadows(bvh, &surfaces, &origins);
         std::array::from_fn(|g| {
             std::array::from_fn(|r| {
-                let (ray, log) = (&rows[g][r], &mut PathLog::default());
-                match &surfaces[g][r] {
+                let (ray, mut log) = (&rows[g][r], logs[g][r]);
+                let colour = match &surfaces[g][r] {
                     Surface::Shown(colour) => *colour,
                     Surface::Lit(sp, m) => {
                         let local = match &blocked {
                             Some(blocked) => {
                                 let origin = origins[g][r];
-                                self.shade_given(sp, origin, ray, m, log, |light, shadow, d| {
-                                    self.props_block(shadow, d, sp.prim)
-                                        || blocked[light][g] & (1 << r) != 0
-                                })
+                                self.shade_given(
+                                    sp,
+                                    origin,
+                                    ray,
+                                    m,
+                                    &mut log,
+                                    |light, shadow, d| {
+                                        self.props_block(shadow, d, sp.prim)
+                                            || blocked[light][g] & (1 << r) != 0
+                                    },
+                                )
                             }
-                            None => self.shade(sp, ray, m, log),
+                            None => self.shade(sp, ray, m, &mut log),
                         };
-                        self.mirrored(ray, 0, sp, m, local, log)
+                        self.mirrored(ray, 0, sp, m, local, &mut log)
                     }
-                }
+                };
+                (colour, log)
             })
         })
     }

@@ -140,25 +140,26 @@ pub fn trace_primary(bvh: &Bvh, eye: &Eye, width: u32, height: u32) -> Checksum 
 /// walk of the tree (`Bvh::intersect16`). The checksum is the single-ray one.
 pub fn trace_primary_packets(bvh: &Bvh, eye: &Eye, width: u32, height: u32) -> Checksum {
     by_tiles(width, height, |xs, ys, sum| {
+        let inside = |px: u32, py: u32| xs.contains(&px) && ys.contains(&py);
         for y in ys.clone().step_by(4) {
             for x in xs.clone().step_by(4) {
-                // Pixels past the tile's edge repeat the block's first; not counted.
-                let pixels: [[Option<(u32, u32)>; 4]; 4] = std::array::from_fn(|row| {
-                    std::array::from_fn(|column| {
-                        let (px, py) = (x + column as u32, y + row as u32);
-                        (xs.contains(&px) && ys.contains(&py)).then_some((px, py))
-                    })
-                });
-                let rays = pixels.map(|row| {
-                    row.map(|p| {
-                        let (px, py) = p.unwrap_or((x, y));
-                        eye.ray(px, py, width, height)
-                    })
-                });
+                let mut rays = [[Ray::new(Vec3::ZERO, Vec3::Z); 4]; 4];
+                for (dy, row) in (0u32..).zip(&mut rays) {
+                    for (dx, ray) in (0u32..).zip(row) {
+                        // Pixels past the tile's edge repeat the block's first; not counted.
+                        let (px, py) = match inside(x + dx, y + dy) {
+                            true => (x + dx, y + dy),
+                            false => (x, y),
+                        };
+                        *ray = eye.ray(px, py, width, height);
+                    }
+                }
                 let hits = bvh.intersect16(&rays, f32::INFINITY);
-                for (p, h) in pixels.as_flattened().iter().zip(hits.as_flattened()) {
-                    if p.is_some() {
-                        sum.record(*h);
+                for (dy, row) in (0u32..).zip(&hits) {
+                    for (dx, hit) in (0u32..).zip(row) {
+                        if inside(x + dx, y + dy) {
+                            sum.record(*hit);
+                        }
                     }
                 }
             }

@@ -13,7 +13,7 @@ use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
 use crate::io::files::{beside, write_image};
 use crate::io::picture::{difference_heatmap, side_by_side};
-use crate::render::camera::{encode_srgb, par_pixels, par_tiles, render};
+use crate::render::camera::{encode_srgb, par_pixels, par_tiles, render, tile_rays};
 use crate::render::integrator::{
     bend_above, reflect, PathLog, RayOffset, Terminator, DEFAULT_DEPTH, NAIVE_EPSILON,
 };
@@ -21,7 +21,6 @@ use crate::render::material::Phong;
 use crate::render::props::Sphere;
 use crate::render::scene::{framing_camera, Light, Scene};
 use crate::render::surface_point::Interpolation;
-use crate::trace::ray::Ray;
 use glam::Vec3;
 use image::RgbImage;
 
@@ -176,17 +175,9 @@ pub const TERMINATOR_HANIKA: Golden = Golden {
 /// image and what each pixel's path did.
 pub fn render_logged(scene: &Scene, width: u32, height: u32) -> (RgbImage, Vec<PathLog>) {
     let traced = par_tiles(width, height, "render", |x, y| {
-        // Pixels past the edges repeat the last column or row (and are dropped).
-        let rows: [[Ray; 4]; 4] = std::array::from_fn(|dy| {
-            std::array::from_fn(|dx| {
-                let (px, py) = (
-                    (x + dx as u32).min(width - 1),
-                    (y + dy as u32).min(height - 1),
-                );
-                scene
-                    .camera
-                    .ray(px as f32 + 0.5, py as f32 + 0.5, width, height)
-            })
+        let rows = tile_rays(x, y, width, height, |px, py| {
+            let (sx, sy) = (px as f32 + 0.5, py as f32 + 0.5);
+            scene.camera.ray(sx, sy, width, height)
         });
         scene.trace_rows_logged(&rows)
     });

@@ -175,6 +175,25 @@ pub fn par_tiles<T: Send + Clone + Default>(
     out
 }
 
+/// The rays `ray(x, y)` of the 4 × 4 tile at (`x`, `y`), row by row. Pixels past the image's
+/// edges repeat its last column or row (their answers are dropped). Plain loops: the compiler
+/// left nested array closures as calls, which cost as much as tracing the rays.
+pub fn tile_rays(
+    x: u32,
+    y: u32,
+    width: u32,
+    height: u32,
+    ray: impl Fn(u32, u32) -> Ray,
+) -> [[Ray; 4]; 4] {
+    let mut rows = [[Ray::new(Vec3::ZERO, Vec3::Z); 4]; 4];
+    for (dy, row) in (0u32..).zip(&mut rows) {
+        for (dx, r) in (0u32..).zip(row) {
+            *r = ray((x + dx).min(width - 1), (y + dy).min(height - 1));
+        }
+    }
+    rows
+}
+
 /// The most samples per axis traced in packets (the command line's limit).
 const MAX_PACKED_SAMPLES: u32 = 16;
 
@@ -191,15 +210,9 @@ pub fn render(scene: &Scene, width: u32, height: u32, samples: u32) -> Framebuff
         scene.camera.ray(sx, sy, width, height)
     };
     if samples == 1 {
-        // Each 4 × 4 tile's pixel centres are one packet. Pixels past the edges repeat the
-        // image's last column or row (and are dropped).
+        // Each 4 × 4 tile's pixel centres are one packet.
         let pixels = par_tiles(width, height, "render", |x, y| {
-            let rows: [[Ray; 4]; 4] = std::array::from_fn(|dy| {
-                std::array::from_fn(|dx| {
-                    let (px, py) = (x + dx as u32, y + dy as u32);
-                    ray(px.min(width - 1), py.min(height - 1), 0, 0)
-                })
-            });
+            let rows = tile_rays(x, y, width, height, |px, py| ray(px, py, 0, 0));
             // The sum of one sample, as below, so that the pixel is the same.
             scene
                 .trace_rows(&rows)

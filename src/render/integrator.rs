@@ -181,6 +181,18 @@ impl Scene {
         if self.lights.len() > MAX_PACKED_LIGHTS || self.integrator.exclude_own {
             return None;
         }
+        // Shadow rays leaving different primitives start from a patch of surface which, on a
+        // fine mesh, overlaps many small leaves: bounded together, the packet would enter all
+        // of them (17.6 leaves per packet against 0.73 per ray on the teapot at n = 64, twice
+        // as slow as single rays). Rays leaving one triangle, sphere or the ground share a walk.
+        let mut lit = surfaces.as_flattened().iter().filter_map(|s| match s {
+            Surface::Lit(sp, _) => Some(sp.prim),
+            Surface::Shown(_) => None,
+        });
+        let first = lit.next()?;
+        if !lit.all(|p| same_primitive(&p, &first)) {
+            return None;
+        }
         let mut blocked = [[0; G]; MAX_PACKED_LIGHTS];
         for (light, blocked) in self.lights.iter().zip(&mut blocked) {
             let mut rays = [[Ray::new(Vec3::ZERO, Vec3::Z); 4]; G];
@@ -483,6 +495,16 @@ impl Scene {
 enum Surface {
     Shown(Vec3),
     Lit(SurfacePoint, Phong),
+}
+
+/// Whether `a` and `b` are points of the same triangle, sphere or ground.
+fn same_primitive(a: &Prim, b: &Prim) -> bool {
+    match (a, b) {
+        (Prim::Triangle { index: i, .. }, Prim::Triangle { index: j, .. }) => i == j,
+        (Prim::Sphere(i), Prim::Sphere(j)) => i == j,
+        (Prim::Ground, Prim::Ground) => true,
+        _ => false,
+    }
 }
 
 /// The most lights whose shadow rays a tile traces as packets (scenes here have one or two).

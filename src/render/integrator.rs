@@ -121,51 +121,46 @@ impl Scene {
             });
         };
         let hits = bvh.intersect_rows(rows, f32::INFINITY);
-        let mut logs = [[PathLog::default(); 4]; G];
-        // A camera ray leaves nothing, so nothing is excluded: the hit `nearest` would find.
-        let surfaces: [[Surface; 4]; G] = std::array::from_fn(|g| {
-            std::array::from_fn(|r| {
+        // Plain loops over the tile: nested array closures were left as calls (see
+        // `tile_rays`).
+        let mut out = [[(Vec3::ZERO, PathLog::default()); 4]; G];
+        let mut surfaces = [[Surface::Shown(Vec3::ZERO); 4]; G];
+        let mut origins = [[Vec3::ZERO; 4]; G];
+        for g in 0..G {
+            for r in 0..4 {
+                let (ray, log) = (&rows[g][r], &mut out[g][r].1);
+                // A camera ray leaves nothing, so nothing is excluded: `nearest`'s hit.
                 let mesh_hit = hits[g][r].map(WorldHit::Triangle);
-                let nearest = self.nearest_given(&rows[g][r], None, &mut logs[g][r], mesh_hit);
-                self.surface(&rows[g][r], nearest)
-            })
-        });
-        let origins = surfaces.each_ref().map(|row| {
-            row.each_ref().map(|s| match s {
-                Surface::Lit(sp, _) => self.shadow_origin(sp),
-                Surface::Shown(_) => Vec3::ZERO,
-            })
-        });
+                let nearest = self.nearest_given(ray, None, log, mesh_hit);
+                surfaces[g][r] = self.surface(ray, nearest);
+                if let Surface::Lit(sp, _) = &surfaces[g][r] {
+                    origins[g][r] = self.shadow_origin(sp);
+                }
+            }
+        }
         let blocked = self.mesh_shadows(bvh, &surfaces, &origins);
-        std::array::from_fn(|g| {
-            std::array::from_fn(|r| {
-                let (ray, mut log) = (&rows[g][r], logs[g][r]);
-                let colour = match &surfaces[g][r] {
+        for g in 0..G {
+            for r in 0..4 {
+                let (ray, (colour, log)) = (&rows[g][r], &mut out[g][r]);
+                *colour = match &surfaces[g][r] {
                     Surface::Shown(colour) => *colour,
                     Surface::Lit(sp, m) => {
                         let local = match &blocked {
                             Some(blocked) => {
                                 let origin = origins[g][r];
-                                self.shade_given(
-                                    sp,
-                                    origin,
-                                    ray,
-                                    m,
-                                    &mut log,
-                                    |light, shadow, d| {
-                                        self.props_block(shadow, d, sp.prim)
-                                            || blocked[light][g] & (1 << r) != 0
-                                    },
-                                )
+                                self.shade_given(sp, origin, ray, m, log, |light, shadow, d| {
+                                    self.props_block(shadow, d, sp.prim)
+                                        || blocked[light][g] & (1 << r) != 0
+                                })
                             }
-                            None => self.shade(sp, ray, m, &mut log),
+                            None => self.shade(sp, ray, m, log),
                         };
-                        self.mirrored(ray, 0, sp, m, local, &mut log)
+                        self.mirrored(ray, 0, sp, m, local, log)
                     }
                 };
-                (colour, log)
-            })
-        })
+            }
+        }
+        out
     }
 
     /// For each light (bit `r` of row `g`), whether the mesh blocks the shadow ray from the
@@ -492,6 +487,7 @@ impl Scene {
 }
 
 /// What a ray shows where it meets something: a colour already, or a surface point to light.
+#[derive(Clone, Copy)]
 enum Surface {
     Shown(Vec3),
     Lit(SurfacePoint, Phong),

@@ -25,18 +25,20 @@ pub const PACKET: usize = 4;
 
 /// A group's four rays' origins and inverse directions, lane k for ray k, and the planes of a
 /// box they meet first (they share their direction's signs).
+#[derive(Clone, Copy)]
 struct Lanes {
     origin: [Vec4; 3],
     inv_dir: [Vec4; 3],
 }
 
 impl Lanes {
-    fn new(rays: &[Ray; PACKET]) -> Lanes {
-        let inv = rays.each_ref().map(|r| Vec3::ONE / r.direction);
-        let o = rays.each_ref().map(|r| r.origin);
+    fn new([a, b, c, d]: &[Ray; PACKET]) -> Lanes {
+        let lanes = |f: fn(&Ray) -> Vec3, k: usize| Vec4::new(f(a)[k], f(b)[k], f(c)[k], f(d)[k]);
+        let (origin, direction) = (|r: &Ray| r.origin, |r: &Ray| r.direction);
         Lanes {
-            origin: [0, 1, 2].map(|k| Vec4::from_array(o.map(|o| o[k]))),
-            inv_dir: [0, 1, 2].map(|k| Vec4::from_array(inv.map(|i| i[k]))),
+            origin: [0, 1, 2].map(|k| lanes(origin, k)),
+            // Division is rounded exactly, so a lane's inverse is the single ray's.
+            inv_dir: [0, 1, 2].map(|k| Vec4::ONE / lanes(direction, k)),
         }
     }
 
@@ -256,7 +258,10 @@ impl Bvh {
         t: &mut [[f32; PACKET]; G],
         on_hit: impl FnMut(usize, usize, Hit) -> Visit,
     ) -> bool {
-        let lanes = rows.each_ref().map(Lanes::new);
+        let mut lanes = [Lanes::new(&rows[0]); G];
+        for (lanes, rays) in lanes.iter_mut().zip(rows).skip(1) {
+            *lanes = Lanes::new(rays);
+        }
         let Some((interval, octant)) = Interval::new(&lanes).filter(|_| !self.nodes.is_empty())
         else {
             return false;
@@ -290,10 +295,12 @@ impl Bvh {
             interval,
             octant,
         } = packet;
-        let prepared = rows
-            .each_ref()
-            .map(|g| g.each_ref().map(WatertightRay::new));
-        // The farthest of the active rays' nearest hits: the packet culls nothing nearer.
+        let mut prepared = [[WatertightRay::new(&rows[0][0]); PACKET]; G];
+        for (prepared, rays) in prepared.iter_mut().zip(rows.iter()) {
+            for (prepared, ray) in prepared.iter_mut().zip(rays) {
+                *prepared = WatertightRay::new(ray);
+            }
+        }
         // The farthest of the rays' nearest hits: the packet culls nothing nearer. A ray
         // whose walk is over has t = -∞, so it enters no box and counts for nothing here.
         let farthest = |t: &[[f32; PACKET]; G]| {

@@ -145,16 +145,18 @@ impl Scene {
                 *colour = match &surfaces[g][r] {
                     Surface::Shown(colour) => *colour,
                     Surface::Lit(sp, m) => {
-                        let local = match &blocked {
-                            Some(blocked) => {
-                                let origin = origins[g][r];
-                                self.shade_given(sp, origin, ray, m, log, |light, shadow, d| {
-                                    self.props_block(shadow, d, sp.prim)
-                                        || blocked[light][g] & (1 << r) != 0
-                                })
-                            }
-                            None => self.shade(sp, ray, m, log),
-                        };
+                        // The origin found for the packets serves the single rays too.
+                        let origin = origins[g][r];
+                        let local =
+                            self.shade_given(sp, origin, ray, m, log, |light, shadow, d| {
+                                match &blocked {
+                                    Some(blocked) => {
+                                        self.props_block(shadow, d, sp.prim)
+                                            || blocked[light][g] & (1 << r) != 0
+                                    }
+                                    None => self.occluded(shadow, d, sp.prim),
+                                }
+                            });
                         self.mirrored(ray, 0, sp, m, local, log)
                     }
                 };

@@ -1,5 +1,7 @@
-//! Coherent rays walk the tree together: a 2 × 2 block of samples (`intersect4`) or a 4 × 4
-//! tile of pixels (`intersect16`), in groups of four rays side by side in SIMD lanes.
+//! Coherent rays walk the tree together, in groups of four side by side in SIMD lanes: a
+//! 2 × 2 block of samples (`intersect4`), a 4 × 4 tile of pixels (`intersect16`, and
+//! `intersect_rows` for any number of groups), or the shadow rays from a tile's hits toward
+//! one light (`occluded_rows`, where a blocked ray leaves the walk).
 //!
 //! A node's four children are tested once for the whole packet, on interval bounds of its
 //! rays: the lowest and highest origin and inverse direction per axis. Rounding is monotone,
@@ -23,8 +25,7 @@ use glam::{Vec3, Vec4};
 /// Rays per group: one per SIMD lane.
 pub const PACKET: usize = 4;
 
-/// A group's four rays' origins and inverse directions, lane k for ray k, and the planes of a
-/// box they meet first (they share their direction's signs).
+/// A group's four rays' origins and inverse directions, lane k for ray k.
 #[derive(Clone, Copy)]
 struct Lanes {
     origin: [Vec4; 3],

@@ -90,9 +90,9 @@ impl Scene {
         self.radiance_at(ray, depth, nearest, log)
     }
 
-    /// The radiance (linear RGB) along each of four camera rays, their meshes' hits found in
-    /// one walk of the hierarchy (`Bvh::intersect4`): the same as four calls of `trace`, bit
-    /// for bit. Worlds that are not a triangle mesh trace the rays one by one.
+    /// The radiance (linear RGB) along each of four camera rays, traced as one packet
+    /// (`trace_rows`): the same as four calls of `trace`, bit for bit. Worlds that are not a
+    /// triangle mesh trace the rays one by one.
     pub fn trace4(&self, rays: &[Ray; 4]) -> [Vec3; 4] {
         let [colours] = self.trace_rows(std::array::from_ref(rays));
         colours
@@ -167,8 +167,8 @@ impl Scene {
 
     /// For each light (bit `r` of row `g`), whether the mesh blocks the shadow ray from the
     /// surface `surfaces[g][r]` to it, the rays toward one light traced as one packet; `None`
-    /// where shadow rays are not traced this way (more lights than `MAX_PACKED_LIGHTS`, or the
-    /// acne oracle's exclusions).
+    /// where shadow rays are not traced this way (more lights than `MAX_PACKED_LIGHTS`, the
+    /// acne oracle's exclusions, or lit hits on more than one primitive).
     fn mesh_shadows<const G: usize>(
         &self,
         bvh: &Bvh,

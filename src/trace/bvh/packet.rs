@@ -134,6 +134,8 @@ impl Interval {
             let [a, b, c, d] = corners(p, k);
             a.max(b).max(c.max(d))
         };
+        // `slab_lanes`'s combination, with the near planes' lowest and the far planes'
+        // highest distances (one shared helper changed the single-ray walk's code: kept apart).
         let [near_plane, far_plane] = &self.planes;
         let near = lowest(near_plane[0], 0)
             .max(lowest(near_plane[1], 1))

@@ -51,7 +51,7 @@ impl Default for Integrator {
 }
 
 /// What a path's secondary rays did: chapter 6 counts pixels by these.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct PathLog {
     /// Reflections whose mirror direction pointed below the geometric surface.
     pub below_surface: u32,
@@ -62,6 +62,10 @@ pub struct PathLog {
     /// triangle or sphere they leave blocks. Where it is 0, `exclude_own` changes nothing: a
     /// nearest hit or a blocker that is not the excluded one stays the answer.
     pub own_met: u32,
+    /// With `Integrator::count_own`: how far the offset moves the origin of secondary rays
+    /// off the camera ray's hit on the world (mesh or exact surface; `None` where it misses the
+    /// world), measured along the geometric normal. Chapter 6's `mean_offset`.
+    pub primary_offset: Option<f32>,
 }
 
 /// The first thing a ray meets, and where.
@@ -318,6 +322,9 @@ impl Scene {
         log: &mut PathLog,
         mesh_hit: Option<WorldHit>,
     ) -> Option<Nearest> {
+        if leaving.is_none() && self.integrator.count_own {
+            log.primary_offset = mesh_hit.map(|hit| self.primary_offset(ray, &hit));
+        }
         if let Some(WorldHit::Triangle(h)) = mesh_hit {
             if Some(h.triangle) == leaving.and_then(|p| p.triangle()) {
                 log.self_hits += 1;
@@ -346,6 +353,17 @@ impl Scene {
             }
         }
         best.map(|(_, n)| n)
+    }
+
+    /// How far the offset moves a secondary ray's origin off `hit`, the world hit of camera
+    /// ray `ray` (`PathLog::primary_offset`).
+    fn primary_offset(&self, ray: &Ray, hit: &WorldHit) -> f32 {
+        let sp = world_point(&self.world, hit, ray, &self.normals);
+        let moved =
+            self.integrator
+                .offset
+                .apply(sp.position, sp.geometric_normal, sp.position_error);
+        (moved - sp.position).length()
     }
 
     /// What the acne oracle keeps a ray from `origin`, leaving `leaving`, from hitting: the

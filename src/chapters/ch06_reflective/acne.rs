@@ -4,7 +4,7 @@
 use super::{differing_pixels, render_logged, scene, DEFAULT_REFLECTANCE, TRANSLATIONS};
 use crate::error::Result;
 use crate::geometry::mesh::Mesh;
-use crate::render::camera::{encode_srgb, par_pixels};
+use crate::render::camera::encode_srgb;
 use crate::render::integrator::{PathLog, RayOffset, DEFAULT_DEPTH};
 use crate::render::scene::Scene;
 use crate::trace::world::Geometry;
@@ -63,7 +63,7 @@ pub fn acne_row(
         pixels: logs.len(),
         acne_pixels: differing_pixels(&image, &oracle),
         self_hit_pixels: logs.iter().filter(|l| l.self_hits > 0).count(),
-        mean_offset: mean_offset(&s, size),
+        mean_offset: mean_offset(&logs),
     };
     Ok((row, image))
 }
@@ -103,20 +103,14 @@ pub fn oracle_render(
     oracle
 }
 
-/// The mean distance `scene.offset` moves the origins of rays leaving primary mesh hits.
-fn mean_offset(scene: &Scene, size: (u32, u32)) -> f64 {
-    let (w, h) = size;
-    let per_pixel = par_pixels(w, h, "offsets", |x, y| {
-        let ray = scene.camera.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
-        let (_, sp) = scene.first_hit(&ray)?;
-        let moved =
-            scene
-                .integrator
-                .offset
-                .apply(sp.position, sp.geometric_normal, sp.position_error);
-        Some((moved - sp.position).length() as f64)
-    });
-    let hits: Vec<f64> = per_pixel.into_iter().flatten().collect();
+/// The mean distance the scene's offset moves the origins of rays leaving the camera rays'
+/// world hits, from the logs of a render with `count_own` (`PathLog::primary_offset`).
+fn mean_offset(logs: &[PathLog]) -> f64 {
+    let hits: Vec<f64> = logs
+        .iter()
+        .filter_map(|l| l.primary_offset)
+        .map(f64::from)
+        .collect();
     let mean = hits.iter().sum::<f64>() / hits.len().max(1) as f64;
     // Three significant digits: the figure spans ten orders of magnitude.
     format!("{mean:.3e}").parse().unwrap_or(mean)

@@ -13,7 +13,7 @@ use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
 use crate::io::files::{beside, write_image};
 use crate::io::picture::{difference_heatmap, side_by_side};
-use crate::render::camera::{encode_srgb, par_pixels, par_tiles, render, tile_rays};
+use crate::render::camera::{encode_image, par_pixels, par_tiles, render, tile_rays};
 use crate::render::integrator::{
     bend_above, reflect, PathLog, RayOffset, Terminator, DEFAULT_DEPTH, NAIVE_EPSILON,
 };
@@ -181,10 +181,7 @@ pub fn render_logged(scene: &Scene, width: u32, height: u32) -> (RgbImage, Vec<P
         });
         scene.trace_rows_logged(&rows)
     });
-    let mut image = RgbImage::new(width, height);
-    for (dst, (color, _)) in image.pixels_mut().zip(&traced) {
-        dst.0 = color.to_array().map(encode_srgb);
-    }
+    let image = encode_image(width, height, &traced, |&(colour, _)| colour);
     (image, traced.into_iter().map(|(_, log)| log).collect())
 }
 

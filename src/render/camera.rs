@@ -101,12 +101,29 @@ pub struct Framebuffer {
 impl Framebuffer {
     /// 8-bit sRGB. Anything non-finite becomes black, so no NaN reaches a pixel.
     pub fn to_rgb8(&self) -> RgbImage {
-        let mut img = RgbImage::new(self.width, self.height);
-        for (dst, src) in img.pixels_mut().zip(&self.pixels) {
-            dst.0 = src.to_array().map(encode_srgb);
-        }
-        img
+        encode_image(self.width, self.height, &self.pixels, |&c| c)
     }
+}
+
+/// The 8-bit sRGB image of row-major `pixels`, each's linear colour `linear(pixel)`: encoded
+/// in parallel over rows (three `powf` a pixel, 30 ms at 800 × 600 on one thread).
+pub fn encode_image<T: Sync>(
+    width: u32,
+    height: u32,
+    pixels: &[T],
+    linear: impl Fn(&T) -> Vec3 + Sync,
+) -> RgbImage {
+    let mut img = RgbImage::new(width, height);
+    let row = width.max(1) as usize;
+    img.par_chunks_mut(3 * row)
+        .zip(pixels.par_chunks(row))
+        .for_each(|(bytes, pixels)| {
+            for (dst, src) in bytes.chunks_exact_mut(3).zip(pixels) {
+                let rgb = linear(src).to_array().map(encode_srgb);
+                dst.copy_from_slice(&rgb);
+            }
+        });
+    img
 }
 
 /// Linear [0, 1] to an sRGB byte (clamped; NaN to 0).

@@ -6,6 +6,7 @@
 use crate::geometry::mesh::Mesh;
 use crate::geometry::surface::Surface;
 use glam::{DVec2, DVec3};
+use rayon::prelude::*;
 
 /// Sample points per triangle edge: (k + 1)(k + 2)/2 points on each triangle.
 const SAMPLES_PER_EDGE: usize = 6;
@@ -22,20 +23,25 @@ pub fn max_distance_to_patches(mesh: &Mesh) -> Option<f64> {
         return None;
     };
     let k = SAMPLES_PER_EDGE;
-    let mut worst = 0.0f64;
-    for (t, tri) in mesh.triangles.iter().enumerate() {
-        let corners = tri.map(|v| mesh.positions[v as usize].as_dvec3());
-        let uv = corner_uv[t].map(|c| c.as_dvec2());
-        let patch = &patches[triangle_patch[t] as usize];
-        for i in 0..=k {
-            for j in 0..=k - i {
-                let b = [(k - i - j) as f64, i as f64, j as f64].map(|x| x / k as f64);
-                let p = corners[0] * b[0] + corners[1] * b[1] + corners[2] * b[2];
-                let start = uv[0] * b[0] + uv[1] * b[1] + uv[2] * b[2];
-                worst = worst.max(closest_distance(patch, p, start));
+    // In parallel over triangles: the largest of the same distances in any order.
+    let worst = (0..mesh.triangles.len())
+        .into_par_iter()
+        .map(|t| {
+            let corners = mesh.triangles[t].map(|v| mesh.positions[v as usize].as_dvec3());
+            let uv = corner_uv[t].map(|c| c.as_dvec2());
+            let patch = &patches[triangle_patch[t] as usize];
+            let mut worst = 0.0f64;
+            for i in 0..=k {
+                for j in 0..=k - i {
+                    let b = [(k - i - j) as f64, i as f64, j as f64].map(|x| x / k as f64);
+                    let p = corners[0] * b[0] + corners[1] * b[1] + corners[2] * b[2];
+                    let start = uv[0] * b[0] + uv[1] * b[1] + uv[2] * b[2];
+                    worst = worst.max(closest_distance(patch, p, start));
+                }
             }
-        }
-    }
+            worst
+        })
+        .reduce(|| 0.0, f64::max);
     Some(worst)
 }
 

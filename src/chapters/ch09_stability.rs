@@ -13,6 +13,7 @@ use crate::trace::bvh::Bvh;
 use crate::trace::ray::Ray;
 use crate::trace::triangle::{TriangleTest, WatertightRay};
 use glam::Vec3;
+use rayon::prelude::*;
 
 pub mod picture;
 pub use picture::leak_picture;
@@ -84,6 +85,15 @@ pub struct LeakRow {
     /// The points the leaking rays (exact or near) aimed at, for the picture.
     #[serde(skip)]
     pub leaked_at: Vec<Vec3>,
+}
+
+/// What the rays aimed at one target found: `LeakRow`'s counts (exact rays first, then near).
+#[derive(Default)]
+struct Shot {
+    rays: [usize; 2],
+    leaks: [usize; 2],
+    losses: usize,
+    leaked_at: Vec<Vec3>,
 }
 
 /// Where each ray aims (a shared edge's midpoint or a shared vertex), the triangles that touch
@@ -189,9 +199,9 @@ pub fn leak_row(mesh: &Mesh, transform: &Transform, method: TriangleTest) -> Lea
             face_normal(a, b, c).normalize_or_zero()
         })
         .collect();
-    let (mut rays, mut leaks, mut losses) = ([0; 2], [0; 2], 0);
-    let mut leaked_at = Vec::new();
-    for target in targets(&mesh) {
+    // Each target's rays on their own (in parallel), summed in target order.
+    let shoot = |target: &Target| {
+        let mut shot = Shot::default();
         let is_vertex = target.ends.is_none();
         let n = target.outward;
         let (u, v) = (
@@ -228,7 +238,7 @@ pub fn leak_row(mesh: &Mesh, transform: &Transform, method: TriangleTest) -> Lea
                         .all(|k| 2.0 * target.point[k] as f64 == a[k] as f64 + b[k] as f64)
                 });
             let family = (!exact) as usize;
-            rays[family] += 1;
+            shot.rays[family] += 1;
             let prepared = WatertightRay::new(&ray);
             let local = target
                 .triangles
@@ -240,17 +250,29 @@ pub fn leak_row(mesh: &Mesh, transform: &Transform, method: TriangleTest) -> Lea
                 .reduce(f32::min);
             match local {
                 None => {
-                    leaks[family] += 1;
-                    leaked_at.push(target.point);
+                    shot.leaks[family] += 1;
+                    shot.leaked_at.push(target.point);
                 }
                 Some(t) => {
                     let found = bvh.intersect_with(&ray, f32::INFINITY, method);
                     if found.is_none_or(|h| h.t > t) {
-                        losses += 1;
+                        shot.losses += 1;
                     }
                 }
             }
         }
+        shot
+    };
+    let shots: Vec<Shot> = targets(&mesh).par_iter().map(shoot).collect();
+    let (mut rays, mut leaks, mut losses) = ([0; 2], [0; 2], 0);
+    let mut leaked_at = Vec::new();
+    for shot in shots {
+        for family in 0..2 {
+            rays[family] += shot.rays[family];
+            leaks[family] += shot.leaks[family];
+        }
+        losses += shot.losses;
+        leaked_at.extend(shot.leaked_at);
     }
     LeakRow {
         method: method.name(),
@@ -296,7 +318,6 @@ pub fn leak_meshes(tessellation: u32) -> Result<Vec<Mesh>> {
 
 /// The whole table: method × mesh × transform.
 pub fn leak_table(meshes: &[Mesh]) -> Vec<LeakRow> {
-    use rayon::prelude::*;
     let jobs: Vec<(TriangleTest, usize, Transform)> =
         [TriangleTest::Watertight, TriangleTest::MollerTrumbore]
             .into_iter()

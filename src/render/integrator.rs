@@ -130,6 +130,10 @@ impl Scene {
         let mut out = [[(Vec3::ZERO, PathLog::default()); 4]; G];
         let mut surfaces = [[Surface::Shown(Vec3::ZERO); 4]; G];
         let mut origins = [[Vec3::ZERO; 4]; G];
+        // Each lit hit's shadow rays, made once for the packets and the lighting alike (with
+        // more lights than that, made where they are used).
+        let packed = self.lights.len() <= MAX_PACKED_LIGHTS;
+        let mut shadows = [[[None; MAX_PACKED_LIGHTS]; 4]; G];
         for g in 0..G {
             for r in 0..4 {
                 let (ray, log) = (&rows[g][r], &mut out[g][r].1);
@@ -138,29 +142,35 @@ impl Scene {
                 let nearest = self.nearest_given(ray, None, log, mesh_hit);
                 surfaces[g][r] = self.surface(ray, nearest);
                 if let Surface::Lit(sp, _) = &surfaces[g][r] {
-                    origins[g][r] = self.shadow_origin(sp);
+                    let origin = self.shadow_origin(sp);
+                    origins[g][r] = origin;
+                    if packed {
+                        for (light, shadow) in self.lights.iter().zip(&mut shadows[g][r]) {
+                            *shadow = self.shadow_ray(sp, origin, light);
+                        }
+                    }
                 }
             }
         }
-        let blocked = self.mesh_shadows(bvh, &surfaces, &origins);
+        let blocked = self.mesh_shadows(bvh, &surfaces, &shadows);
         for g in 0..G {
             for r in 0..4 {
                 let (ray, (colour, log)) = (&rows[g][r], &mut out[g][r]);
                 *colour = match &surfaces[g][r] {
                     Surface::Shown(colour) => *colour,
                     Surface::Lit(sp, m) => {
-                        // The origin found for the packets serves the single rays too.
-                        let origin = origins[g][r];
-                        let local =
-                            self.shade_given(sp, origin, ray, m, log, |light, shadow, d| {
-                                match &blocked {
-                                    Some(blocked) => {
-                                        self.props_block(shadow, d, sp.prim)
-                                            || blocked[light][g] & (1 << r) != 0
-                                    }
-                                    None => self.occluded(shadow, d, sp.prim),
-                                }
-                            });
+                        let shadow = |light: usize| match packed {
+                            true => shadows[g][r][light],
+                            false => self.shadow_ray(sp, origins[g][r], &self.lights[light]),
+                        };
+                        let occluded = |light: usize, s: &ShadowRay| match &blocked {
+                            Some(blocked) => {
+                                self.props_block(&s.ray, s.distance, sp.prim)
+                                    || blocked[light][g] & (1 << r) != 0
+                            }
+                            None => self.occluded(&s.ray, s.distance, sp.prim),
+                        };
+                        let local = self.shade_given(sp, ray, m, log, shadow, occluded);
                         self.mirrored(ray, 0, sp, m, local, log)
                     }
                 };
@@ -177,7 +187,7 @@ impl Scene {
         &self,
         bvh: &Bvh,
         surfaces: &[[Surface; 4]; G],
-        origins: &[[Vec3; 4]; G],
+        shadows: &[[[Option<ShadowRay>; MAX_PACKED_LIGHTS]; 4]; G],
     ) -> Option<[[u32; G]; MAX_PACKED_LIGHTS]> {
         if self.lights.len() > MAX_PACKED_LIGHTS || self.integrator.exclude_own {
             return None;
@@ -195,17 +205,14 @@ impl Scene {
             return None;
         }
         let mut blocked = [[0; G]; MAX_PACKED_LIGHTS];
-        for (light, blocked) in self.lights.iter().zip(&mut blocked) {
+        for (light, blocked) in blocked.iter_mut().enumerate().take(self.lights.len()) {
             let mut rays = [[Ray::new(Vec3::ZERO, Vec3::Z); 4]; G];
             let mut distances = [[0.0; 4]; G];
             let mut active = [0; G];
             for g in 0..G {
                 for r in 0..4 {
-                    let Surface::Lit(sp, _) = &surfaces[g][r] else {
-                        continue;
-                    };
-                    if let Some((shadow, distance)) = self.shadow_ray(sp, origins[g][r], light) {
-                        (rays[g][r], distances[g][r]) = (shadow, distance);
+                    if let Some(s) = &shadows[g][r][light] {
+                        (rays[g][r], distances[g][r]) = (s.ray, s.distance);
                         active[g] |= 1 << r;
                     }
                 }
@@ -393,56 +400,59 @@ impl Scene {
 
     /// Phong lighting at a surface point: ambient plus each light it can see.
     fn shade(&self, sp: &SurfacePoint, ray: &Ray, m: &Phong, log: &mut PathLog) -> Vec3 {
+        let origin = self.shadow_origin(sp);
         self.shade_given(
             sp,
-            self.shadow_origin(sp),
             ray,
             m,
             log,
-            |_, shadow, distance| self.occluded(shadow, distance, sp.prim),
+            |light| self.shadow_ray(sp, origin, &self.lights[light]),
+            |_, shadow| self.occluded(&shadow.ray, shadow.distance, sp.prim),
         )
     }
 
-    /// `shade`, with shadow rays from `origin` (`shadow_origin(sp)`) and `occluded(light,
-    /// shadow ray, distance)` answering whether the one toward light number `light` is blocked.
+    /// `shade`, given `shadow(light)`, the shadow ray toward light number `light`
+    /// (`shadow_ray`), and `occluded(light, shadow ray)`, whether it is blocked.
     fn shade_given(
         &self,
         sp: &SurfacePoint,
-        origin: Vec3,
         ray: &Ray,
         m: &Phong,
         log: &mut PathLog,
-        occluded: impl Fn(usize, &Ray, f32) -> bool,
+        shadow: impl Fn(usize) -> Option<ShadowRay>,
+        occluded: impl Fn(usize, &ShadowRay) -> bool,
     ) -> Vec3 {
         let to_eye = -ray.direction.normalize();
         let mut color = m.ambient * m.color;
         for (i, light) in self.lights.iter().enumerate() {
-            let Some((shadow, distance)) = self.shadow_ray(sp, origin, light) else {
+            let Some(s) = shadow(i) else {
                 continue;
             };
-            if self.integrator.count_own && self.blocks_itself(&shadow, distance, sp.prim) {
+            if self.integrator.count_own && self.blocks_itself(&s.ray, s.distance, sp.prim) {
                 log.own_met += 1;
             }
-            if occluded(i, &shadow, distance) {
+            if occluded(i, &s) {
                 continue;
             }
-            // Lit as seen from the hit itself; only the shadow ray leaves from `origin`.
-            let l = (light.position - sp.position).normalize();
-            color += m.direct(sp.shading_normal, l, to_eye) * light.intensity;
+            color += m.direct(sp.shading_normal, s.to_light, to_eye) * light.intensity;
         }
         color
     }
 
-    /// The shadow ray from `origin` (`shadow_origin(sp)`) to `light`, and the distance to the
-    /// light; `None` where the surface faces away from the light, which then adds nothing.
-    fn shadow_ray(&self, sp: &SurfacePoint, origin: Vec3, light: &Light) -> Option<(Ray, f32)> {
+    /// The shadow ray from `origin` (`shadow_origin(sp)`) to `light`; `None` where the surface
+    /// faces away from the light, which then adds nothing.
+    fn shadow_ray(&self, sp: &SurfacePoint, origin: Vec3, light: &Light) -> Option<ShadowRay> {
         let l = (light.position - sp.position).normalize();
         if sp.shading_normal.dot(l) <= 0.0 || self.self_shadowed(sp, l) {
             return None;
         }
         let to_light = light.position - origin;
         let distance = to_light.length();
-        Some((Ray::new(origin, to_light / distance), distance))
+        Some(ShadowRay {
+            ray: Ray::new(origin, to_light / distance),
+            distance,
+            to_light: l,
+        })
     }
 
     /// Whether the flat facet itself faces away from the light `l`: then a shadow ray from
@@ -504,6 +514,18 @@ impl Scene {
                 !(exclude_own && leaving == Prim::Sphere(i)) && s.intersect(ray, distance).is_some()
             })
     }
+}
+
+/// A shadow ray toward one light (`Scene::shadow_ray`).
+#[derive(Clone, Copy)]
+struct ShadowRay {
+    /// From the shadow origin toward the light.
+    ray: Ray,
+    /// From the origin to the light.
+    distance: f32,
+    /// The unit direction from the hit itself to the light: what the lighting uses (only the
+    /// shadow ray leaves from the offset origin).
+    to_light: Vec3,
 }
 
 /// What a ray shows where it meets something: a colour already, or a surface point to light.

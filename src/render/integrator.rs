@@ -170,8 +170,9 @@ impl Scene {
                             }
                             None => self.occluded(&s.ray, s.distance, sp.prim),
                         };
-                        let local = self.shade_given(sp, ray, m, log, shadow, occluded);
-                        self.mirrored(ray, 0, sp, m, local, log)
+                        let d = ray.direction.normalize();
+                        let local = self.shade_given(sp, d, m, log, shadow, occluded);
+                        self.mirrored(d, 0, sp, m, local, log)
                     }
                 };
             }
@@ -268,16 +269,18 @@ impl Scene {
         match self.surface(ray, nearest) {
             Surface::Shown(colour) => colour,
             Surface::Lit(sp, material) => {
-                let local = self.shade(&sp, ray, &material, log);
-                self.mirrored(ray, depth, &sp, &material, local, log)
+                let d = ray.direction.normalize();
+                let local = self.shade(&sp, d, &material, log);
+                self.mirrored(d, depth, &sp, &material, local, log)
             }
         }
     }
 
-    /// The lit colour `local` at `sp`, blended with what the mirror reflection sees.
+    /// The lit colour `local` at `sp`, seen along the unit direction `d`, blended with what
+    /// the mirror reflection sees.
     fn mirrored(
         &self,
-        ray: &Ray,
+        d: Vec3,
         depth: u32,
         sp: &SurfacePoint,
         material: &Phong,
@@ -290,7 +293,7 @@ impl Scene {
         // Past the depth limit the mirror shows nothing: black, not a guess.
         let mut reflected = Vec3::ZERO;
         if depth < self.integrator.max_depth {
-            let r = reflect(ray.direction.normalize(), sp.shading_normal);
+            let r = reflect(d, sp.shading_normal);
             if r.dot(sp.geometric_normal) <= 0.0 {
                 log.below_surface += 1;
             }
@@ -398,12 +401,13 @@ impl Scene {
         }
     }
 
-    /// Phong lighting at a surface point: ambient plus each light it can see.
-    fn shade(&self, sp: &SurfacePoint, ray: &Ray, m: &Phong, log: &mut PathLog) -> Vec3 {
+    /// Phong lighting at a surface point seen along the unit direction `d`: ambient plus each
+    /// light it can see.
+    fn shade(&self, sp: &SurfacePoint, d: Vec3, m: &Phong, log: &mut PathLog) -> Vec3 {
         let origin = self.shadow_origin(sp);
         self.shade_given(
             sp,
-            ray,
+            d,
             m,
             log,
             |light| self.shadow_ray(sp, origin, &self.lights[light]),
@@ -416,13 +420,13 @@ impl Scene {
     fn shade_given(
         &self,
         sp: &SurfacePoint,
-        ray: &Ray,
+        d: Vec3,
         m: &Phong,
         log: &mut PathLog,
         shadow: impl Fn(usize) -> Option<ShadowRay>,
         occluded: impl Fn(usize, &ShadowRay) -> bool,
     ) -> Vec3 {
-        let to_eye = -ray.direction.normalize();
+        let to_eye = -d;
         let mut color = m.ambient * m.color;
         for (i, light) in self.lights.iter().enumerate() {
             let Some(s) = shadow(i) else {

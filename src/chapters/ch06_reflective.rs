@@ -13,7 +13,7 @@ use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
 use crate::io::files::{beside, write_image};
 use crate::io::picture::{difference_heatmap, side_by_side};
-use crate::render::camera::{encode_image, par_pixels, par_tiles, render, tile_rays};
+use crate::render::camera::{encode_image, encode_srgb, par_pixels, par_tiles, render, tile_rays};
 use crate::render::integrator::{
     bend_above, reflect, PathLog, RayOffset, Terminator, DEFAULT_DEPTH, NAIVE_EPSILON,
 };
@@ -23,6 +23,7 @@ use crate::render::scene::{framing_camera, Light, Scene};
 use crate::render::surface_point::Interpolation;
 use glam::Vec3;
 use image::RgbImage;
+use rayon::prelude::*;
 
 pub mod acne;
 pub mod terminator;
@@ -185,6 +186,34 @@ pub fn render_logged(scene: &Scene, width: u32, height: u32) -> (RgbImage, Vec<P
     (image, traced.into_iter().map(|(_, log)| log).collect())
 }
 
+/// `image` (a render of another scene with its `logs`) with the pixels whose log `again`
+/// picks traced again through `scene`, ray by ray: the render of `scene` when every other
+/// pixel's path is the same in both scenes (the acne oracle, the bent reflections).
+pub fn retraced(
+    scene: &Scene,
+    image: &RgbImage,
+    logs: &[PathLog],
+    (w, h): (u32, u32),
+    again: impl Fn(&PathLog) -> bool,
+) -> RgbImage {
+    let pixels: Vec<u32> = (0..w * h).filter(|&p| again(&logs[p as usize])).collect();
+    let traced: Vec<[u8; 3]> = pixels
+        .par_iter()
+        .map(|&p| {
+            let ray = scene
+                .camera
+                .ray((p % w) as f32 + 0.5, (p / w) as f32 + 0.5, w, h);
+            let color = scene.trace_logged(&ray, &mut PathLog::default());
+            color.to_array().map(encode_srgb)
+        })
+        .collect();
+    let mut out = image.clone();
+    for (&p, rgb) in pixels.iter().zip(traced) {
+        out.put_pixel(p % w, p / w, image::Rgb(rgb));
+    }
+    out
+}
+
 /// Pixels whose bytes differ between two images of the same size.
 pub fn differing_pixels(a: &RgbImage, b: &RgbImage) -> usize {
     a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count()
@@ -214,7 +243,8 @@ pub fn below_surface(scene: &Scene, size: (u32, u32)) -> (BelowSurface, RgbImage
     };
     let (unbent, bent) = (with_bend(false), with_bend(true));
     let (before, before_logs) = render_logged(&unbent, size.0, size.1);
-    let (after, _) = render_logged(&bent, size.0, size.1);
+    // Bending changes only the paths with a grazing reflection; the rest are the same rays.
+    let after = retraced(&bent, &before, &before_logs, size, |log| log.grazing > 0);
     // After bending, a reflection is below the surface only if the bend failed: recount
     // the bent directions themselves.
     let after_logs = bent_below_counts(&bent, size);

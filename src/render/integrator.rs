@@ -62,6 +62,9 @@ pub struct PathLog {
     /// triangle or sphere they leave blocks. Where it is 0, `exclude_own` changes nothing: a
     /// nearest hit or a blocker that is not the excluded one stays the answer.
     pub own_met: u32,
+    /// Reflections within `BENT_MIN_COS` of the geometric surface or below it, bent or not:
+    /// the ones `bend_reflections` changes. Where it is 0 the path is the same either way.
+    pub grazing: u32,
     /// With `Integrator::count_own`: how far the offset moves the origin of secondary rays
     /// off the camera ray's hit on the world (mesh or exact surface; `None` where it misses the
     /// world), measured along the geometric normal. Chapter 6's `mean_offset`.
@@ -294,8 +297,13 @@ impl Scene {
         let mut reflected = Vec3::ZERO;
         if depth < self.integrator.max_depth {
             let r = reflect(d, sp.shading_normal);
-            if r.dot(sp.geometric_normal) <= 0.0 {
+            let cos = r.dot(sp.geometric_normal);
+            if cos <= 0.0 {
                 log.below_surface += 1;
+            }
+            // `bend_above`'s own test: it keeps exactly the reflections that pass it.
+            if !(cos >= BENT_MIN_COS) {
+                log.grazing += 1;
             }
             let r = if self.integrator.bend_reflections {
                 bend_above(r, sp.geometric_normal)

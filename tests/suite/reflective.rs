@@ -5,17 +5,19 @@
 use glam::{DVec3, Vec3};
 use proptest::prelude::*;
 use smoothray::chapters::ch06_reflective::{
-    acne_table, below_surface, differing_pixels, oracle_render, render_logged, scene,
+    acne_table, below_surface, differing_pixels, oracle_render, render_logged, retraced, scene,
     terminator_table, DEFAULT_REFLECTANCE, TRANSLATIONS,
 };
+use smoothray::geometry::mesh::Mesh;
 use smoothray::measure::image_diff::compare;
 use smoothray::render::camera::render;
 use smoothray::render::integrator::{
-    bend_above, offset_past_error, reflect, terminator_point, RayOffset, BENT_MIN_COS,
+    bend_above, offset_past_error, reflect, terminator_point, PathLog, RayOffset, BENT_MIN_COS,
     DEFAULT_DEPTH,
 };
 use smoothray::render::material::Phong;
 use smoothray::render::props::Sphere;
+use smoothray::render::scene::Scene;
 use smoothray::render::surface_point::gamma;
 use smoothray::trace::ray::Ray;
 use smoothray::trace::world::Geometry;
@@ -110,6 +112,61 @@ fn bending_removes_every_below_surface_reflection() {
     assert_eq!(differing_pixels(&before, &after), s.changed_pixels);
     assert_eq!((f.before_pixels, f.changed_pixels), (0, 0), "{f:?}");
     insta::assert_json_snapshot!("below_surface", [f, s]);
+}
+
+/// Bending changes only paths with a grazing reflection, so chapter 6 traces only those again
+/// for its bent image: the rest of the unbent render must be what the whole bent render gives.
+#[test]
+fn the_bent_image_retraced_where_reflections_graze_is_the_whole_bent_render() {
+    let mut retraced_pixels = 0;
+    for smooth in [false, true] {
+        for t in [0.0, 1e5] {
+            let moved = teapot().transformed(1.0, Vec3::splat(t));
+            let mut s = scene(moved, smooth, DEFAULT_REFLECTANCE, DEFAULT_DEPTH);
+            s.integrator.bend_reflections = false;
+            let (unbent, logs) = render_logged(&s, SIZE.0, SIZE.1);
+            s.integrator.bend_reflections = true;
+            let (whole, _) = render_logged(&s, SIZE.0, SIZE.1);
+            let bent = retraced(&s, &unbent, &logs, SIZE, |l| l.grazing > 0);
+            assert!(
+                bent == whole,
+                "smooth {smooth}, at {t}: {} pixels differ",
+                differing_pixels(&bent, &whole)
+            );
+            retraced_pixels += logs.iter().filter(|l| l.grazing > 0).count();
+        }
+    }
+    assert!(retraced_pixels > 0, "no pixel was traced again");
+}
+
+/// A reflection just above the surface, closer to it than `BENT_MIN_COS`, is one the bend
+/// changes: it is logged as grazing though it is not below the surface (the retrace above
+/// rests on this; such rays are too rare for the teapot's pixels to find).
+#[test]
+fn a_reflection_closer_than_the_bend_is_logged_as_grazing() {
+    // A chrome sheet in the plane y = 0, nothing else in the scene.
+    let positions = vec![
+        Vec3::new(-1.0, 0.0, -1.0),
+        Vec3::new(1.0, 0.0, -1.0),
+        Vec3::new(1.0, 0.0, 1.0),
+        Vec3::new(-1.0, 0.0, 1.0),
+    ];
+    let sheet = Mesh::new("sheet", positions, vec![[0, 2, 1], [0, 3, 2]]).unwrap();
+    let mut s = Scene::standard(sheet);
+    s.material = Phong::CHROME;
+    s.props.ground = None;
+    s.props.spheres.clear();
+    let logged = |cos: f32| {
+        // Onto the sheet's centre from half a unit above it, at incidence cosine `cos`: the
+        // mirror ray leaves at `cos` too.
+        let d = Vec3::new(0.0, -cos, (1.0 - cos * cos).sqrt());
+        let mut log = PathLog::default();
+        s.trace_logged(&Ray::new(-d * (0.5 / cos), d), &mut log);
+        (log.below_surface, log.grazing)
+    };
+    assert_eq!(logged(0.5 * BENT_MIN_COS), (0, 1));
+    assert_eq!(logged(2.0 * BENT_MIN_COS), (0, 0));
+    assert_eq!(logged(0.5), (0, 0));
 }
 
 /// Hanika's point shadows fewer lit-side samples near their start, at every tessellation,

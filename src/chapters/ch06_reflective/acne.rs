@@ -1,16 +1,14 @@
 //! Acne: secondary rays that hit the surface they leave. Each render is compared with an
 //! oracle in which no secondary ray can hit the triangle or sphere it leaves.
 
-use super::{differing_pixels, render_logged, scene, DEFAULT_REFLECTANCE, TRANSLATIONS};
+use super::{differing_pixels, render_logged, retraced, scene, DEFAULT_REFLECTANCE, TRANSLATIONS};
 use crate::error::Result;
 use crate::geometry::mesh::Mesh;
-use crate::render::camera::encode_srgb;
 use crate::render::integrator::{PathLog, RayOffset, DEFAULT_DEPTH};
 use crate::render::scene::Scene;
 use crate::trace::world::Geometry;
 use glam::Vec3;
 use image::RgbImage;
-use rayon::prelude::*;
 
 /// One line of the acne table.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -82,25 +80,7 @@ pub fn oracle_render(
     if scene.world.bvh().is_none() {
         return render_logged(scene, size.0, size.1).0;
     }
-    let (w, h) = size;
-    let again: Vec<u32> = (0..w * h)
-        .filter(|&p| logs[p as usize].own_met > 0)
-        .collect();
-    let traced: Vec<[u8; 3]> = again
-        .par_iter()
-        .map(|&p| {
-            let ray = scene
-                .camera
-                .ray((p % w) as f32 + 0.5, (p / w) as f32 + 0.5, w, h);
-            let color = scene.trace_logged(&ray, &mut PathLog::default());
-            color.to_array().map(encode_srgb)
-        })
-        .collect();
-    let mut oracle = image.clone();
-    for (&p, rgb) in again.iter().zip(traced) {
-        oracle.put_pixel(p % w, p / w, image::Rgb(rgb));
-    }
-    oracle
+    retraced(scene, image, logs, size, |log| log.own_met > 0)
 }
 
 /// The mean distance the scene's offset moves the origins of rays leaving the camera rays'

@@ -301,8 +301,7 @@ impl Scene {
             if cos <= 0.0 {
                 log.below_surface += 1;
             }
-            // `bend_above`'s own test: it keeps exactly the reflections that pass it.
-            if !(cos >= BENT_MIN_COS) {
+            if !clears_the_bend(cos) {
                 log.grazing += 1;
             }
             let r = if self.integrator.bend_reflections {
@@ -652,12 +651,18 @@ pub const BENT_MIN_COS: f32 = 1e-3;
 /// Rendering System", 2017).
 pub fn bend_above(r: Vec3, n_g: Vec3) -> Vec3 {
     let cos = r.dot(n_g);
-    if cos >= BENT_MIN_COS {
+    if clears_the_bend(cos) {
         return r;
     }
     (r + (BENT_MIN_COS - cos) * n_g)
         .try_normalize()
         .unwrap_or(n_g)
+}
+
+/// Whether `bend_above` keeps a reflection with cosine `cos` to the geometric normal as it is
+/// (`PathLog::grazing` counts the others).
+fn clears_the_bend(cos: f32) -> bool {
+    cos >= BENT_MIN_COS
 }
 
 /// Hanika's shading point for shadow rays ("Hacking the Shadow Terminator", Ray Tracing Gems

@@ -324,8 +324,10 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
         ]),
     )?;
 
-    let (below_smooth, before, after) = below_surface(&smooth, (w, h));
-    let (below_flat, _, _) = below_surface(&flat, (w, h));
+    let ((below_smooth, before, after), (below_flat, _, _)) = rayon::join(
+        || below_surface(&smooth, (w, h)),
+        || below_surface(&flat, (w, h)),
+    );
     let below_path = beside(&path, "below_surface", "png");
     write_image(
         &below_path,
@@ -333,20 +335,9 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
     )?;
 
     let terminator = terminator_table((w, h))?;
-    let coarse = || teapot(TERMINATOR_IMAGE_TESSELLATION);
-    let jagged = render(
-        &terminator_scene(coarse()?, Terminator::Flat),
-        w,
-        h,
-        args.samples,
-    );
-    let lifted = render(
-        &terminator_scene(coarse()?, Terminator::Hanika),
-        w,
-        h,
-        args.samples,
-    );
-    let (jagged, lifted) = (jagged.to_rgb8(), lifted.to_rgb8());
+    let coarse = teapot(TERMINATOR_IMAGE_TESSELLATION)?;
+    let shown = |t| render(&terminator_scene(coarse.clone(), t), w, h, args.samples).to_rgb8();
+    let (jagged, lifted) = rayon::join(|| shown(Terminator::Flat), || shown(Terminator::Hanika));
     let terminator_path = beside(&path, "terminator", "png");
     write_image(
         &terminator_path,

@@ -9,6 +9,7 @@ use crate::render::scene::Scene;
 use crate::trace::world::Geometry;
 use glam::Vec3;
 use image::RgbImage;
+use rayon::prelude::*;
 
 /// One line of the acne table.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -120,25 +121,37 @@ pub fn acne_table_and_strip(
         &[false, true]
     };
     let far = TRANSLATIONS[TRANSLATIONS.len() - 1];
-    let (mut rows, mut strip) = (Vec::new(), [None, None]);
-    for offset in [
+    let offsets = [
         RayOffset::Naive,
         RayOffset::WaechterBinder,
         RayOffset::ErrorBound,
-    ] {
-        for &smooth in shadings {
-            for t in TRANSLATIONS {
-                let (row, image) = acne_row(mesh, smooth, geometry, offset, t, size)?;
-                rows.push(row);
-                if smooth && t == far {
-                    match offset {
-                        RayOffset::ErrorBound => strip[0] = Some(image),
-                        RayOffset::Naive => strip[1] = Some(image),
-                        RayOffset::WaechterBinder => {}
-                    }
-                }
-            }
+    ];
+    let jobs: Vec<(RayOffset, bool, f32)> = offsets
+        .into_iter()
+        .flat_map(|o| {
+            shadings
+                .iter()
+                .flat_map(move |&s| TRANSLATIONS.map(|t| (o, s, t)))
+        })
+        .collect();
+    // The rows in parallel, as well as each render: one row's serial steps (building its
+    // scene, comparing its images) overlap another's rendering. Collected in table order.
+    let done: Vec<(AcneRow, Option<RgbImage>)> = jobs
+        .par_iter()
+        .map(|&(offset, smooth, t)| {
+            let (row, image) = acne_row(mesh, smooth, geometry, offset, t, size)?;
+            let in_strip = smooth && t == far && offset != RayOffset::WaechterBinder;
+            Ok((row, in_strip.then_some(image)))
+        })
+        .collect::<Result<_>>()?;
+    let (mut rows, mut strip) = (Vec::new(), [None, None]);
+    for (row, image) in done {
+        match row.offset {
+            RayOffset::ErrorBound if image.is_some() => strip[0] = image,
+            RayOffset::Naive if image.is_some() => strip[1] = image,
+            _ => {}
         }
+        rows.push(row);
     }
     Ok((rows, strip))
 }

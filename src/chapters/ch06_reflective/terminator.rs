@@ -10,6 +10,7 @@ use crate::render::scene::Scene;
 use crate::render::surface_point::hit_corners;
 use crate::trace::ray::Ray;
 use crate::trace::world::WorldHit;
+use rayon::prelude::*;
 
 /// One line of the terminator table.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -89,14 +90,18 @@ pub fn terminator_row(
 
 /// The terminator table: flat and Hanika origins over `TERMINATOR_TESSELLATIONS`.
 pub fn terminator_table(size: (u32, u32)) -> Result<Vec<TerminatorRow>> {
-    let mut rows = Vec::new();
-    for n in TERMINATOR_TESSELLATIONS {
-        for t in [Terminator::Flat, Terminator::Hanika] {
+    let jobs: Vec<(u32, Terminator)> = TERMINATOR_TESSELLATIONS
+        .into_iter()
+        .flat_map(|n| [Terminator::Flat, Terminator::Hanika].map(|t| (n, t)))
+        .collect();
+    // The rows in parallel (each is parallel too), so that building one teapot overlaps
+    // measuring another; collected in table order.
+    jobs.par_iter()
+        .map(|&(n, t)| {
             let s = terminator_scene(teapot(n)?, t);
-            rows.push(terminator_row(&s, n, size, Near::TwoEdges));
-        }
-    }
-    Ok(rows)
+            Ok(terminator_row(&s, n, size, Near::TwoEdges))
+        })
+        .collect()
 }
 
 /// The terminator table for people.

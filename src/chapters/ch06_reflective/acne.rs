@@ -136,20 +136,24 @@ pub fn acne_table_and_strip(
         .collect();
     // The rows in parallel, as well as each render: one row's serial steps (building its
     // scene, comparing its images) overlap another's rendering. Collected in table order.
-    let done: Vec<(AcneRow, Option<RgbImage>)> = jobs
+    let done: Vec<(AcneRow, Option<(usize, RgbImage)>)> = jobs
         .par_iter()
         .map(|&(offset, smooth, t)| {
             let (row, image) = acne_row(mesh, smooth, geometry, offset, t, size)?;
-            let in_strip = smooth && t == far && offset != RayOffset::WaechterBinder;
-            Ok((row, in_strip.then_some(image)))
+            // The strip: smooth at the farthest translation, error bound first, then naive.
+            let slot = match offset {
+                RayOffset::ErrorBound => Some(0),
+                RayOffset::Naive => Some(1),
+                RayOffset::WaechterBinder => None,
+            };
+            let kept = slot.filter(|_| smooth && t == far).map(|k| (k, image));
+            Ok((row, kept))
         })
         .collect::<Result<_>>()?;
     let (mut rows, mut strip) = (Vec::new(), [None, None]);
-    for (row, image) in done {
-        match row.offset {
-            RayOffset::ErrorBound if image.is_some() => strip[0] = image,
-            RayOffset::Naive if image.is_some() => strip[1] = image,
-            _ => {}
+    for (row, kept) in done {
+        if let Some((k, image)) = kept {
+            strip[k] = Some(image);
         }
         rows.push(row);
     }

@@ -11,7 +11,7 @@ use crate::geometry::teapot::teapot;
 use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
 use crate::io::progress::Progress;
-use crate::measure::cost::{median_time, peak_memory_bytes, with_threads};
+use crate::measure::cost::{median_time, peak_memory_bytes, Threads};
 use crate::render::camera::Camera;
 use crate::render::scene::{framing_camera, Scene};
 use crate::trace::bvh::Bvh;
@@ -241,19 +241,21 @@ pub fn throughput(
     height: u32,
     reps: usize,
 ) -> Result<Throughput> {
+    // One set of threads for every pool, as Embree's side has (see `Threads`).
+    let threads = Threads::new();
     let build = || Bvh::build(&mesh.positions, &mesh.triangles);
-    let (build_1t, _) = with_threads(1, || median_time(reps, build))?;
-    let (build_nt, bvh) = with_threads(0, || median_time(reps, build))?;
+    let (build_1t, _) = threads.run(1, || median_time(reps, build))?;
+    let (build_nt, bvh) = threads.run(0, || median_time(reps, build))?;
     let pass = || trace_primary(&bvh, eye, width, height);
-    let (trace_1t, sum_1t) = with_threads(1, || median_time(reps, pass))?;
-    let (trace_nt, sum) = with_threads(0, || median_time(reps, pass))?;
+    let (trace_1t, sum_1t) = threads.run(1, || median_time(reps, pass))?;
+    let (trace_nt, sum) = threads.run(0, || median_time(reps, pass))?;
     if sum != sum_1t {
         return Err(Error::new(
             "the checksum differs between 1 thread and all threads",
         ));
     }
     let packets = || trace_primary_packets(&bvh, eye, width, height);
-    let (trace_packets, packet_sum) = with_threads(0, || median_time(reps, packets))?;
+    let (trace_packets, packet_sum) = threads.run(0, || median_time(reps, packets))?;
     let rays = sum.rays;
     Ok(Throughput {
         mesh: mesh.name.clone(),

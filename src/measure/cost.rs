@@ -7,6 +7,7 @@ use crate::geometry::mesh::Mesh;
 use crate::render::surface_point::{hit_position, normals_at, ShadingNormals};
 use crate::trace::triangle::Hit;
 use std::hint::black_box;
+use std::sync::{mpsc, Mutex};
 use std::time::Instant;
 
 /// The median of `reps` timings of `f` (at least one), in seconds, with the last result.
@@ -37,11 +38,73 @@ pub fn elapsed_ms(start: Instant) -> f64 {
 
 /// Runs `f` on a pool of `threads` threads (0 = all cores).
 pub fn with_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> Result<T> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| Error::new(format!("cannot start {threads} threads: {e}")))?;
-    Ok(pool.install(f))
+    Threads::new().run(threads, f)
+}
+
+/// Thread pools of any size made in turn on the same OS threads: worker k of every pool is
+/// thread k. A bench that times one thread, then all, in pools of fresh threads reports the
+/// allocator's high-water mark, not its own: glibc keeps freed memory in the arena of the
+/// thread that allocated it, and a fresh thread takes a fresh arena. Chapter 8 at 10⁶
+/// triangles peaked at 148-195 MB that way, and at 137-151 MB on these threads; its data is
+/// about 80 MB, and glibc with a fixed mmap threshold peaks at 97. Embree's side runs on one
+/// pool throughout.
+pub struct Threads {
+    /// Per thread, where its next pool's worker is sent; dropping it ends the thread.
+    workers: Mutex<Vec<mpsc::Sender<rayon::ThreadBuilder>>>,
+}
+
+impl Default for Threads {
+    fn default() -> Threads {
+        Threads::new()
+    }
+}
+
+impl Threads {
+    /// No threads yet: each starts when a pool first needs it.
+    pub fn new() -> Threads {
+        Threads {
+            workers: Mutex::new(Vec::new()),
+        }
+    }
+
+    /// Runs `f` on worker 0 of a pool of `threads` of these threads (0 = all cores), so the
+    /// work's own allocations always come from the same thread. Not from inside another
+    /// `run` of the same `Threads`: its worker 0 would wait for itself.
+    pub fn run<T: Send>(&self, threads: usize, f: impl FnOnce() -> T + Send) -> Result<T> {
+        let cannot =
+            |e: &dyn std::fmt::Display| Error::new(format!("cannot start {threads} threads: {e}"));
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .spawn_handler(|worker| {
+                let mut workers = self.workers.lock().unwrap_or_else(|e| e.into_inner());
+                while workers.len() <= worker.index() {
+                    let (send, receive) = mpsc::channel::<rayon::ThreadBuilder>();
+                    std::thread::Builder::new()
+                        .name(format!("smoothray-worker-{}", workers.len()))
+                        .spawn(move || receive.iter().for_each(rayon::ThreadBuilder::run))?;
+                    workers.push(send);
+                }
+                workers[worker.index()]
+                    .send(worker)
+                    .map_err(|_| std::io::Error::other("a worker thread has ended"))
+            })
+            .build()
+            .map_err(|e| cannot(&e))?;
+        // A broadcast runs on every worker; only worker 0 does the work, the others steal
+        // from it as usual.
+        let f = Mutex::new(Some(f));
+        let mut answers = pool.broadcast(|worker| match worker.index() {
+            0 => f
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .take()
+                .map(|f| f()),
+            _ => None,
+        });
+        answers
+            .swap_remove(0)
+            .ok_or_else(|| cannot(&"worker 0 did not run"))
+    }
 }
 
 /// The process's peak resident memory in bytes (Linux `VmHWM`), if known.

@@ -4,7 +4,7 @@ use smoothray::chapters::ch08_acceleration::{
     mesh_with_triangles, trace_primary, trace_primary_brute_force, Eye,
 };
 use smoothray::geometry::shapes::{bench_sphere, bench_torus};
-use smoothray::measure::cost::with_threads;
+use smoothray::measure::cost::{with_threads, Threads};
 use smoothray::trace::bvh::Bvh;
 
 #[test]
@@ -79,6 +79,41 @@ fn the_checksum_is_the_same_on_one_thread_or_two() {
         "{}",
         one.hit_fraction()
     );
+}
+
+/// `Threads` makes each pool on the same OS threads and runs the work on worker 0, so that
+/// chapter 8's one-thread and all-thread measurements allocate from one thread's arena (fresh
+/// threads per pool left 35-45 MB behind at 10⁶ triangles). The work still sees its pool.
+#[test]
+fn every_pool_of_threads_runs_its_work_on_the_same_thread() {
+    let threads = Threads::new();
+    let on = |n| {
+        threads
+            .run(n, || {
+                (std::thread::current().id(), rayon::current_num_threads())
+            })
+            .unwrap()
+    };
+    let (first, _) = on(1);
+    assert_ne!(
+        first,
+        std::thread::current().id(),
+        "not on the caller's thread"
+    );
+    for round in 0..6 {
+        for n in [1, 2, 3] {
+            assert_eq!(on(n), (first, n), "a pool of {n} threads, round {round}");
+        }
+    }
+    // The work's own parallel jobs run on its pool's other threads too.
+    let seen = threads
+        .run(2, || {
+            let ids = std::sync::Mutex::new(std::collections::HashSet::new());
+            rayon::broadcast(|_| ids.lock().unwrap().insert(std::thread::current().id()));
+            ids.into_inner().unwrap().len()
+        })
+        .unwrap();
+    assert_eq!(seen, 2);
 }
 
 /// The build is deterministic: the same tree, node for node and slot for slot, on 1 thread

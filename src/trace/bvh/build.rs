@@ -438,30 +438,37 @@ fn best_split(prims: &[Primitive], bounds: &Aabb, centroids: &Aabb) -> Option<Sp
         if binning.scale[axis] == 0.0 {
             continue;
         }
-        // Sweep from the right for the bounds and count right of each plane.
+        // Only planes after a filled bin: one after an empty bin splits the primitives as
+        // the one after the filled bin before it does, at the same cost, and the first of
+        // equal costs wins. Small nodes fill few of their bins.
+        let mut filled = [0usize; BINS];
+        let mut m = 0;
+        for (i, &count) in counts.iter().enumerate() {
+            filled[m] = i;
+            m += (count > 0) as usize;
+        }
+        let filled = &filled[..m];
+        // Sweep from the right for the bounds and count right of each filled bin's plane.
         let mut right = [(Aabb::EMPTY, 0u32); BINS];
-        for i in (1..BINS).rev() {
-            let next = if i + 1 < BINS {
-                right[i + 1]
+        for j in (1..m).rev() {
+            let (b, n) = if j + 1 < m {
+                right[j + 1]
             } else {
                 (Aabb::EMPTY, 0)
             };
-            right[i] = (next.0.union(&bins[i]), next.1 + counts[i]);
+            right[j] = (b.union(&bins[filled[j]]), n + counts[filled[j]]);
         }
         let (mut left, mut n) = (Aabb::EMPTY, 0);
-        for i in 0..BINS - 1 {
-            left.grow(&bins[i]);
-            n += counts[i];
-            let (right_bounds, right_count) = right[i + 1];
-            if n == 0 || right_count == 0 {
-                continue;
-            }
+        for j in 0..m.saturating_sub(1) {
+            left.grow(&bins[filled[j]]);
+            n += counts[filled[j]];
+            let (right_bounds, right_count) = right[j + 1];
             // The sides' areas times their counts; normalised by the parent's area below.
             let cost = left.half_area() * n as f32 + right_bounds.half_area() * right_count as f32;
             if best.as_ref().is_none_or(|b| cost < b.cost) {
                 best = Some(Split {
                     axis,
-                    bin: i,
+                    bin: filled[j],
                     cost,
                     left,
                     right: right_bounds,

@@ -331,16 +331,7 @@ impl<'r> Slabs<'r> {
     #[inline(always)]
     pub(super) fn enter4(&self, wide: &Wide, t_max: f32) -> (u32, [f32; WIDTH]) {
         if self.axis_parallel {
-            let mut near = [0.0; WIDTH];
-            let mut mask = 0;
-            for (k, near) in near.iter_mut().enumerate() {
-                let (lo, hi) = wide.child_bounds(k);
-                if let Some(t) = slab_axis_parallel(lo, hi, self.ray, t_max) {
-                    *near = t;
-                    mask |= 1 << k;
-                }
-            }
-            return (mask, near);
+            return enter4_axis_parallel(wide, self.ray, t_max);
         }
         let b = &wide.bounds;
         let (entered, near) = slab_lanes(
@@ -380,6 +371,23 @@ pub(super) fn slab_lanes(
         .min(distance(far_plane[2], 2))
         .min(t_max);
     (near.cmple(far * FAR_WIDENING).bitmask(), near)
+}
+
+/// `Slabs::enter4` for a ray parallel to an axis, out of line: rare, and it would crowd the
+/// common walk's registers.
+#[cold]
+#[inline(never)]
+fn enter4_axis_parallel(wide: &Wide, ray: &Ray, t_max: f32) -> (u32, [f32; WIDTH]) {
+    let mut near = [0.0; WIDTH];
+    let mut mask = 0;
+    for (k, near) in near.iter_mut().enumerate() {
+        let (lo, hi) = wide.child_bounds(k);
+        if let Some(t) = slab_axis_parallel(lo, hi, ray, t_max) {
+            *near = t;
+            mask |= 1 << k;
+        }
+    }
+    (mask, near)
 }
 
 /// The slab test for a ray parallel to an axis: on that axis the ray is inside the slab for

@@ -76,9 +76,10 @@ pub struct WatertightRay {
 impl WatertightRay {
     /// Prepares `ray` (its direction must be non-zero).
     pub fn new(ray: &Ray) -> Self {
-        let d = ray.direction;
         // The axis where the direction is largest becomes z; swap x and y to keep the winding.
-        let kz = d.abs().max_position();
+        let kz = ray.direction.abs().max_position();
+        // An array, not the Vec3: indexing a Vec3 at run time is a three-way branch.
+        let d = ray.direction.to_array();
         let mut kx = (kz + 1) % 3;
         let mut ky = (kx + 1) % 3;
         if d[kz] < 0.0 {

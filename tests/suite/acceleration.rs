@@ -82,8 +82,9 @@ fn the_checksum_is_the_same_on_one_thread_or_two() {
 }
 
 /// `Threads` makes each pool on the same OS threads and runs the work on worker 0, so that
-/// chapter 8's one-thread and all-thread measurements allocate from one thread's arena (fresh
-/// threads per pool left 35-45 MB behind at 10⁶ triangles). The work still sees its pool.
+/// chapter 8's one-thread and all-thread measurements allocate from one thread's arena (with
+/// fresh threads per pool its peak at 10⁶ triangles was 148-195 MB, now 148-149). The work
+/// still sees its pool.
 #[test]
 fn every_pool_of_threads_runs_its_work_on_the_same_thread() {
     let threads = Threads::new();

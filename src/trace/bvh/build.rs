@@ -353,8 +353,12 @@ impl Binning {
         let b = ((p.centroid2() - self.lo) * self.scale)
             .max(Vec4::ZERO)
             .min(Vec4::splat((BINS - 1) as f32));
-        let b = b.as_ivec4();
-        [b.x, b.y, b.z].map(|x| x as usize)
+        // One SIMD truncation for the three axes (clamped, it is exact): `as i32` per lane
+        // checks each for NaN and overflow.
+        let b = ::wide::f32x4::from(b.to_array())
+            .fast_trunc_int()
+            .to_array();
+        [b[0], b[1], b[2]].map(|x| x as usize)
     }
 }
 

@@ -397,13 +397,17 @@ impl Bins {
 
 fn bin_primitives(prims: &[Primitive], binning: &Binning) -> Bins {
     let mut bins = Bins::EMPTY;
+    add_to_bins(prims, binning, &mut bins);
+    bins
+}
+
+fn add_to_bins(prims: &[Primitive], binning: &Binning, bins: &mut Bins) {
     for p in prims {
         for (axis, bin) in binning.bins(p).into_iter().enumerate() {
             bins.bounds[axis][bin].grow(&p.bounds);
             bins.counts[axis][bin] += 1;
         }
     }
-    bins
 }
 
 fn merge_bins(mut a: Bins, b: Bins) -> Bins {
@@ -429,14 +433,16 @@ struct Split {
 fn best_split(prims: &[Primitive], bounds: &Aabb, centroids: &Aabb) -> Option<Split> {
     let binning = Binning::new(centroids);
     // Min, max and counts do not depend on order: parallel binning gives the same bins.
-    let bins = if prims.len() >= PARALLEL_BINNING {
-        prims
+    // Binned where it stays (a Bins is 1.7 kB, and small nodes are most of the calls).
+    let mut bins = Bins::EMPTY;
+    if prims.len() >= PARALLEL_BINNING {
+        bins = prims
             .par_chunks(PARALLEL_BINNING)
             .map(|chunk| bin_primitives(chunk, &binning))
-            .reduce(|| Bins::EMPTY, merge_bins)
+            .reduce(|| Bins::EMPTY, merge_bins);
     } else {
-        bin_primitives(prims, &binning)
-    };
+        add_to_bins(prims, &binning, &mut bins);
+    }
     let mut best: Option<Split> = None;
     for (axis, (bins, counts)) in bins.bounds.iter().zip(&bins.counts).enumerate() {
         if binning.scale[axis] == 0.0 {

@@ -349,12 +349,11 @@ impl Binning {
     }
     #[inline]
     fn bins(&self, p: &Primitive) -> [usize; 3] {
-        // Clamped before the conversion, which then needs no saturation (NaN clamps to 0).
+        // Clamped before the conversion (NaN clamps to 0), so one SIMD truncation is exact
+        // for every lane; `as i32` per lane would check each for NaN and overflow again.
         let b = ((p.centroid2() - self.lo) * self.scale)
             .max(Vec4::ZERO)
             .min(Vec4::splat((BINS - 1) as f32));
-        // One SIMD truncation for the three axes (clamped, it is exact): `as i32` per lane
-        // checks each for NaN and overflow.
         let b = ::wide::f32x4::from(b.to_array())
             .fast_trunc_int()
             .to_array();

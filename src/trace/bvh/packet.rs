@@ -269,6 +269,11 @@ impl Bvh {
         else {
             return false;
         };
+        // A packet that misses every child of the root leaves before the walk's set-up (as a
+        // single ray does, see `Bvh::walk`).
+        if interval.enter4(&self.nodes[0], farthest(t)).0 == 0 {
+            return true;
+        }
         let packet = Packet {
             rows,
             lanes: &lanes,
@@ -304,13 +309,6 @@ impl Bvh {
                 *prepared = WatertightRay::new(ray);
             }
         }
-        // The farthest of the rays' nearest hits: the packet culls nothing nearer. A ray
-        // whose walk is over has t = -∞, so it enters no box and counts for nothing here.
-        let farthest = |t: &[[f32; PACKET]; G]| {
-            t.iter()
-                .fold(Vec4::NEG_INFINITY, |far, t| far.max(Vec4::from_array(*t)))
-                .max_element()
-        };
         let mut t_far = farthest(t);
         let mut depth = 0usize;
         let mut current = Pending::ROOT;
@@ -386,6 +384,15 @@ impl Bvh {
             }
         }
     }
+}
+
+/// The farthest of the rays' nearest hits: a packet culls nothing nearer. A ray whose walk is
+/// over has t = -∞, so it enters no box and counts for nothing here.
+#[inline(always)]
+fn farthest<const G: usize>(t: &[[f32; PACKET]; G]) -> f32 {
+    t.iter()
+        .fold(Vec4::NEG_INFINITY, |far, t| far.max(Vec4::from_array(*t)))
+        .max_element()
 }
 
 /// A coherent packet: its rays in rows, each row's lanes, the bounds of them all, and

@@ -231,13 +231,19 @@ pub fn intersect_watertight4(ray: &WatertightRay, corners: &Corners4, t_max: f32
     let negative = u.cmplt(Vec4::ZERO) | v.cmplt(Vec4::ZERO) | w.cmplt(Vec4::ZERO);
     let positive = u.cmpgt(Vec4::ZERO) | v.cmpgt(Vec4::ZERO) | w.cmpgt(Vec4::ZERO);
     let det = u + v + w;
+    let inside = !(negative & positive) & det.cmpne(Vec4::ZERO);
+    if !inside.any() {
+        // No lane can hit (the ray passes outside, or lies in the plane): no distance.
+        return Hits4 {
+            mask: 0,
+            t: [0.0; 4],
+            barycentric: [[0.0; 4]; 3],
+        };
+    }
     let scaled_t = u * sz * az + v * sz * bz + w * sz * cz;
     let inv_det = Vec4::ONE / det;
     let t = scaled_t * inv_det;
-    let hit = !(negative & positive)
-        & det.cmpne(Vec4::ZERO)
-        & t.cmpgt(Vec4::ZERO)
-        & t.cmplt(Vec4::splat(t_max));
+    let hit = inside & t.cmpgt(Vec4::ZERO) & t.cmplt(Vec4::splat(t_max));
     Hits4 {
         mask: hit.bitmask(),
         t: t.to_array(),

@@ -132,72 +132,52 @@ impl Bvh {
         if self.nodes.is_empty() {
             return;
         }
-        // A ray that misses every child of the root leaves before the walk's set-up (its
-        // stack, its triangle-test data): that halves such a ray's time. 28% of the bench
-        // torus's primary rays do; all of them together run 4-7% faster.
         let slabs = Slabs::new(ray);
-        if slabs.enter4(&self.nodes[0], *t_max).0 == 0 {
-            *visited += 1;
-            return;
-        }
         if self.depth <= SHALLOW {
-            self.walk_on(
-                &mut [Entry::ROOT; 3 * SHALLOW],
-                &slabs,
-                t_max,
-                test,
-                visited,
-                on_hit,
-            );
+            self.walk_on::<{ 3 * SHALLOW }>(&slabs, t_max, test, visited, on_hit);
         } else {
-            self.walk_on(
-                &mut [Entry::ROOT; 3 * DEEPEST],
-                &slabs,
-                t_max,
-                test,
-                visited,
-                on_hit,
-            );
+            self.walk_on::<{ 3 * DEEPEST }>(&slabs, t_max, test, visited, on_hit);
         }
     }
 
-    /// `walk` with `stack` (at least three entries per level) for the children to come, for
-    /// the ray of `slabs`.
+    /// `walk` for the ray of `slabs`, with a stack of `N` entries (at least three per level)
+    /// for the children to come.
     #[inline(always)]
     fn walk_on<const N: usize>(
         &self,
-        stack: &mut [Entry; N],
         slabs: &Slabs,
         t_max: &mut f32,
         test: TriangleTest,
         visited: &mut usize,
         mut on_hit: impl FnMut(Hit) -> Visit,
     ) {
-        let ray = slabs.ray;
-        let prepared = WatertightRay::new(ray);
+        // The root first: a ray that misses all its children (28% of the bench torus's
+        // primary rays) leaves before the walk's set-up, its stack and its triangle-test
+        // data. That halves such a ray's time.
+        let root = &self.nodes[0];
+        let (entered, near) = slabs.enter4(root, *t_max);
+        *visited += 1;
+        if entered == 0 {
+            return;
+        }
+        let mut stack = [Entry::ROOT; N];
         // Children still to visit, with their entry distance: skipped once a hit is nearer.
         let mut depth = 0usize;
-        let mut current = Entry::ROOT;
+        let Some(mut current) =
+            next_child(root, slabs.octant, entered, &near, &mut stack, &mut depth)
+        else {
+            return;
+        };
+        let ray = slabs.ray;
+        let prepared = WatertightRay::new(ray);
         loop {
             *visited += 1;
             if current.blocks == 0 {
                 let wide = &self.nodes[current.child as usize];
                 let (entered, near) = slabs.enter4(wide, *t_max);
-                // The entered children in the binary tree's order: the first now, the rest
-                // pushed, the last deepest.
-                let order = wide.order[slabs.octant];
-                let mut next = None;
-                for position in (0..WIDTH).rev() {
-                    let k = (order >> (2 * position) & 3) as usize;
-                    if entered & (1 << k) != 0 {
-                        if let Some(later) = next.replace(k) {
-                            stack[depth] = Entry::child(wide, later, near[later]);
-                            depth += 1;
-                        }
-                    }
-                }
-                if let Some(k) = next {
-                    current = Entry::child(wide, k, near[k]);
+                let next = next_child(wide, slabs.octant, entered, &near, &mut stack, &mut depth);
+                if let Some(next) = next {
+                    current = next;
                     continue;
                 }
             } else {
@@ -274,6 +254,36 @@ impl Bvh {
         }
         false
     }
+}
+
+/// The children of `wide` the ray entered (`entered`, at distances `near`) in the binary
+/// tree's order for `octant`: the first returned, the rest pushed on `stack`, the last deepest.
+/// None when it entered none.
+///
+/// Branches on the entered bits choose the lanes, which come from the node's order: the next
+/// node's address does not wait for the slab test (computing it from the bits, by a table or a
+/// bit scan, measured up to a third slower).
+#[inline(always)]
+fn next_child<const N: usize>(
+    wide: &Wide,
+    octant: usize,
+    entered: u32,
+    near: &[f32; WIDTH],
+    stack: &mut [Entry; N],
+    depth: &mut usize,
+) -> Option<Entry> {
+    let order = wide.order[octant];
+    let mut next = None;
+    for position in (0..WIDTH).rev() {
+        let k = (order >> (2 * position) & 3) as usize;
+        if entered & (1 << k) != 0 {
+            if let Some(later) = next.replace(k) {
+                stack[*depth] = Entry::child(wide, later, near[later]);
+                *depth += 1;
+            }
+        }
+    }
+    next.map(|k| Entry::child(wide, k, near[k]))
 }
 
 /// A child still to visit: an interior node (`blocks` 0) or a leaf's blocks, and where the

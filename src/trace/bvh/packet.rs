@@ -269,11 +269,6 @@ impl Bvh {
         else {
             return false;
         };
-        // A packet that misses every child of the root leaves before the walk's set-up (as a
-        // single ray does, see `Bvh::walk`).
-        if interval.enter4(&self.nodes[0], farthest(t)).0 == 0 {
-            return true;
-        }
         let packet = Packet {
             rows,
             lanes: &lanes,
@@ -281,18 +276,17 @@ impl Bvh {
             octant,
         };
         if self.depth <= SHALLOW {
-            self.walk_packet_on(&mut [Pending::ROOT; 3 * SHALLOW], &packet, t, on_hit);
+            self.walk_packet_on::<G, { 3 * SHALLOW }>(&packet, t, on_hit);
         } else {
-            self.walk_packet_on(&mut [Pending::ROOT; 3 * DEEPEST], &packet, t, on_hit);
+            self.walk_packet_on::<G, { 3 * DEEPEST }>(&packet, t, on_hit);
         }
         true
     }
 
-    /// `walk_packet` of coherent rays, with `stack` (three entries per level).
+    /// `walk_packet` of coherent rays, with a stack of `N` entries (three per level).
     #[inline(always)]
     fn walk_packet_on<const G: usize, const N: usize>(
         &self,
-        stack: &mut [Pending; N],
         packet: &Packet<G>,
         t: &mut [[f32; PACKET]; G],
         mut on_hit: impl FnMut(usize, usize, Hit) -> Visit,
@@ -303,36 +297,38 @@ impl Bvh {
             interval,
             octant,
         } = packet;
+        // The root first: a packet that misses all its children leaves before the walk's
+        // set-up (as a single ray does, see `Bvh::walk_on`).
+        let mut t_far = farthest(t);
+        let (entered, near) = interval.enter4(&self.nodes[0], t_far);
+        if entered == 0 {
+            return;
+        }
+        let mut stack = [Pending::ROOT; N];
+        let mut depth = 0usize;
+        let Some(mut current) = next_pending(
+            &self.nodes[0],
+            0,
+            *octant,
+            entered,
+            near,
+            &mut stack,
+            &mut depth,
+        ) else {
+            return;
+        };
         let mut prepared = [[WatertightRay::new(&rows[0][0]); PACKET]; G];
         for (prepared, rays) in prepared.iter_mut().zip(rows.iter()) {
             for (prepared, ray) in prepared.iter_mut().zip(rays) {
                 *prepared = WatertightRay::new(ray);
             }
         }
-        let mut t_far = farthest(t);
-        let mut depth = 0usize;
-        let mut current = Pending::ROOT;
         loop {
             if current.entry.blocks == 0 {
-                let wide = &self.nodes[current.entry.child as usize];
+                let node = current.entry.child;
+                let wide = &self.nodes[node as usize];
                 let (entered, near) = interval.enter4(wide, t_far);
-                let near = near.to_array();
-                let order = wide.order[*octant];
-                let mut next = None;
-                for position in (0..WIDTH).rev() {
-                    let k = (order >> (2 * position) & 3) as usize;
-                    if entered & (1 << k) != 0 {
-                        let child = Pending {
-                            entry: Entry::child(wide, k, near[k]),
-                            parent: current.entry.child,
-                            lane: k as u32,
-                        };
-                        if let Some(later) = next.replace(child) {
-                            stack[depth] = later;
-                            depth += 1;
-                        }
-                    }
-                }
+                let next = next_pending(wide, node, *octant, entered, near, &mut stack, &mut depth);
                 if let Some(child) = next {
                     current = child;
                     continue;
@@ -384,6 +380,40 @@ impl Bvh {
             }
         }
     }
+}
+
+/// The children of node `wide` (index `node`) some ray of the packet entered (`entered`, at
+/// least distances `near`) in the binary tree's order for `octant`: the first returned, the
+/// rest pushed on `stack`, the last deepest; None when none was entered. As the single-ray
+/// walk's `next_child`, with each child's parent and lane for its rays' own box tests.
+#[inline(always)]
+fn next_pending<const N: usize>(
+    wide: &Wide,
+    node: u32,
+    octant: usize,
+    entered: u32,
+    near: Vec4,
+    stack: &mut [Pending; N],
+    depth: &mut usize,
+) -> Option<Pending> {
+    let near = near.to_array();
+    let order = wide.order[octant];
+    let mut next = None;
+    for position in (0..WIDTH).rev() {
+        let k = (order >> (2 * position) & 3) as usize;
+        if entered & (1 << k) != 0 {
+            let child = Pending {
+                entry: Entry::child(wide, k, near[k]),
+                parent: node,
+                lane: k as u32,
+            };
+            if let Some(later) = next.replace(child) {
+                stack[*depth] = later;
+                *depth += 1;
+            }
+        }
+    }
+    next
 }
 
 /// The farthest of the rays' nearest hits: a packet culls nothing nearer. A ray whose walk is

@@ -247,15 +247,21 @@ pub fn throughput(
     let (build_1t, _) = threads.run(1, || median_time(reps, build))?;
     let (build_nt, bvh) = threads.run(0, || median_time(reps, build))?;
     let pass = || trace_primary(&bvh, eye, width, height);
-    let (trace_1t, sum_1t) = threads.run(1, || median_time(reps, pass))?;
-    let (trace_nt, sum) = threads.run(0, || median_time(reps, pass))?;
+    // Each figure is the median of `reps` passes after one untimed pass, as Embree's side
+    // measures its own: the first pass on a pool also wakes its threads and fills the caches.
+    let warm = |f: &dyn Fn() -> Checksum| {
+        f();
+        median_time(reps, f)
+    };
+    let (trace_1t, sum_1t) = threads.run(1, || warm(&pass))?;
+    let (trace_nt, sum) = threads.run(0, || warm(&pass))?;
     if sum != sum_1t {
         return Err(Error::new(
             "the checksum differs between 1 thread and all threads",
         ));
     }
     let packets = || trace_primary_packets(&bvh, eye, width, height);
-    let (trace_packets, packet_sum) = threads.run(0, || median_time(reps, packets))?;
+    let (trace_packets, packet_sum) = threads.run(0, || warm(&packets))?;
     let rays = sum.rays;
     Ok(Throughput {
         mesh: mesh.name.clone(),

@@ -15,8 +15,8 @@
 //! taken in the same order (the binary tree's for the rays' octant, which the packet must
 //! share, else its rays are traced one by one), and the leaf test is the single ray's.
 
-use super::traverse::{planes, slab_lanes, Entry, Visit, DEEPEST, FAR_WIDENING, SHALLOW};
-use super::wide::{Wide, WIDTH};
+use super::traverse::{in_order, planes, slab_lanes, Entry, Visit, DEEPEST, FAR_WIDENING, SHALLOW};
+use super::wide::Wide;
 use super::Bvh;
 use crate::trace::ray::Ray;
 use crate::trace::triangle::{Hit, TriangleTest, WatertightRay};
@@ -383,9 +383,8 @@ impl Bvh {
 }
 
 /// The children of node `wide` (index `node`) some ray of the packet entered (`entered`, at
-/// least distances `near`) in the binary tree's order for `octant`: the first returned, the
-/// rest pushed on `stack`, the last deepest; None when none was entered. As the single-ray
-/// walk's `next_child`, with each child's parent and lane for its rays' own box tests.
+/// least distances `near`) in the binary tree's order for `octant` (`in_order`, as for single
+/// rays), each with its parent and lane for its rays' own box tests.
 #[inline(always)]
 fn next_pending<const N: usize>(
     wide: &Wide,
@@ -397,23 +396,11 @@ fn next_pending<const N: usize>(
     depth: &mut usize,
 ) -> Option<Pending> {
     let near = near.to_array();
-    let order = wide.order[octant];
-    let mut next = None;
-    for position in (0..WIDTH).rev() {
-        let k = (order >> (2 * position) & 3) as usize;
-        if entered & (1 << k) != 0 {
-            let child = Pending {
-                entry: Entry::child(wide, k, near[k]),
-                parent: node,
-                lane: k as u32,
-            };
-            if let Some(later) = next.replace(child) {
-                stack[*depth] = later;
-                *depth += 1;
-            }
-        }
-    }
-    next
+    in_order(wide, octant, entered, stack, depth, |k| Pending {
+        entry: Entry::child(wide, k, near[k]),
+        parent: node,
+        lane: k as u32,
+    })
 }
 
 /// The farthest of the rays' nearest hits: a packet culls nothing nearer. A ray whose walk is

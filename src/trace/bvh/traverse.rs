@@ -259,10 +259,6 @@ impl Bvh {
 /// The children of `wide` the ray entered (`entered`, at distances `near`) in the binary
 /// tree's order for `octant`: the first returned, the rest pushed on `stack`, the last deepest.
 /// None when it entered none.
-///
-/// Branches on the entered bits choose the lanes, which come from the node's order: the next
-/// node's address does not wait for the slab test (computing it from the bits, by a table or a
-/// bit scan, measured up to a third slower).
 #[inline(always)]
 fn next_child<const N: usize>(
     wide: &Wide,
@@ -272,18 +268,39 @@ fn next_child<const N: usize>(
     stack: &mut [Entry; N],
     depth: &mut usize,
 ) -> Option<Entry> {
+    in_order(wide, octant, entered, stack, depth, |k| {
+        Entry::child(wide, k, near[k])
+    })
+}
+
+/// `make(k)` for each lane `k` of `wide` set in `entered`, in the binary tree's order for
+/// `octant`: the first returned, the rest pushed on `stack`, the last deepest. Single rays and
+/// packets take children through this one loop.
+///
+/// Branches on the entered bits choose the lanes, which come from the node's order: the next
+/// node's address does not wait for the slab test (computing it from the bits, by a table or a
+/// bit scan, measured up to a third slower).
+#[inline(always)]
+pub(super) fn in_order<T, const N: usize>(
+    wide: &Wide,
+    octant: usize,
+    entered: u32,
+    stack: &mut [T; N],
+    depth: &mut usize,
+    make: impl Fn(usize) -> T,
+) -> Option<T> {
     let order = wide.order[octant];
     let mut next = None;
     for position in (0..WIDTH).rev() {
         let k = (order >> (2 * position) & 3) as usize;
         if entered & (1 << k) != 0 {
             if let Some(later) = next.replace(k) {
-                stack[*depth] = Entry::child(wide, later, near[later]);
+                stack[*depth] = make(later);
                 *depth += 1;
             }
         }
     }
-    next.map(|k| Entry::child(wide, k, near[k]))
+    next.map(make)
 }
 
 /// A child still to visit: an interior node (`blocks` 0) or a leaf's blocks, and where the

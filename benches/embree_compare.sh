@@ -8,7 +8,8 @@
 #
 # Each round runs both tracers (alternating which goes first) and prints their figures and the
 # ratios issue 14 is judged on: single rays and packets (smoothray / Embree, higher is better),
-# build time, peak memory and hierarchy bytes per triangle (lower is better).
+# build time, peak memory and hierarchy bytes per triangle (lower is better). A summary at the
+# end gives each figure's range over the rounds, per size.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rounds=${1:-3}
@@ -29,6 +30,9 @@ if [ ! -x "$embree" ] || [ benches/embree/embree_side.c -nt "$embree" ]; then
     benches/embree/embree_side.c -lembree3 -lpthread -lm
 fi
 cargo build --release --locked --bin ch08_acceleration >&2
+# Every round's two JSON objects, one line each, for the summary at the end.
+rounds_log=$(mktemp)
+trap 'rm -f "$rounds_log"' EXIT
 
 for tris in "${counts[@]}"; do
   for round in $(seq 1 "$rounds"); do
@@ -38,6 +42,7 @@ for tris in "${counts[@]}"; do
         --triangles "$tris" --width $width --height $height --primary-only --reps $reps --json
     }
     if [ $((round % 2)) -eq 1 ]; then e=$(run_embree); o=$(run_ours); else o=$(run_ours); e=$(run_embree); fi
+    printf '%s\n%s\n' "$(tr -d '\n' <<<"$e")" "$(tr -d '\n' <<<"$o")" >>"$rounds_log"
     python3 - "$e" "$o" "$round" <<'PY'
 import json, sys
 e, o, round_ = json.loads(sys.argv[1]), json.loads(sys.argv[2]), sys.argv[3]
@@ -71,3 +76,28 @@ print(f"  hits: embree {eh}, smoothray {oh}" + ("" if eh == oh else "  (DIFFEREN
 PY
   done
 done
+
+# The range of each figure over the rounds, per size: what the README's table quotes.
+python3 - "$rounds_log" <<'PY'
+import json, sys
+lines = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
+pairs = list(zip(lines[0::2], lines[1::2]))
+figures = [
+    ("single rays, Mrays/s", "mrays_per_s"),
+    ("single rays, 1 thread", "mrays_per_s_1t"),
+    ("packets (16 rays, both)", "mrays_per_s_packet"),
+    ("build, ms", "build_ms"),
+    ("peak memory, MB", "peak_memory_bytes"),
+]
+span = lambda v, f: f"{f(min(v))}-{f(max(v))}" if v else "-"
+for tris in sorted({o["triangles"] for _, o in pairs}):
+    these = [(e, o) for e, o in pairs if o["triangles"] == tris]
+    print(f"summary, {tris:,} triangles, {len(these)} rounds: ratio (smoothray / embree), smoothray, embree")
+    for name, key in figures:
+        scale = 1e-6 if key == "peak_memory_bytes" else 1.0
+        got = [(e.get(key), o.get(key)) for e, o in these]
+        got = [(a * scale, b * scale) for a, b in got if isinstance(a, (int, float)) and isinstance(b, (int, float))]
+        ratios = [b / a for a, b in got if a]
+        one = lambda x: f"{x:.1f}"
+        print(f"  {name:28} {span(ratios, lambda x: f'{x:.2f}'):>11}  {span([b for _, b in got], one):>13}  {span([a for a, _ in got], one):>13}")
+PY

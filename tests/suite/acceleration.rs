@@ -134,11 +134,11 @@ fn the_bvh_is_the_same_for_any_thread_count() {
 /// every hit, so only these figures catch it. The bounds are the measured values plus 2%.
 #[test]
 fn the_bvh_is_as_good_as_measured() {
-    // Measured: torus SAH 108.108 (binary tree, 4 per traversal step), 5.416 wide nodes
-    // and leaves per ray; teapot 76.866, 3.280.
+    // Measured: torus SAH 110.228 (binary tree, 4 per traversal step, leaves costed in
+    // whole blocks), 5.429 wide nodes and leaves per ray; teapot 78.400, 3.312.
     let cases = [
-        ("bench-torus", 20_000, 108.108 * 1.02, 5.416 * 1.02),
-        ("teapot", 8_000, 76.866 * 1.02, 3.280 * 1.02),
+        ("bench-torus", 20_000, 110.228 * 1.02, 5.429 * 1.02),
+        ("teapot", 8_000, 78.400 * 1.02, 3.312 * 1.02),
     ];
     for (name, triangles, max_sah, max_visits) in cases {
         let (mesh, eye) = mesh_with_triangles(name, triangles).unwrap();

@@ -57,8 +57,16 @@ pub(super) const MAX_DEPTH: usize = 60;
 /// bench torus (4k to 10⁶ triangles) once leaves were tested four triangles at a time: against
 /// 1, single rays and packets are as fast (within the noise, 2-6% slower at 4k), the build is
 /// 29% faster at 10⁶ and the hierarchy 59.5 bytes per triangle instead of 71.4 (larger leaves
-/// fill their blocks).
+/// fill their blocks). Measured again with leaves costed by blocks (`lanes_tested`): 3 is
+/// 4-5% slower at 10⁶, 5 and 6 no faster than 4.
 pub const TRAVERSAL_COST: f32 = 4.0;
+
+/// The triangle tests a leaf of `triangles` costs: a block tests its four lanes at once,
+/// filled or not, so the SAH counts whole blocks. Against counting triangles one by one, the
+/// bench torus's tree is 12% smaller and single rays 2-4% faster (4k to 10⁶ triangles).
+pub(super) fn lanes_tested(triangles: usize) -> usize {
+    triangles.div_ceil(wide::BLOCK) * wide::BLOCK
+}
 /// Subtrees at least this large are built on another thread.
 const PARALLEL_THRESHOLD: usize = 4096;
 /// Nodes at least this large are binned in parallel chunks of this size.
@@ -205,7 +213,7 @@ fn choose(prims: &mut [Primitive], depth: usize, bounds: &Aabb, centroids: &Aabb
         }
         return median_split(prims, centroids);
     };
-    if split.cost >= prims.len() as f32 && prims.len() <= MAX_LEAF {
+    if split.cost >= lanes_tested(prims.len()) as f32 && prims.len() <= MAX_LEAF {
         return Choice::Leaf;
     }
     // Partition by bin, left of the plane first (the same arithmetic as the binning).
@@ -472,8 +480,9 @@ fn best_split(prims: &[Primitive], bounds: &Aabb, centroids: &Aabb) -> Option<Sp
             left.grow(&bins[filled[j]]);
             n += counts[filled[j]];
             let (right_bounds, right_count) = right[j + 1];
-            // The sides' areas times their counts; normalised by the parent's area below.
-            let cost = left.half_area() * n as f32 + right_bounds.half_area() * right_count as f32;
+            // The sides' areas times their tests; normalised by the parent's area below.
+            let cost = left.half_area() * lanes_tested(n as usize) as f32
+                + right_bounds.half_area() * lanes_tested(right_count as usize) as f32;
             if best.as_ref().is_none_or(|b| cost < b.cost) {
                 best = Some(Split {
                     axis,

@@ -146,7 +146,8 @@ pub struct TreeStats {
     pub max_depth: usize,
     /// The surface area heuristic's expected cost of a ray through the root, in triangle
     /// tests: each node's area relative to the root's, times one traversal step for an
-    /// interior node or its triangle count for a leaf.
+    /// interior node or, for a leaf, its triangles rounded up to whole blocks of four (a
+    /// block's lanes are tested together).
     pub sah_cost: f64,
 }
 
@@ -172,7 +173,7 @@ fn binary_stats(root: &Node, pairs: &[Pair]) -> TreeStats {
         let area = n.bounds().half_area() as f64 / root_area;
         area * match n.count() {
             0 => build::TRAVERSAL_COST as f64,
-            count => count as f64,
+            count => build::lanes_tested(count) as f64,
         }
     };
     // Per pair, the height of the taller of its two subtrees (a leaf's is 0).

@@ -50,7 +50,28 @@ impl Bvh {
         self.any_hit(ray, t_max, skip)
     }
 
+    #[inline(always)]
     fn nearest(&self, ray: &Ray, t_max: f32, test: TriangleTest, skip: u32) -> Option<Hit> {
+        let [ox, oy, oz, dx, dy, dz] = numbers(ray);
+        self.nearest_of(ox, oy, oz, dx, dy, dz, t_max, test, skip)
+    }
+
+    /// `nearest` for the ray of these six numbers (see `numbers`).
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    fn nearest_of(
+        &self,
+        ox: f32,
+        oy: f32,
+        oz: f32,
+        dx: f32,
+        dy: f32,
+        dz: f32,
+        t_max: f32,
+        test: TriangleTest,
+        skip: u32,
+    ) -> Option<Hit> {
+        let ray = &Ray::new(Vec3::new(ox, oy, oz), Vec3::new(dx, dy, dz));
         let mut best: Option<Hit> = None;
         let mut t_max = t_max;
         self.traverse(ray, &mut t_max, test, |hit| {
@@ -63,7 +84,27 @@ impl Bvh {
         best
     }
 
+    #[inline(always)]
     fn any_hit(&self, ray: &Ray, t_max: f32, skip: u32) -> bool {
+        let [ox, oy, oz, dx, dy, dz] = numbers(ray);
+        self.any_hit_of(ox, oy, oz, dx, dy, dz, t_max, skip)
+    }
+
+    /// `any_hit` for the ray of these six numbers (see `numbers`).
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    fn any_hit_of(
+        &self,
+        ox: f32,
+        oy: f32,
+        oz: f32,
+        dx: f32,
+        dy: f32,
+        dz: f32,
+        t_max: f32,
+        skip: u32,
+    ) -> bool {
+        let ray = &Ray::new(Vec3::new(ox, oy, oz), Vec3::new(dx, dy, dz));
         let mut found = false;
         let mut t_max = t_max;
         self.traverse(ray, &mut t_max, TriangleTest::Watertight, |hit| {
@@ -254,6 +295,16 @@ impl Bvh {
         }
         false
     }
+}
+
+/// A ray's origin and direction as six numbers, for the walk's entry points to take as six
+/// arguments, which arrive in registers. Given a `&Ray` its caller had just built, the walk
+/// read it back with 8-byte loads that straddled the caller's stores; a load the store buffer
+/// cannot forward waits until the stores reach the cache (3-4% of a primary ray at 4k).
+#[inline(always)]
+fn numbers(ray: &Ray) -> [f32; 6] {
+    let (o, d) = (ray.origin, ray.direction);
+    [o.x, o.y, o.z, d.x, d.y, d.z]
 }
 
 /// The children of `wide` the ray entered (`entered`, at distances `near`) in the binary

@@ -203,7 +203,9 @@ enum Choice {
 /// Chooses how to make the node over `prims` (with these bounds and centroid bounds) at
 /// `depth`, reordering `prims` so that each side is one run.
 fn choose(prims: &mut [Primitive], depth: usize, bounds: &Aabb, centroids: &Aabb) -> Choice {
-    if prims.len() <= 2 || depth >= MAX_DEPTH {
+    // A node that fits one block is a leaf: split, it would cost a traversal step more and
+    // still a block test per side (`lanes_tested`), so the SAH never splits it. Not binned.
+    if prims.len() <= wide::BLOCK || depth >= MAX_DEPTH {
         return Choice::Leaf;
     }
     let Some(split) = best_split(prims, bounds, centroids) else {

@@ -301,3 +301,63 @@ fn sixteen_ray_packets_with_spread_origins_find_the_single_rays_hits_and_shadows
         "{blocked} shadow rays blocked in {packets} packets"
     );
 }
+
+/// A tree deeper than the short stack holds walks with the deepest one and finds what brute
+/// force finds. Nested triangles, each 15% larger than the last and a step farther from the
+/// camera, all meeting at one corner: every SAH split peels the largest few off, so the
+/// tree is a chain of about twenty wide levels, and a ray near the corner walks all of it.
+#[test]
+fn a_deep_tree_finds_what_brute_force_finds() {
+    use glam::Vec3;
+    use smoothray::trace::ray::Ray;
+    use smoothray::trace::triangle::{intersect_watertight, WatertightRay};
+    let size = |k: usize| 1e-18 * 1.15f32.powi(k as i32);
+    let (mut positions, mut triangles) = (Vec::new(), Vec::new());
+    for k in 0..580 {
+        let (s, z) = (size(k), -(k as f32));
+        let i = positions.len() as u32;
+        positions.extend([
+            Vec3::new(0.0, 0.0, z),
+            Vec3::new(s, 0.0, z),
+            Vec3::new(0.0, s, z),
+        ]);
+        triangles.push([i, i + 1, i + 2]);
+    }
+    let bvh = Bvh::build(&positions, &triangles);
+    // The short stack holds twelve levels.
+    assert!(bvh.levels() > 16, "{} levels", bvh.levels());
+    let nearest = |ray: &Ray| {
+        let prepared = WatertightRay::new(ray);
+        let mut best: Option<(u32, f32)> = None;
+        for (id, t) in triangles.iter().enumerate() {
+            let [a, b, c] = t.map(|v| positions[v as usize]);
+            let t_max = best.map_or(f32::INFINITY, |b| b.1);
+            if let Some(hit) = intersect_watertight(&prepared, id as u32, a, b, c, t_max) {
+                best = Some((hit.triangle, hit.t));
+            }
+        }
+        best
+    };
+    let mut hits = 0;
+    for j in (0..560).step_by(20) {
+        let s = size(j);
+        // Sixteen rays around the corner at this scale, leaning a little on x and y.
+        let rays: [[Ray; 4]; 4] = std::array::from_fn(|row| {
+            std::array::from_fn(|col| {
+                let origin = Vec3::new(0.1 + 0.05 * col as f32, 0.1 + 0.05 * row as f32, 0.0) * s;
+                let lean = Vec3::new(1e-4 * s, 2e-4 * s, -1.0).normalize();
+                Ray::new(origin + Vec3::Z, lean)
+            })
+        });
+        let packet = bvh.intersect16(&rays, f32::INFINITY);
+        for (row, found) in rays.iter().zip(&packet) {
+            for (ray, from_packet) in row.iter().zip(found) {
+                let single = bvh.intersect(ray, f32::INFINITY).map(|h| (h.triangle, h.t));
+                assert_eq!(single, nearest(ray), "scale {j}");
+                assert_eq!(from_packet.map(|h| (h.triangle, h.t)), single, "scale {j}");
+                hits += single.is_some() as usize;
+            }
+        }
+    }
+    assert!(hits > 300, "{hits} of {} rays hit", 28 * 16);
+}

@@ -163,6 +163,12 @@ impl Bvh {
     pub fn stats(&self) -> TreeStats {
         self.stats
     }
+
+    /// Levels of four-wide nodes on the tree's longest path (the root's is 1): how deep a
+    /// walk's stack may grow.
+    pub fn levels(&self) -> usize {
+        self.depth
+    }
 }
 
 /// The figures of the binary tree `root` over `pairs`, in one pass from the last pair to

@@ -77,27 +77,37 @@ PY
   done
 done
 
-# The range of each figure over the rounds, per size: what the README's table quotes.
+# Each figure over the rounds, per size: the ratio's range and median, how many rounds met the
+# issue's target, and both tracers' ranges. What the README's table quotes.
 python3 - "$rounds_log" <<'PY'
 import json, sys
 lines = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
 pairs = list(zip(lines[0::2], lines[1::2]))
+# figure, key, target: (ratio, higher is better, sizes it applies to; None = every size)
 figures = [
-    ("single rays, Mrays/s", "mrays_per_s"),
-    ("single rays, 1 thread", "mrays_per_s_1t"),
-    ("packets (16 rays, both)", "mrays_per_s_packet"),
-    ("build, ms", "build_ms"),
-    ("peak memory, MB", "peak_memory_bytes"),
+    ("single rays, Mrays/s", "mrays_per_s", (1.0, True, None)),
+    ("single rays, 1 thread", "mrays_per_s_1t", None),
+    ("packets (16 rays, both)", "mrays_per_s_packet", (0.7, True, {1_000_000})),
+    ("build, ms", "build_ms", (1.5, False, None)),
+    ("peak memory, MB", "peak_memory_bytes", (1.5, False, None)),
 ]
 span = lambda v, f: f"{f(min(v))}-{f(max(v))}" if v else "-"
+median = lambda v: sorted(v)[len(v) // 2] if v else float("nan")
 for tris in sorted({o["triangles"] for _, o in pairs}):
     these = [(e, o) for e, o in pairs if o["triangles"] == tris]
-    print(f"summary, {tris:,} triangles, {len(these)} rounds: ratio (smoothray / embree), smoothray, embree")
-    for name, key in figures:
+    print(f"summary, {tris:,} triangles, {len(these)} rounds: ratio (smoothray / embree) range, "
+          f"median, rounds meeting the target; smoothray, embree")
+    for name, key, target in figures:
         scale = 1e-6 if key == "peak_memory_bytes" else 1.0
         got = [(e.get(key), o.get(key)) for e, o in these]
         got = [(a * scale, b * scale) for a, b in got if isinstance(a, (int, float)) and isinstance(b, (int, float))]
         ratios = [b / a for a, b in got if a]
+        met = ""
+        if target is not None and (target[2] is None or tris in target[2]):
+            goal, higher, _ = target
+            n = sum(r >= goal if higher else r <= goal for r in ratios)
+            met = f"{n}/{len(ratios)} {'>=' if higher else '<='} {goal}"
         one = lambda x: f"{x:.1f}"
-        print(f"  {name:28} {span(ratios, lambda x: f'{x:.2f}'):>11}  {span([b for _, b in got], one):>13}  {span([a for a, _ in got], one):>13}")
+        print(f"  {name:28} {span(ratios, lambda x: f'{x:.2f}'):>11} {median(ratios):5.2f} {met:>11}"
+              f"  {span([b for _, b in got], one):>13}  {span([a for a, _ in got], one):>13}")
 PY

@@ -67,6 +67,7 @@ pub const TRAVERSAL_COST: f32 = 4.0;
 pub(super) fn lanes_tested(triangles: usize) -> usize {
     triangles.div_ceil(wide::BLOCK) * wide::BLOCK
 }
+
 /// Subtrees at least this large are built on another thread.
 const PARALLEL_THRESHOLD: usize = 4096;
 /// Nodes at least this large are binned in parallel chunks of this size.

@@ -303,6 +303,8 @@ impl Bvh {
 /// arguments, which arrive in registers. Given a `&Ray` its caller had just built, the walk
 /// read it back with 8-byte loads that straddled the caller's stores; a load the store buffer
 /// cannot forward waits until the stores reach the cache (3-4% of a primary ray at 4k).
+/// `nearest_of` and `any_hit_of` repeat the six parameters: one generic out-of-line entry
+/// taking the query as a closure ran 1-3% slower at 10⁶ triangles.
 #[inline(always)]
 fn numbers(ray: &Ray) -> [f32; 6] {
     let (o, d) = (ray.origin, ray.direction);

@@ -116,56 +116,75 @@ typedef struct {
   double sum_t;
 } Checksum;
 
+/* Pixels are traced in tiles of TILE x TILE, row by row inside a tile, tiles left to right in
+ * bands of TILE rows: the order chapter 8 traces them in (`by_tiles`), so both tracers see
+ * the same coherence. Bands of 4 whole rows made Embree 2-5% slower at 10^5 and 10^6. */
+#define TILE 16
+
 typedef struct {
   RTCScene scene;
   const Camera *camera;
-  int packets;          /* 0: rtcIntersect1 per pixel; 1: rtcIntersect16 per 4 x 4 tile */
-  atomic_int next_band; /* bands of 4 rows, handed out in order */
+  int packets;          /* 0: rtcIntersect1 per pixel; 1: rtcIntersect16 per 4 x 4 block */
+  atomic_int next_band; /* bands of TILE rows, handed out in order */
   Checksum *per_band;
 } Pass;
+
+static void record(Checksum *sum, unsigned geom, unsigned prim, float t) {
+  if (geom != RTC_INVALID_GEOMETRY_ID) sum->hits++, sum->sum_prim += prim, sum->sum_t += t;
+}
+
+static void trace_single(RTCScene scene, struct RTCIntersectContext *ctx, const Camera *c,
+                         int x, int y, Checksum *sum) {
+  struct RTCRayHit rh;
+  float d[3];
+  direction(c, x, y, d);
+  rh.ray.org_x = 0, rh.ray.org_y = 0, rh.ray.org_z = 4;
+  rh.ray.dir_x = d[0], rh.ray.dir_y = d[1], rh.ray.dir_z = d[2];
+  rh.ray.tnear = 0, rh.ray.tfar = INFINITY, rh.ray.time = 0;
+  rh.ray.mask = ~0u, rh.ray.id = 0, rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID, rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene, ctx, &rh);
+  record(sum, rh.hit.geomID, rh.hit.primID, rh.ray.tfar);
+}
+
+/* The 4 x 4 block at (x0, y0), clipped to the tile ending at (x1, y1), as one packet. */
+static void trace_block(RTCScene scene, struct RTCIntersectContext *ctx, const Camera *c,
+                        int x0, int y0, int x1, int y1, Checksum *sum) {
+  struct RTCRayHit16 rh __attribute__((aligned(64)));
+  int valid[16] __attribute__((aligned(64)));
+  for (int k = 0; k < 16; k++) {
+    int x = x0 + k % 4, y = y0 + k / 4;
+    valid[k] = x < x1 && y < y1 ? -1 : 0;
+    float d[3] = {0, 0, -1};
+    if (valid[k]) direction(c, x, y, d);
+    rh.ray.org_x[k] = 0, rh.ray.org_y[k] = 0, rh.ray.org_z[k] = 4;
+    rh.ray.dir_x[k] = d[0], rh.ray.dir_y[k] = d[1], rh.ray.dir_z[k] = d[2];
+    rh.ray.tnear[k] = 0, rh.ray.tfar[k] = INFINITY, rh.ray.time[k] = 0;
+    rh.ray.mask[k] = ~0u, rh.ray.id[k] = 0, rh.ray.flags[k] = 0;
+    rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+  }
+  rtcIntersect16(valid, scene, ctx, &rh);
+  for (int k = 0; k < 16; k++)
+    if (valid[k]) record(sum, rh.hit.geomID[k], rh.hit.primID[k], rh.ray.tfar[k]);
+}
 
 static void trace_band(Pass *p, int band) {
   const Camera *c = p->camera;
   Checksum sum = {0, 0, 0.0};
   struct RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  /* A 4 x 4 tile's rays are coherent: Embree's own advice for primary rays. */
+  /* A 4 x 4 block's rays are coherent: Embree's own advice for primary rays. */
   if (p->packets) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  if (!p->packets) {
-    for (int y = 4 * band; y < 4 * band + 4 && y < c->height; y++)
-      for (int x = 0; x < c->width; x++) {
-        struct RTCRayHit rh;
-        float d[3];
-        direction(c, x, y, d);
-        rh.ray.org_x = 0, rh.ray.org_y = 0, rh.ray.org_z = 4;
-        rh.ray.dir_x = d[0], rh.ray.dir_y = d[1], rh.ray.dir_z = d[2];
-        rh.ray.tnear = 0, rh.ray.tfar = INFINITY, rh.ray.time = 0;
-        rh.ray.mask = ~0u, rh.ray.id = 0, rh.ray.flags = 0;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID, rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(p->scene, &ctx, &rh);
-        if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID)
-          sum.hits++, sum.sum_prim += rh.hit.primID, sum.sum_t += rh.ray.tfar;
-      }
-  } else {
-    for (int x0 = 0; x0 < c->width; x0 += 4) {
-      struct RTCRayHit16 rh __attribute__((aligned(64)));
-      int valid[16] __attribute__((aligned(64)));
-      for (int k = 0; k < 16; k++) {
-        int x = x0 + k % 4, y = 4 * band + k / 4;
-        valid[k] = x < c->width && y < c->height ? -1 : 0;
-        float d[3] = {0, 0, -1};
-        if (valid[k]) direction(c, x, y, d);
-        rh.ray.org_x[k] = 0, rh.ray.org_y[k] = 0, rh.ray.org_z[k] = 4;
-        rh.ray.dir_x[k] = d[0], rh.ray.dir_y[k] = d[1], rh.ray.dir_z[k] = d[2];
-        rh.ray.tnear[k] = 0, rh.ray.tfar[k] = INFINITY, rh.ray.time[k] = 0;
-        rh.ray.mask[k] = ~0u, rh.ray.id[k] = 0, rh.ray.flags[k] = 0;
-        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
-      }
-      rtcIntersect16(valid, p->scene, &ctx, &rh);
-      for (int k = 0; k < 16; k++)
-        if (valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID)
-          sum.hits++, sum.sum_prim += rh.hit.primID[k], sum.sum_t += rh.ray.tfar[k];
+  int y0 = TILE * band, y1 = y0 + TILE < c->height ? y0 + TILE : c->height;
+  for (int x0 = 0; x0 < c->width; x0 += TILE) {
+    int x1 = x0 + TILE < c->width ? x0 + TILE : c->width;
+    if (!p->packets) {
+      for (int y = y0; y < y1; y++)
+        for (int x = x0; x < x1; x++) trace_single(p->scene, &ctx, c, x, y, &sum);
+    } else {
+      for (int y = y0; y < y1; y += 4)
+        for (int x = x0; x < x1; x += 4) trace_block(p->scene, &ctx, c, x, y, x1, y1, &sum);
     }
   }
   p->per_band[band] = sum;
@@ -173,7 +192,7 @@ static void trace_band(Pass *p, int band) {
 
 static void *worker(void *arg) {
   Pass *p = arg;
-  int bands = (p->camera->height + 3) / 4;
+  int bands = (p->camera->height + TILE - 1) / TILE;
   for (int b; (b = atomic_fetch_add(&p->next_band, 1)) < bands;) trace_band(p, b);
   return NULL;
 }
@@ -181,7 +200,7 @@ static void *worker(void *arg) {
 /* One pass over every pixel on `threads` threads; the checksum is summed in band order so it
  * is the same for any thread count. */
 static double trace(RTCScene scene, const Camera *c, int packets, int threads, Checksum *out) {
-  int bands = (c->height + 3) / 4;
+  int bands = (c->height + TILE - 1) / TILE;
   Pass p = {scene, c, packets, 0, calloc(bands, sizeof(Checksum))};
   pthread_t tid[64];
   double start = now_ms();

@@ -1,6 +1,7 @@
 //! The four-wide hierarchy the traversal walks: the binary tree of the build collapsed so that
 //! each node holds up to four children's boxes side by side (`Vec4` lanes), tested for a ray
-//! in one SIMD step. A node is 128 bytes, two cache lines.
+//! in one SIMD step. A node is 128 bytes, two cache lines. The collapse is written for any
+//! node layout ([`Layout`]) up to eight wide.
 //!
 //! A subtree of at most four triangles becomes one leaf, its triangles one [`Block`] tested
 //! in one SIMD step too; larger binary leaves take several blocks.
@@ -43,6 +44,45 @@ impl Wide {
     }
 }
 
+/// The widest node a collapse makes (the size of its `Shape`s).
+pub const WIDTH8: usize = 8;
+
+/// What the collapse needs of a node layout.
+pub(super) trait Layout: Sized {
+    /// Children per node.
+    const WIDTH: usize;
+    /// The most blocks one leaf child can name.
+    const MAX_BLOCKS: usize;
+    /// The node over `boxes` (empty lanes after the children) with `order(octant)`, the
+    /// visiting order for each octant (`position_bits` bits per position).
+    fn shell(boxes: &[Aabb], order: impl Fn(usize) -> u32) -> Self;
+    /// Child `k` is node `child` (`blocks` 0) or a leaf of `blocks` blocks from `child`.
+    fn set_child(&mut self, k: usize, child: u32, blocks: u16);
+}
+
+impl Layout for Wide {
+    const WIDTH: usize = WIDTH;
+    const MAX_BLOCKS: usize = u16::MAX as usize;
+    fn shell(boxes: &[Aabb], order: impl Fn(usize) -> u32) -> Wide {
+        Wide {
+            bounds: planes::<WIDTH>(boxes).map(Vec4::from_array),
+            child: [0; WIDTH],
+            blocks: [0; WIDTH],
+            order: std::array::from_fn(|octant| order(octant) as u8),
+        }
+    }
+    fn set_child(&mut self, k: usize, child: u32, blocks: u16) {
+        self.child[k] = child;
+        self.blocks[k] = blocks;
+    }
+}
+
+/// Plane p of every box, lane k for box k: min x, y, z, then max x, y, z; empty boxes after.
+fn planes<const W: usize>(boxes: &[Aabb]) -> [[f32; W]; 6] {
+    let boxes: [Aabb; W] = std::array::from_fn(|k| boxes.get(k).copied().unwrap_or(Aabb::EMPTY));
+    std::array::from_fn(|p| boxes.map(|b| if p < 3 { b.min[p] } else { b.max[p - 3] }))
+}
+
 /// The most triangles a leaf child holds (its count of blocks is a `u16`); larger leaves
 /// (only ever made at the build's depth limit) are split in four, in slot order, until each
 /// run fits.
@@ -51,11 +91,11 @@ pub(super) const MAX_LEAF: usize = u16::MAX as usize * BLOCK;
 /// The wide nodes for a binary tree (`root` and its `pairs`), depth first, the root's node
 /// first; the slots each block will hold (first slot, count), in block order; and the levels
 /// of nodes on the longest path.
-pub(super) fn collapse(
+pub(super) fn collapse<L: Layout>(
     root: &Node,
     pairs: &[Pair],
     max_leaf: usize,
-) -> (Vec<Wide>, Vec<(u32, u8)>, usize) {
+) -> (Vec<L>, Vec<(u32, u8)>, usize) {
     // Triangles under each side of each pair; a pair's children's pairs come after it.
     let mut sizes = vec![[0u32; 2]; pairs.len()];
     for p in (0..pairs.len()).rev() {
@@ -70,7 +110,7 @@ pub(super) fn collapse(
         nodes: Vec::with_capacity(pairs.len() / 3 + 1),
         runs: Vec::with_capacity(pairs.len() / 2 + 1),
         depth: 0,
-        max_leaf,
+        max_leaf: max_leaf.min(L::MAX_BLOCKS * BLOCK),
     };
     if c.is_leaf(root) {
         c.place(&[*root], &Shape::single(), 1);
@@ -111,10 +151,10 @@ pub(super) fn fill_blocks(
         .collect()
 }
 
-struct Collapse<'a> {
+struct Collapse<'a, L> {
     pairs: &'a [Pair],
     sizes: Vec<[u32; 2]>,
-    nodes: Vec<Wide>,
+    nodes: Vec<L>,
     /// Per block, its first slot and its number of triangles.
     runs: Vec<(u32, u8)>,
     /// Levels of nodes on the longest path from the root.
@@ -123,7 +163,7 @@ struct Collapse<'a> {
     max_leaf: usize,
 }
 
-impl Collapse<'_> {
+impl<L: Layout> Collapse<'_, L> {
     /// Triangles under `node`.
     fn size(&self, node: &Node) -> usize {
         match node.count() {
@@ -147,13 +187,14 @@ impl Collapse<'_> {
     }
 
     /// The children of interior node `node`, its interior children opened into theirs, the
-    /// largest first, until there are four; and how they came out of the binary tree.
+    /// largest first, until there are as many as a node holds; and how they came out of
+    /// the binary tree.
     fn widen(&self, node: &Node) -> (Vec<Node>, Shape) {
         let [l, r] = self.pairs[node.first()].0;
-        let mut children = Vec::with_capacity(WIDTH);
+        let mut children = Vec::with_capacity(L::WIDTH);
         children.extend([l, r]);
         let mut shape = Shape::pair(node.axis());
-        while children.len() < WIDTH {
+        while children.len() < L::WIDTH {
             let widest = children
                 .iter()
                 .enumerate()
@@ -186,8 +227,7 @@ impl Collapse<'_> {
                 let (grandchildren, shape) = self.widen(c);
                 (self.place(&grandchildren, &shape, level + 1), 0)
             };
-            self.nodes[index].child[k] = child;
-            self.nodes[index].blocks[k] = blocks;
+            self.nodes[index].set_child(k, child, blocks);
         }
         index as u32
     }
@@ -210,9 +250,10 @@ impl Collapse<'_> {
             }
             return (start, blocks as u16);
         }
-        // Four runs in slot order whatever the ray's direction (splits on no axis, 3), each
-        // a leaf or split again: the levels this adds grow with the log of the leaf's size.
-        let run = count.div_ceil(WIDTH);
+        // A node's width of runs in slot order whatever the ray's direction (splits on no
+        // axis, 3), each a leaf or split again: the levels this adds grow with the log of the
+        // leaf's size.
+        let run = count.div_ceil(L::WIDTH);
         let runs: Vec<(usize, usize)> = (first..first + count)
             .step_by(run)
             .map(|start| (start, (start + run).min(first + count)))
@@ -231,8 +272,7 @@ impl Collapse<'_> {
             .push(shell(&vec![Node::new(bounds, 0, 1); runs.len()], &shape));
         for (k, &(start, end)) in runs.iter().enumerate() {
             let (child, blocks) = self.place_leaf(bounds, start, end - start, level + 1);
-            self.nodes[index].child[k] = child;
-            self.nodes[index].blocks[k] = blocks;
+            self.nodes[index].set_child(k, child, blocks);
         }
         (index as u32, 0)
     }
@@ -240,44 +280,39 @@ impl Collapse<'_> {
 
 /// The node over `children` with their boxes and visiting orders; what each child is comes
 /// when it is placed.
-fn shell(children: &[Node], shape: &Shape) -> Wide {
-    let boxes: [Aabb; WIDTH] =
-        std::array::from_fn(|k| children.get(k).map_or(Aabb::EMPTY, |c| c.bounds()));
-    // Plane p of every box: min x, y, z, then max x, y, z.
-    let lanes: [[f32; WIDTH]; 6] =
-        std::array::from_fn(|p| boxes.map(|b| if p < 3 { b.min[p] } else { b.max[p - 3] }));
-    let mut order = [0u8; 8];
-    for (octant, order) in order.iter_mut().enumerate() {
+fn shell<L: Layout>(children: &[Node], shape: &Shape) -> L {
+    let boxes: Vec<Aabb> = children.iter().map(Node::bounds).collect();
+    let bits = position_bits(L::WIDTH);
+    L::shell(&boxes, |octant| {
         // Lanes without a child follow, so every lane appears once.
-        *order = (children.len()..WIDTH).fold(shape.order(octant), |packed, k| {
-            packed | (k as u8) << (2 * k)
-        });
-    }
-    Wide {
-        bounds: lanes.map(Vec4::from_array),
-        child: [0; WIDTH],
-        blocks: [0; WIDTH],
-        order,
-    }
+        (children.len()..L::WIDTH).fold(shape.order(octant, bits), |packed, k| {
+            packed | (k as u32) << (bits * k)
+        })
+    })
 }
 
-/// How a node's children came out of the binary tree: up to three splits, each with its
-/// axis and two sides; a side is a child slot (0–3) or another split (`SPLIT + index`).
+/// Bits per position in a node's packed visiting order: two for four lanes, three for eight.
+const fn position_bits(width: usize) -> usize {
+    width.trailing_zeros() as usize
+}
+
+/// How a node's children came out of the binary tree: up to seven splits, each with its
+/// axis and two sides; a side is a child slot (0–7) or another split (`SPLIT + index`).
 /// Split 0 is the top one. Fixed-size, so collapsing allocates nothing per node.
 #[derive(Clone, Copy)]
 struct Shape {
-    splits: [(u8, u8, u8); WIDTH - 1],
+    splits: [(u8, u8, u8); WIDTH8 - 1],
     count: usize,
 }
 
 /// Sides numbered from here are splits.
-const SPLIT: u8 = 4;
+const SPLIT: u8 = WIDTH8 as u8;
 
 impl Shape {
     /// One split on `axis` between child slots 0 and 1 (axis 3: slot order always).
     fn pair(axis: usize) -> Shape {
         Shape {
-            splits: [(axis as u8, 0, 1); WIDTH - 1],
+            splits: [(axis as u8, 0, 1); WIDTH8 - 1],
             count: 1,
         }
     }
@@ -285,26 +320,26 @@ impl Shape {
     /// A single child: no split.
     fn single() -> Shape {
         Shape {
-            splits: [(0, 0, 0); WIDTH - 1],
+            splits: [(0, 0, 0); WIDTH8 - 1],
             count: 0,
         }
     }
 
-    /// The children in the binary walk's order for direction signs `octant`, packed two bits
-    /// per position.
-    fn order(&self, octant: usize) -> u8 {
+    /// The children in the binary walk's order for direction signs `octant`, packed `bits`
+    /// bits per position.
+    fn order(&self, octant: usize, bits: usize) -> u32 {
         if self.count == 0 {
             return 0;
         }
-        let (mut packed, mut position) = (0u8, 0);
-        let mut pending = [0u8; 2 * WIDTH];
+        let (mut packed, mut position) = (0u32, 0);
+        let mut pending = [0u8; 2 * WIDTH8];
         let mut top = 1;
         pending[0] = SPLIT;
         while top > 0 {
             top -= 1;
             let side = pending[top];
             if side < SPLIT {
-                packed |= side << (2 * position);
+                packed |= (side as u32) << (bits * position);
                 position += 1;
                 continue;
             }

@@ -130,17 +130,31 @@ fn the_bvh_is_the_same_for_any_thread_count() {
 }
 
 /// The tree's quality, measured on fixed meshes: its SAH cost and the nodes a primary ray
-/// visits. A worse build (a cost that counts the wrong side, bins that split badly) still finds
-/// every hit, so only these figures catch it. The bounds are the measured values plus 2%.
+/// visits, four-wide and (where the CPU has AVX2) eight-wide, and the eight-wide nodes' bytes.
+/// A worse build (a cost that counts the wrong side, bins that split badly, a greedy
+/// eight-wide collapse) still finds every hit, so only these figures catch it. The bounds are
+/// the measured values plus 2%.
 #[test]
 fn the_bvh_is_as_good_as_measured() {
     // Measured: torus SAH 110.228 (binary tree, 4 per traversal step, leaves costed in
-    // whole blocks), 5.429 wide nodes and leaves per ray; teapot 78.400, 3.312.
+    // whole blocks), 5.429 four-wide nodes and leaves per ray; eight-wide (collapsed by the
+    // SAH plan) 3.937 per ray and 9.357 bytes per triangle for its nodes. Teapot 78.400,
+    // 3.312; 2.486, 9.504.
     let cases = [
-        ("bench-torus", 20_000, 110.228 * 1.02, 5.429 * 1.02),
-        ("teapot", 8_000, 78.400 * 1.02, 3.312 * 1.02),
-    ];
-    for (name, triangles, max_sah, max_visits) in cases {
+        ("bench-torus", 20_000, 110.228, 5.429, 3.937, 9.357),
+        ("teapot", 8_000, 78.400, 3.312, 2.486, 9.504),
+    ]
+    .map(|(name, n, sah, visits, visits8, bytes8)| {
+        (
+            name,
+            n,
+            sah * 1.02,
+            visits * 1.02,
+            visits8 * 1.02,
+            bytes8 * 1.02,
+        )
+    });
+    for (name, triangles, max_sah, max_visits, max_visits8, max_bytes8) in cases {
         let (mesh, eye) = mesh_with_triangles(name, triangles).unwrap();
         let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
         let stats = bvh.stats();
@@ -150,6 +164,25 @@ fn the_bvh_is_as_good_as_measured() {
             .sum();
         let per_ray = visits as f64 / (w * h) as f64;
         eprintln!("{name}: {stats:?}, {per_ray:.3} nodes per ray");
+        let eight: Option<usize> = (0..w * h)
+            .map(|p| bvh.eight_wide_nodes_visited(&eye.ray(p % w, p / w, w, h)))
+            .sum();
+        if let Some(eight) = eight {
+            let per_ray = eight as f64 / (w * h) as f64;
+            let four_wide = bvh.clone().four_wide_only().memory_bytes();
+            let extra = (bvh.memory_bytes() - four_wide) as f64 / triangles as f64;
+            eprintln!(
+                "{name}: {per_ray:.3} eight-wide nodes per ray, {extra:.3} bytes more per triangle"
+            );
+            assert!(
+                per_ray <= max_visits8,
+                "{name}: {per_ray} eight-wide nodes per ray"
+            );
+            assert!(
+                extra <= max_bytes8,
+                "{name}: {extra} bytes more per triangle"
+            );
+        }
         assert!(
             stats.sah_cost <= max_sah,
             "{name}: SAH cost {}",
@@ -202,6 +235,71 @@ fn four_ray_packets_find_the_single_rays_hits() {
     ];
     let single = mixed.each_ref().map(|r| bvh.intersect(r, 10.0));
     assert_eq!(bvh.intersect4(&mixed, 10.0), single);
+}
+
+/// Single rays walk the eight-wide tree where the CPU has AVX2, the four-wide one elsewhere.
+/// Both take children in the binary tree's order and test the same blocks, so they report the
+/// same hit, bit for bit and ties included: primary rays, rays from anywhere in every octant,
+/// and rays aimed at vertices (where several triangles meet at one distance), as nearest hits,
+/// Möller–Trumbore hits, hits that skip a triangle, and shadow rays.
+#[test]
+fn the_eight_wide_walk_finds_the_four_wide_walks_hits() {
+    use glam::Vec3;
+    use smoothray::trace::ray::Ray;
+    use smoothray::trace::triangle::TriangleTest;
+    let mut state = 0x9e37_79b9_u32;
+    let mut uniform = move || {
+        state ^= state << 13;
+        state ^= state >> 17;
+        state ^= state << 5;
+        state as f32 / u32::MAX as f32 - 0.5
+    };
+    for name in ["bench-torus", "bench-sphere", "teapot"] {
+        let (mesh, eye) = mesh_with_triangles(name, 20_000).unwrap();
+        let eight = Bvh::build(&mesh.positions, &mesh.triangles);
+        let four = eight.clone().four_wide_only();
+        let (w, h) = (64, 48);
+        let mut rays: Vec<Ray> = (0..w * h).map(|p| eye.ray(p % w, p / w, w, h)).collect();
+        let mut from_anywhere = || Vec3::new(uniform(), uniform(), uniform()) * 8.0;
+        for _ in 0..3000 {
+            let (origin, aim) = (from_anywhere(), from_anywhere() * 0.2);
+            rays.push(Ray::new(origin, aim - origin));
+        }
+        for v in mesh.positions.iter().step_by(7) {
+            let origin = from_anywhere();
+            rays.push(Ray::new(origin, *v - origin));
+        }
+        if eight.eight_wide_nodes_visited(&rays[0]).is_none() {
+            eprintln!("{name}: no eight-wide walk on this CPU, nothing to compare");
+            continue;
+        }
+        let mut hits = 0;
+        for r in &rays {
+            let hit = four.intersect(r, f32::INFINITY);
+            assert_eq!(eight.intersect(r, f32::INFINITY), hit, "{name}: {r:?}");
+            assert_eq!(
+                eight.intersect_with(r, f32::INFINITY, TriangleTest::MollerTrumbore),
+                four.intersect_with(r, f32::INFINITY, TriangleTest::MollerTrumbore),
+                "{name}: {r:?}"
+            );
+            let Some(hit) = hit else { continue };
+            hits += 1;
+            assert_eq!(
+                eight.intersect_excluding(r, f32::INFINITY, hit.triangle),
+                four.intersect_excluding(r, f32::INFINITY, hit.triangle),
+                "{name}: {r:?}"
+            );
+            for t_max in [hit.t, hit.t * 1.0001, f32::INFINITY] {
+                assert_eq!(
+                    eight.occluded(r, t_max),
+                    four.occluded(r, t_max),
+                    "{name}: {r:?}"
+                );
+            }
+        }
+
+        assert!(hits > rays.len() / 4, "{name}: {hits} hits");
+    }
 }
 
 /// Leaves too large for a node's count (only the build's depth limit makes them) are split
@@ -324,8 +422,11 @@ fn a_deep_tree_finds_what_brute_force_finds() {
         triangles.push([i, i + 1, i + 2]);
     }
     let bvh = Bvh::build(&positions, &triangles);
-    // The short stack holds twelve levels.
+    // The short stack holds twelve levels; the eight-wide walk's stack nine eight-wide levels,
+    // fewer than this tree has, so single rays walk it four-wide.
     assert!(bvh.levels() > 16, "{} levels", bvh.levels());
+    let corner = Ray::new(Vec3::new(0.0, 0.0, 1.0), Vec3::new(1e-3, 1e-3, -1.0));
+    assert_eq!(bvh.eight_wide_nodes_visited(&corner), None);
     let nearest = |ray: &Ray| {
         let prepared = WatertightRay::new(ray);
         let mut best: Option<(u32, f32)> = None;

@@ -110,6 +110,7 @@ impl Bvh {
             },
             blocks: Vec::new(),
             depth: 0,
+            nodes8: Vec::new(),
         };
         if prims.is_empty() {
             return bvh;
@@ -125,9 +126,17 @@ impl Bvh {
         };
         let root = binary.flatten(root);
         bvh.stats = binary_stats(&root, &binary.pairs);
+        let max_leaf = max_leaf.clamp(1, wide::MAX_LEAF);
+        // Both collapses at once: each is one pass over the binary tree.
+        let (four, eight) = rayon::join(
+            || wide::collapse(&root, &binary.pairs, max_leaf),
+            || eight_wide().then(|| wide::collapse8(&root, &binary.pairs, max_leaf)),
+        );
         let runs;
-        (bvh.nodes, runs, bvh.depth) =
-            wide::collapse(&root, &binary.pairs, max_leaf.clamp(1, wide::MAX_LEAF));
+        (bvh.nodes, runs, bvh.depth) = four;
+        if let Some((nodes8, runs8, _)) = eight.filter(|e| e.2 <= wide::DEEPEST8) {
+            bvh.nodes8 = wide::share_blocks(nodes8, &runs8, &runs).unwrap_or_default();
+        }
         drop(binary);
         bvh.blocks = wide::fill_blocks(&runs, |s| {
             let id = ids[s];
@@ -135,6 +144,14 @@ impl Bvh {
         });
         bvh
     }
+}
+
+/// Whether single rays on this CPU walk an eight-wide tree (AVX2, `traverse8.rs`).
+fn eight_wide() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    return super::traverse8::available();
+    #[cfg(not(target_arch = "x86_64"))]
+    return false;
 }
 
 /// The binary tree, laid out: interior nodes' children by pair.

@@ -4,12 +4,16 @@
 //! The tutorial tests every triangle for every ray; chapter 8 shows why that cannot scale.
 //! The build makes a binary SAH tree and collapses it four-wide (`wide.rs`): a traversal step
 //! tests a node's four child boxes in one SIMD step, and a leaf's triangles, four to a block,
-//! in another. The build is parallel (rayon) and deterministic: the tree depends only on the
-//! triangles.
+//! in another. Where the CPU has AVX2 it also collapses it eight-wide over the same blocks,
+//! for single rays (`traverse8.rs`); packets walk the four-wide tree. The build is parallel
+//! (rayon) and deterministic: the trees depend only on the triangles (and, for the
+//! eight-wide one being there at all, on the CPU).
 
 pub mod build;
 pub mod packet;
 pub mod traverse;
+#[cfg(target_arch = "x86_64")]
+mod traverse8;
 mod wide;
 
 use crate::trace::triangle::Corners4;
@@ -72,6 +76,9 @@ pub struct Bvh {
     /// Levels of wide nodes on the longest path: a walk's stack holds at most three
     /// children per level.
     depth: usize,
+    /// The eight-wide nodes single rays walk where the CPU has AVX2 (`traverse8.rs`), over
+    /// the same blocks; none elsewhere, or for a tree deeper than that walk's stack.
+    nodes8: Vec<wide::Wide8>,
 }
 
 /// Four triangles of a leaf side by side, so that one SIMD test checks all four; a leaf
@@ -155,6 +162,7 @@ impl Bvh {
     /// Bytes held: nodes, and the blocks of reordered vertices and their mesh ids.
     pub fn memory_bytes(&self) -> usize {
         self.nodes.len() * std::mem::size_of::<wide::Wide>()
+            + self.nodes8.len() * std::mem::size_of::<wide::Wide8>()
             + self.blocks.len() * std::mem::size_of::<Block>()
     }
 
@@ -168,6 +176,13 @@ impl Bvh {
     /// walk's stack may grow.
     pub fn levels(&self) -> usize {
         self.depth
+    }
+
+    /// The same tree with single rays on the four-wide walk, as on a CPU without AVX2: what
+    /// the eight-wide walk must agree with, and what it gains.
+    pub fn four_wide_only(mut self) -> Bvh {
+        self.nodes8 = Vec::new();
+        self
     }
 }
 

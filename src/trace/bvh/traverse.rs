@@ -73,6 +73,10 @@ impl Bvh {
         test: TriangleTest,
         skip: u32,
     ) -> Option<Hit> {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(v3) = self.eight_wide(Vec3::new(dx, dy, dz)) {
+            return self.nearest8(v3, [ox, oy, oz, dx, dy, dz], t_max, test, skip);
+        }
         let ray = &Ray::new(Vec3::new(ox, oy, oz), Vec3::new(dx, dy, dz));
         let mut best: Option<Hit> = None;
         let mut t_max = t_max;
@@ -106,6 +110,10 @@ impl Bvh {
         t_max: f32,
         skip: u32,
     ) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(v3) = self.eight_wide(Vec3::new(dx, dy, dz)) {
+            return self.any_hit8(v3, [ox, oy, oz, dx, dy, dz], t_max, skip);
+        }
         let ray = &Ray::new(Vec3::new(ox, oy, oz), Vec3::new(dx, dy, dz));
         let mut found = false;
         let mut t_max = t_max;
@@ -144,6 +152,18 @@ impl Bvh {
             |_| Visit::Shrink,
         );
         visited
+    }
+
+    /// How many eight-wide nodes and leaves the nearest-hit walk of `ray` enters, when single
+    /// rays take the eight-wide walk (`traverse8.rs`); None when they take the four-wide one,
+    /// whose visits `nodes_visited` counts.
+    pub fn eight_wide_nodes_visited(&self, ray: &Ray) -> Option<usize> {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(v3) = self.eight_wide(ray.direction) {
+            return Some(self.visits8(v3, ray));
+        }
+        let _ = ray;
+        None
     }
 
     /// Visits every leaf the ray reaches before `t_max`, nearer child first, and calls `on_hit`
@@ -432,6 +452,20 @@ impl<'r> Slabs<'r> {
         );
         (entered, near.to_array())
     }
+}
+
+/// `planes` for the direction signs of `octant` (bit k set: component k negative), for
+/// walks compiled once per octant.
+pub(super) const fn octant_planes(octant: usize) -> [[usize; 3]; 2] {
+    let mut planes = [[0; 3]; 2];
+    let mut k = 0;
+    while k < 3 {
+        let negative = octant >> k & 1 == 1;
+        planes[0][k] = if negative { 3 + k } else { k };
+        planes[1][k] = if negative { k } else { 3 + k };
+        k += 1;
+    }
+    planes
 }
 
 /// Per axis, the index in `Wide::bounds` of the plane a ray with these direction signs meets

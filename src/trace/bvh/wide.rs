@@ -1,15 +1,16 @@
-//! The four-wide hierarchy the traversal walks: the binary tree of the build collapsed so that
-//! each node holds up to four children's boxes side by side (`Vec4` lanes), tested for a ray
-//! in one SIMD step. A node is 128 bytes, two cache lines. The collapse is written for any
-//! node layout ([`Layout`]) up to eight wide.
+//! The wide hierarchies the traversal walks: the binary tree of the build collapsed so that
+//! each node holds the boxes of up to four children ([`Wide`], `Vec4` lanes, 128 bytes) or
+//! eight ([`Wide8`], 256 bytes), tested for a ray in one SIMD step. Packets walk the four-wide
+//! tree; single rays walk the eight-wide one where the CPU has AVX2 (`traverse8.rs`), the
+//! four-wide one elsewhere. Both trees point into the same leaf blocks.
 //!
 //! A subtree of at most four triangles becomes one leaf, its triangles one [`Block`] tested
 //! in one SIMD step too; larger binary leaves take several blocks.
 //!
 //! Each node remembers, for each octant of ray direction, the order the binary tree would
-//! have visited its children in (the nearer side of every split it collapsed first). Single
-//! rays and packets take children in that order, so a ray meets the leaves in the same order
-//! whichever path traces it, and finds the same hit, ties included.
+//! have visited its children in (the nearer side of every split it collapsed first). Every
+//! walk takes children in that order, so a ray meets the leaves in the same order whichever
+//! path or tree traces it, and finds the same hit, ties included.
 
 use super::{Aabb, Block, Node, Pair};
 use glam::{Vec3, Vec4};
@@ -44,8 +45,30 @@ impl Wide {
     }
 }
 
-/// The widest node a collapse makes (the size of its `Shape`s).
+/// Children per eight-wide node.
 pub const WIDTH8: usize = 8;
+
+/// An eight-wide node: its children's boxes by axis (lane k for child k), what each child is,
+/// and the visiting orders. Four cache lines.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(64))]
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+pub(super) struct Wide8 {
+    /// `[min x, min y, min z, max x, max y, max z]`; lanes without a child hold an empty box.
+    pub bounds: [[f32; WIDTH8]; 6],
+    /// Per child: an interior child's node index, or a leaf's first block with its number of
+    /// blocks in the top eight bits (`code`).
+    pub code: [u32; WIDTH8],
+    /// Per octant, the eight lanes in visiting order, three bits each, first in the low bits.
+    pub order: [u32; 8],
+}
+
+/// An eight-wide child's code: its index in the low 24 bits, a leaf's blocks (1–255) above.
+pub(super) const INDEX_BITS: u32 = 24;
+
+/// The most levels of eight-wide nodes the eight-wide walk's stack holds (seven entries per
+/// level): deeper trees keep single rays on the four-wide walk.
+pub(super) const DEEPEST8: usize = 9;
 
 /// What the collapse needs of a node layout.
 pub(super) trait Layout: Sized {
@@ -77,6 +100,21 @@ impl Layout for Wide {
     }
 }
 
+impl Layout for Wide8 {
+    const WIDTH: usize = WIDTH8;
+    const MAX_BLOCKS: usize = 255;
+    fn shell(boxes: &[Aabb], order: impl Fn(usize) -> u32) -> Wide8 {
+        Wide8 {
+            bounds: planes::<WIDTH8>(boxes),
+            code: [0; WIDTH8],
+            order: std::array::from_fn(order),
+        }
+    }
+    fn set_child(&mut self, k: usize, child: u32, blocks: u16) {
+        self.code[k] = child | (blocks as u32) << INDEX_BITS;
+    }
+}
+
 /// Plane p of every box, lane k for box k: min x, y, z, then max x, y, z; empty boxes after.
 fn planes<const W: usize>(boxes: &[Aabb]) -> [[f32; W]; 6] {
     let boxes: [Aabb; W] = std::array::from_fn(|k| boxes.get(k).copied().unwrap_or(Aabb::EMPTY));
@@ -96,6 +134,16 @@ pub(super) fn collapse<L: Layout>(
     pairs: &[Pair],
     max_leaf: usize,
 ) -> (Vec<L>, Vec<(u32, u8)>, usize) {
+    collapse_with::<L>(root, pairs, max_leaf, false)
+}
+
+/// `collapse`, the wide nodes chosen by the SAH-optimal `Plan` when `planned`.
+fn collapse_with<L: Layout>(
+    root: &Node,
+    pairs: &[Pair],
+    max_leaf: usize,
+    planned: bool,
+) -> (Vec<L>, Vec<(u32, u8)>, usize) {
     // Triangles under each side of each pair; a pair's children's pairs come after it.
     let mut sizes = vec![[0u32; 2]; pairs.len()];
     for p in (0..pairs.len()).rev() {
@@ -104,7 +152,9 @@ pub(super) fn collapse<L: Layout>(
             count => count as u32,
         });
     }
+    let plan = planned.then(|| Plan::new::<L>(root, pairs, &sizes));
     let mut c = Collapse {
+        plan,
         pairs,
         sizes,
         nodes: Vec::with_capacity(pairs.len() / 3 + 1),
@@ -122,6 +172,49 @@ pub(super) fn collapse<L: Layout>(
     nodes.shrink_to_fit();
     runs.shrink_to_fit();
     (nodes, runs, c.depth)
+}
+
+/// The eight-wide nodes for a binary tree, chosen by the SAH-optimal `Plan`, and like
+/// `collapse` the runs of slots their leaves hold and their levels.
+pub(super) fn collapse8(
+    root: &Node,
+    pairs: &[Pair],
+    max_leaf: usize,
+) -> (Vec<Wide8>, Vec<(u32, u8)>, usize) {
+    collapse_with::<Wide8>(root, pairs, max_leaf, true)
+}
+
+/// The eight-wide `nodes` (whose leaves hold `runs8`) pointing into the blocks over `runs`,
+/// the four-wide collapse's: both trees then share one copy of the triangles. None where
+/// some leaf's runs differ (only leaves split at the build's depth limit can: into a node's
+/// width of runs each) or an index would not fit in `INDEX_BITS`: single rays then walk the
+/// four-wide tree.
+pub(super) fn share_blocks(
+    mut nodes: Vec<Wide8>,
+    runs8: &[(u32, u8)],
+    runs: &[(u32, u8)],
+) -> Option<Vec<Wide8>> {
+    if nodes.len().max(runs.len()) >= 1 << INDEX_BITS {
+        return None;
+    }
+    // The block that starts at each slot.
+    let slots = runs.iter().map(|&(s, n)| (s + n as u32) as usize).max()?;
+    let mut block_at = vec![u32::MAX; slots];
+    for (b, &(first, _)) in runs.iter().enumerate() {
+        block_at[first as usize] = b as u32;
+    }
+    for code in nodes.iter_mut().flat_map(|n| &mut n.code) {
+        let blocks = (*code >> INDEX_BITS) as usize;
+        if blocks > 0 {
+            let first8 = (*code & ((1 << INDEX_BITS) - 1)) as usize;
+            let first = block_at[runs8[first8].0 as usize] as usize;
+            if runs.get(first..first + blocks) != Some(&runs8[first8..first8 + blocks]) {
+                return None;
+            }
+            *code = first as u32 | (blocks as u32) << INDEX_BITS;
+        }
+    }
+    Some(nodes)
 }
 
 /// The blocks over `runs` (first slot, count), in order, built in parallel; `slot(s)` is the
@@ -161,6 +254,9 @@ struct Collapse<'a, L> {
     depth: usize,
     /// The most triangles a leaf child has (`MAX_LEAF`, or fewer in tests).
     max_leaf: usize,
+    /// Which binary nodes each wide node opens, when planned (`Plan`); else the largest
+    /// child is opened until the node is full.
+    plan: Option<Plan>,
 }
 
 impl<L: Layout> Collapse<'_, L> {
@@ -194,6 +290,31 @@ impl<L: Layout> Collapse<'_, L> {
         let mut children = Vec::with_capacity(L::WIDTH);
         children.extend([l, r]);
         let mut shape = Shape::pair(node.axis());
+        if let Some(plan) = &self.plan {
+            // Each child with the number of lanes the plan gives its subtree.
+            let split = plan.opened(node.first());
+            let mut lanes = vec![split, L::WIDTH - split];
+            let mut k = 0;
+            while k < children.len() {
+                let c = children[k];
+                if lanes[k] < 2 || self.is_leaf(&c) {
+                    k += 1;
+                    continue;
+                }
+                let left = plan.split(c.first(), lanes[k]);
+                if left == 0 {
+                    k += 1;
+                    continue;
+                }
+                let [cl, cr] = self.pairs[c.first()].0;
+                children[k] = cl;
+                children.push(cr);
+                lanes.push(lanes[k] - left);
+                lanes[k] = left;
+                shape.split(k, c.axis(), children.len() - 1);
+            }
+            return (children, shape);
+        }
         while children.len() < L::WIDTH {
             let widest = children
                 .iter()
@@ -294,6 +415,83 @@ fn shell<L: Layout>(children: &[Node], shape: &Shape) -> L {
 /// Bits per position in a node's packed visiting order: two for four lanes, three for eight.
 const fn position_bits(width: usize) -> usize {
     width.trailing_zeros() as usize
+}
+
+/// The SAH-optimal collapse of the binary tree (after Ylitie, Karras & Laine 2017, "Efficient
+/// incoherent ray traversal on GPUs through compressed wide BVHs"): for each interior binary
+/// node (by its pair) and each number of lanes j, whether its subtree takes one lane or is
+/// opened, and then how many of the j lanes its first child's subtree takes. One pass from the
+/// last pair to the first, `WIDTH8²` steps per node.
+///
+/// Against opening the largest child until a node is full (as the four-wide collapse does),
+/// the 10⁶-triangle torus's eight-wide tree has 21% fewer nodes (44113 → 34927: 11.3 → 8.9
+/// bytes per triangle) and primary rays visit 4.78 nodes rather than 4.81; single rays ran
+/// 1–4% faster.
+struct Plan {
+    /// Per pair, per lanes j (index j - 1): lanes its first child takes when opened with j
+    /// lanes, 0 when it takes one lane unopened.
+    splits: Vec<[u8; WIDTH8]>,
+}
+
+impl Plan {
+    fn new<L: Layout>(root: &Node, pairs: &[Pair], sizes: &[[u32; 2]]) -> Plan {
+        let width = L::WIDTH;
+        let root_area = root.bounds().half_area().max(f32::MIN_POSITIVE);
+        // Per pair and side: the least cost of its subtree in at most j lanes.
+        let mut cost = vec![[[0f32; WIDTH8]; 2]; pairs.len()];
+        let mut splits = vec![[0u8; WIDTH8]; pairs.len()];
+        // The least cost of the subtree of interior node `n` (of pair `p`) opened into at most
+        // j lanes, and the lanes its first child takes.
+        let opened = |p: usize, j: usize, cost: &[[[f32; WIDTH8]; 2]]| {
+            let [l, r] = &cost[p];
+            (1..j)
+                .map(|a| (l[a - 1] + r[j - a - 1], a))
+                .fold(
+                    (f32::INFINITY, 0),
+                    |best, c| if c.0 < best.0 { c } else { best },
+                )
+        };
+        for p in (0..pairs.len()).rev() {
+            for (side, n) in pairs[p].0.iter().enumerate() {
+                let area = n.bounds().half_area() / root_area;
+                let triangles = sizes[p][side] as usize;
+                if n.count() > 0 || triangles <= BLOCK {
+                    let leaf = area * super::build::lanes_tested(triangles) as f32;
+                    cost[p][side] = [leaf; WIDTH8];
+                    continue;
+                }
+                let q = n.first();
+                // As one lane: a wide node over its subtree in all `width` lanes.
+                let node = area * super::build::TRAVERSAL_COST + opened(q, width, &cost).0;
+                let mut best = [node; WIDTH8];
+                for j in 2..=width {
+                    let (open, a) = opened(q, j, &cost);
+                    if open < node {
+                        best[j - 1] = open;
+                        splits[q][j - 1] = a as u8;
+                    }
+                }
+                cost[p][side] = best;
+            }
+        }
+        // The root's own pair is always opened in all `width` lanes.
+        if let Some(split) = (root.count() == 0).then(|| opened(root.first(), width, &cost).1) {
+            splits[root.first()][width - 1] = split as u8;
+        }
+        Plan { splits }
+    }
+
+    /// Lanes the first child of interior node `pair` takes when it is opened into all of a
+    /// node's lanes.
+    fn opened(&self, pair: usize) -> usize {
+        (self.splits[pair][WIDTH8 - 1] as usize).max(1)
+    }
+
+    /// Lanes the first child of pair `pair`'s subtree takes within `lanes`, or 0 when the
+    /// subtree takes one lane (a wide node of its own).
+    fn split(&self, pair: usize, lanes: usize) -> usize {
+        self.splits[pair][lanes - 1] as usize
+    }
 }
 
 /// How a node's children came out of the binary tree: up to seven splits, each with its

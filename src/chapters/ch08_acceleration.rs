@@ -103,26 +103,40 @@ impl Checksum {
 /// Sums `tile(x0..x1, y0..y1, sum)` over the image's 16 × 16 tiles, in parallel over bands
 /// of 16 rows. One job per band, walked tile by tile, is the shape Embree's benchmark uses:
 /// neighbouring tiles share most of their path through the tree, so a band keeps it in cache
-/// (measured 5-9% faster on 2 threads than handing out single tiles). Bands are summed in
-/// order, so the checksum is the same for any number of threads.
+/// (measured 5-9% faster on 2 threads than handing out single tiles). Each thread takes the
+/// next band in order, as the Embree side does, so the threads work on neighbouring bands
+/// (rayon's splitting gave them opposite halves of the image: at 10⁶ triangles single rays
+/// ran 15.3–21.3 Mrays/s over 16 rounds, then 20.4–21.0 over 4). Bands are summed in order,
+/// so the checksum is the same for any number of threads.
 fn by_tiles(
     width: u32,
     height: u32,
     tile: impl Fn(std::ops::Range<u32>, std::ops::Range<u32>, &mut Checksum) + Sync,
 ) -> Checksum {
-    let bands: Vec<Checksum> = (0..height.div_ceil(TILE))
-        .into_par_iter()
-        .with_max_len(1)
-        .map(|band| {
+    let bands = height.div_ceil(TILE);
+    let next = std::sync::atomic::AtomicU32::new(0);
+    let mut done: Vec<(u32, Checksum)> = rayon::broadcast(|_| {
+        let mut mine = Vec::new();
+        loop {
+            let band = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            if band >= bands {
+                return mine;
+            }
             let (y0, y1) = (band * TILE, ((band + 1) * TILE).min(height));
             let mut sum = Checksum::default();
             for x0 in (0..width).step_by(TILE as usize) {
                 tile(x0..(x0 + TILE).min(width), y0..y1, &mut sum);
             }
-            sum
-        })
-        .collect();
-    bands.into_iter().fold(Checksum::default(), Checksum::add)
+            mine.push((band, sum));
+        }
+    })
+    .into_iter()
+    .flatten()
+    .collect();
+    done.sort_by_key(|&(band, _)| band);
+    done.into_iter()
+        .map(|(_, sum)| sum)
+        .fold(Checksum::default(), Checksum::add)
 }
 
 /// One primary ray per pixel through the BVH (see `by_tiles`).

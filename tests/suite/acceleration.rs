@@ -247,13 +247,7 @@ fn the_eight_wide_walk_finds_the_four_wide_walks_hits() {
     use glam::Vec3;
     use smoothray::trace::ray::Ray;
     use smoothray::trace::triangle::TriangleTest;
-    let mut state = 0x9e37_79b9_u32;
-    let mut uniform = move || {
-        state ^= state << 13;
-        state ^= state >> 17;
-        state ^= state << 5;
-        state as f32 / u32::MAX as f32 - 0.5
-    };
+    let mut uniform = uniform_from(0x9e37_79b9);
     for name in ["bench-torus", "bench-sphere", "teapot"] {
         let (mesh, eye) = mesh_with_triangles(name, 20_000).unwrap();
         let eight = Bvh::build(&mesh.positions, &mesh.triangles);
@@ -344,14 +338,7 @@ fn sixteen_ray_packets_with_spread_origins_find_the_single_rays_hits_and_shadows
     use smoothray::trace::ray::Ray;
     let (mesh, _) = mesh_with_triangles("bench-torus", 20_000).unwrap();
     let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
-    // A small deterministic generator: the same rays on every run.
-    let mut state = 0x2545_f491_u32;
-    let mut uniform = move || {
-        state ^= state << 13;
-        state ^= state >> 17;
-        state ^= state << 5;
-        state as f32 / u32::MAX as f32 - 0.5
-    };
+    let mut uniform = uniform_from(0x2545_f491);
     let (mut packets, mut hits, mut blocked) = (0, 0, 0);
     for spread in [0.0, 0.01, 0.1, 0.5] {
         for _ in 0..200 {
@@ -461,4 +448,16 @@ fn a_deep_tree_finds_what_brute_force_finds() {
         }
     }
     assert!(hits > 300, "{hits} of {} rays hit", 28 * 16);
+}
+
+/// A small deterministic generator of numbers in [-0.5, 0.5] (xorshift): the same rays on
+/// every run.
+fn uniform_from(seed: u32) -> impl FnMut() -> f32 {
+    let mut state = seed;
+    move || {
+        state ^= state << 13;
+        state ^= state >> 17;
+        state ^= state << 5;
+        state as f32 / u32::MAX as f32 - 0.5
+    }
 }

@@ -245,24 +245,35 @@ impl Bvh {
                 }
             } else {
                 let first = current.child as usize;
-                for block in &self.blocks[first..first + current.blocks as usize] {
-                    if self.test_block(ray, &prepared, block, test, t_max, &mut on_hit) {
-                        return;
-                    }
-                }
-            }
-            // Pop the next child that is still in front of the nearest hit.
-            loop {
-                if depth == 0 {
+                let blocks = first..first + current.blocks as usize;
+                if self.test_blocks(ray, &prepared, blocks, test, t_max, &mut on_hit) {
                     return;
                 }
-                depth -= 1;
-                if stack[depth].near <= *t_max * FAR_WIDENING {
-                    current = stack[depth];
-                    break;
-                }
+            }
+            match pop_in_front(&stack, &mut depth, *t_max, |e| e.near) {
+                Some(next) => current = next,
+                None => return,
             }
         }
+    }
+
+    /// `test_block` for each of the blocks in `blocks`, in order; true when `on_hit` says stop.
+    #[inline(always)]
+    pub(super) fn test_blocks(
+        &self,
+        ray: &Ray,
+        prepared: &WatertightRay,
+        blocks: std::ops::Range<usize>,
+        test: TriangleTest,
+        t_max: &mut f32,
+        on_hit: &mut impl FnMut(Hit) -> Visit,
+    ) -> bool {
+        for block in &self.blocks[blocks] {
+            if self.test_block(ray, prepared, block, test, t_max, on_hit) {
+                return true;
+            }
+        }
+        false
     }
 
     /// Tests a block's triangles in slot order, calling `on_hit` for each hit nearer than
@@ -317,6 +328,25 @@ impl Bvh {
         }
         false
     }
+}
+
+/// The next entry of a walk's `stack` (below `depth`) whose box the ray enters (at `near(e)`)
+/// in front of the nearest hit so far (`t_max`); the ones behind it are dropped. None when
+/// none is left.
+#[inline(always)]
+pub(super) fn pop_in_front<T: Copy, const N: usize>(
+    stack: &[T; N],
+    depth: &mut usize,
+    t_max: f32,
+    near: impl Fn(&T) -> f32,
+) -> Option<T> {
+    while *depth > 0 {
+        *depth -= 1;
+        if near(&stack[*depth]) <= t_max * FAR_WIDENING {
+            return Some(stack[*depth]);
+        }
+    }
+    None
 }
 
 /// A ray's origin and direction as six numbers, for the walk's entry points to take as six

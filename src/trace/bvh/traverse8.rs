@@ -12,7 +12,7 @@
 //! 512 bytes (→ 9.0); and one copy of the walk per octant of ray direction, whose slab planes
 //! are then constants (→ 10.0).
 
-use super::traverse::{octant_planes, Visit, FAR_WIDENING};
+use super::traverse::{octant_planes, pop_in_front, Visit, FAR_WIDENING};
 use super::wide::{Wide8, DEEPEST8, INDEX_BITS, WIDTH8};
 use super::Bvh;
 use crate::trace::ray::Ray;
@@ -257,22 +257,20 @@ impl Bvh {
                 }
             } else {
                 let first = (current.code & ((1 << INDEX_BITS) - 1)) as usize;
-                for block in &self.blocks[first..first + blocks] {
-                    if self.test_block(ray, &prepared, block, test, t_max, &mut on_hit) {
-                        return;
-                    }
-                }
-            }
-            // Pop the next child that is still in front of the nearest hit.
-            loop {
-                if depth == 0 {
+                if self.test_blocks(
+                    ray,
+                    &prepared,
+                    first..first + blocks,
+                    test,
+                    t_max,
+                    &mut on_hit,
+                ) {
                     return;
                 }
-                depth -= 1;
-                if stack[depth].near <= *t_max * FAR_WIDENING {
-                    current = stack[depth];
-                    break;
-                }
+            }
+            match pop_in_front(&stack, &mut depth, *t_max, |e| e.near) {
+                Some(next) => current = next,
+                None => return,
             }
         }
     }

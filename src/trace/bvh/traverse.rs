@@ -501,10 +501,7 @@ pub(super) const fn octant_planes(octant: usize) -> [[usize; 3]; 2] {
 /// Per axis, the index in `Wide::bounds` of the plane a ray with these direction signs meets
 /// first (min, or max when the direction is negative), and of the other.
 pub(super) fn planes(negative: [bool; 3]) -> [[usize; 3]; 2] {
-    [
-        [0, 1, 2].map(|k| if negative[k] { 3 + k } else { k }),
-        [0, 1, 2].map(|k| if negative[k] { k } else { 3 + k }),
-    ]
+    octant_planes(negative[0] as usize | (negative[1] as usize) << 1 | (negative[2] as usize) << 2)
 }
 
 /// The slab test in four lanes (four boxes for a ray, or a box for four rays): `distance(p,

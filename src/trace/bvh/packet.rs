@@ -15,7 +15,9 @@
 //! taken in the same order (the binary tree's for the rays' octant, which the packet must
 //! share, else its rays are traced one by one), and the leaf test is the single ray's.
 
-use super::traverse::{in_order, planes, slab_lanes, Entry, Visit, DEEPEST, FAR_WIDENING, SHALLOW};
+use super::traverse::{
+    in_order, octant, planes, slab_lanes, Entry, Visit, DEEPEST, FAR_WIDENING, SHALLOW,
+};
 use super::wide::Wide;
 use super::Bvh;
 use crate::trace::ray::Ray;
@@ -102,9 +104,7 @@ impl Interval {
             ],
             planes: planes(negative),
         };
-        let octant =
-            negative[0] as usize | (negative[1] as usize) << 1 | (negative[2] as usize) << 2;
-        Some((interval, octant))
+        Some((interval, octant(negative)))
     }
 
     /// Which of `wide`'s children some ray may enter before `t_max` (the farthest of the

@@ -460,9 +460,7 @@ impl<'r> Slabs<'r> {
             origin: [o.x, o.y, o.z].map(Vec4::splat),
             inv_dir: [inv.x, inv.y, inv.z].map(Vec4::splat),
             planes: planes(negative),
-            octant: negative[0] as usize
-                | (negative[1] as usize) << 1
-                | (negative[2] as usize) << 2,
+            octant: octant(negative),
             axis_parallel: d.cmpeq(Vec3::ZERO).any(),
         }
     }
@@ -501,7 +499,13 @@ pub(super) const fn octant_planes(octant: usize) -> [[usize; 3]; 2] {
 /// Per axis, the index in `Wide::bounds` of the plane a ray with these direction signs meets
 /// first (min, or max when the direction is negative), and of the other.
 pub(super) fn planes(negative: [bool; 3]) -> [[usize; 3]; 2] {
-    octant_planes(negative[0] as usize | (negative[1] as usize) << 1 | (negative[2] as usize) << 2)
+    octant_planes(octant(negative))
+}
+
+/// The octant of a direction with these signs per axis: bit k set when component k is
+/// negative.
+pub(super) fn octant(negative: [bool; 3]) -> usize {
+    negative[0] as usize | (negative[1] as usize) << 1 | (negative[2] as usize) << 2
 }
 
 /// The slab test in four lanes (four boxes for a ray, or a box for four rays): `distance(p,

@@ -12,7 +12,7 @@
 //! 512 bytes (→ 9.0); and one copy of the walk per octant of ray direction, whose slab planes
 //! are then constants (→ 10.0).
 
-use super::traverse::{octant_planes, pop_in_front, Visit, FAR_WIDENING};
+use super::traverse::{octant, octant_planes, pop_in_front, Visit, FAR_WIDENING};
 use super::wide::{Wide8, DEEPEST8, INDEX_BITS, WIDTH8};
 use super::Bvh;
 use crate::trace::ray::Ray;
@@ -136,9 +136,7 @@ impl<'a> Walk8<'a> {
     ) {
         let (bvh, v3) = (self.bvh, self.v3);
         let d = ray.direction;
-        let octant =
-            (d.x < 0.0) as usize | ((d.y < 0.0) as usize) << 1 | ((d.z < 0.0) as usize) << 2;
-        match octant {
+        match octant([d.x < 0.0, d.y < 0.0, d.z < 0.0]) {
             0 => bvh.walk8::<0>(v3, ray, t_max, test, visited, on_hit),
             1 => bvh.walk8::<1>(v3, ray, t_max, test, visited, on_hit),
             2 => bvh.walk8::<2>(v3, ray, t_max, test, visited, on_hit),

@@ -7,7 +7,7 @@ use clap::Parser;
 use smoothray::chapters::CHAPTERS;
 use smoothray::io::cli::{self, CommonArgs};
 use smoothray::io::files::write_atomic;
-use smoothray::io::progress::Progress;
+use smoothray::progress::Progress;
 use smoothray::tools::report::write_report;
 use std::time::Instant;
 

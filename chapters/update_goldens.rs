@@ -7,7 +7,7 @@
 use clap::Parser;
 use smoothray::chapters::goldens;
 use smoothray::io::cli;
-use smoothray::io::progress::Progress;
+use smoothray::progress::Progress;
 use smoothray::tools::golden::{apply_updates, golden_dir, plan_updates, Change};
 
 /// Re-render every golden image, show what changed, then write the changed ones.

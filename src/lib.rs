@@ -1,7 +1,10 @@
 //! smoothray: a step-by-step CPU ray tracer that shows how triangle meshes go from faceted to
 //! smooth, and measures every step. The folders are the layers, each using only those above it
-//! in this list (README.md draws the same map and follows a camera ray through it):
+//! in this list (README.md draws the same map and follows a camera ray through it; the suite's
+//! `structure` test reads this list and enforces it):
 //!
+//! - [`error`]: errors as values, one line that names the input; every layer returns them.
+//! - [`progress`]: progress bars on stderr for long work, from the pixel loop up.
 //! - [`geometry`]: what the surfaces are: meshes, the teapot's patches, shapes, OBJ files,
 //!   face and vertex normals, and the exact surface behind each mesh.
 //! - [`trace`]: rays meeting geometry: the triangle tests, the hierarchy, the exact patches and
@@ -13,7 +16,6 @@
 //! - [`io`]: what goes in and out: flags, figures as tables or JSON, images, charts, CSV.
 //! - [`chapters`]: the chapters, each a module with its scenes, figures and goldens.
 //! - [`tools`]: the reader's tools over every chapter: golden checks, compare, the report.
-//! - [`error`]: errors as values, one line that names the input.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
@@ -22,6 +24,7 @@ pub mod error;
 pub mod geometry;
 pub mod io;
 pub mod measure;
+pub mod progress;
 pub mod render;
 pub mod tools;
 pub mod trace;

@@ -14,9 +14,8 @@ use crate::io::figures::Figures;
 use crate::io::files::{beside, write_image};
 use crate::io::picture::{difference_heatmap, side_by_side};
 use crate::render::camera::{encode_image, encode_srgb, par_pixels, par_tiles, render, tile_rays};
-use crate::render::integrator::{
-    bend_above, reflect, PathLog, RayOffset, Terminator, DEFAULT_DEPTH, NAIVE_EPSILON,
-};
+use crate::render::integrator::{PathLog, DEFAULT_DEPTH};
+use crate::render::leave::{bend_above, reflect, RayOffset, Terminator, NAIVE_EPSILON};
 use crate::render::material::Phong;
 use crate::render::props::Sphere;
 use crate::render::scene::{framing_camera, Light, Scene};

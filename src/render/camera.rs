@@ -2,7 +2,7 @@
 //! linear-RGB framebuffer. Rows run as jobs on rayon's pool with one writer per pixel, so the
 //! bytes are the same for one thread or many. A camera ray's path starts and ends here.
 
-use crate::io::progress::Progress;
+use crate::progress::Progress;
 use crate::render::scene::Scene;
 use crate::trace::ray::Ray;
 use glam::Vec3;

@@ -3,13 +3,19 @@
 //! - [`camera`]: the pinhole camera and its film: the pixel loop, one writer per pixel.
 //! - [`scene`]: what a render needs: the world, camera, lights, props, material, normals.
 //! - [`integrator`]: the radiance along a ray: nearest hit, direct light, mirror recursion.
+//! - [`tile`]: camera rays traced as 4 × 4 packets through the same steps, bit for bit.
+//! - [`shadow`]: shadow rays and direct light: where they start, what blocks them.
+//! - [`leave`]: where secondary rays leave a surface: offsets, bent reflections, Hanika's point.
 //! - [`surface_point`]: a hit made a surface point with two normals, and where rays leave it.
 //! - [`material`]: Phong's model with a mirror reflectance, and the mirror's direction.
 //! - [`props`]: the sphere props, the checkered ground, the sky.
 
 pub mod camera;
 pub mod integrator;
+pub mod leave;
 pub mod material;
 pub mod props;
 pub mod scene;
+pub mod shadow;
 pub mod surface_point;
+pub mod tile;

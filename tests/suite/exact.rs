@@ -289,7 +289,7 @@ fn chapter_10_rungs_converge_to_the_exact_outline() {
 #[test]
 fn the_exact_mirror_has_no_acne() {
     use smoothray::chapters::ch06_reflective::acne_row;
-    use smoothray::render::integrator::RayOffset;
+    use smoothray::render::leave::RayOffset;
     use smoothray::trace::world::Geometry;
     let mesh = teapot(8).unwrap();
     let row = |offset, translation| {

@@ -13,6 +13,7 @@ mod reflective;
 mod smooth;
 mod speed_accuracy;
 mod stability;
+mod structure;
 mod workflow;
 
 /// A 4 × 4 grid of vertices `vertex(i, j)` cut into 3 × 3 quads, two triangles each, wound

@@ -11,9 +11,9 @@ use smoothray::chapters::ch06_reflective::{
 use smoothray::geometry::mesh::Mesh;
 use smoothray::measure::image_diff::compare;
 use smoothray::render::camera::render;
-use smoothray::render::integrator::{
-    bend_above, offset_past_error, reflect, terminator_point, PathLog, RayOffset, BENT_MIN_COS,
-    DEFAULT_DEPTH,
+use smoothray::render::integrator::{PathLog, DEFAULT_DEPTH};
+use smoothray::render::leave::{
+    bend_above, offset_past_error, reflect, terminator_point, RayOffset, BENT_MIN_COS,
 };
 use smoothray::render::material::Phong;
 use smoothray::render::props::Sphere;

@@ -1,0 +1,148 @@
+//! Shadow rays and direct light: where a shadow ray starts (just off the geometric surface, or
+//! at Hanika's lifted point), whether anything blocks it, and Phong's sum over the lights.
+
+use crate::render::integrator::PathLog;
+use crate::render::leave::{terminator_point, Terminator};
+use crate::render::material::Phong;
+use crate::render::scene::{Light, Scene};
+use crate::render::surface_point::{gamma, Prim, SurfacePoint};
+use crate::trace::ray::Ray;
+use crate::trace::triangle::{intersect_watertight, WatertightRay};
+use glam::Vec3;
+
+impl Scene {
+    /// Phong lighting at a surface point seen along the unit direction `d`: ambient plus each
+    /// light it can see.
+    pub(super) fn shade(&self, sp: &SurfacePoint, d: Vec3, m: &Phong, log: &mut PathLog) -> Vec3 {
+        let origin = self.shadow_origin(sp);
+        self.shade_given(
+            sp,
+            d,
+            m,
+            log,
+            |light| self.shadow_ray(sp, origin, &self.lights[light]),
+            |_, shadow| self.occluded(&shadow.ray, shadow.distance, sp.prim),
+        )
+    }
+
+    /// `shade`, given `shadow(light)`, the shadow ray toward light number `light`
+    /// (`shadow_ray`), and `occluded(light, shadow ray)`, whether it is blocked.
+    pub(super) fn shade_given(
+        &self,
+        sp: &SurfacePoint,
+        d: Vec3,
+        m: &Phong,
+        log: &mut PathLog,
+        shadow: impl Fn(usize) -> Option<ShadowRay>,
+        occluded: impl Fn(usize, &ShadowRay) -> bool,
+    ) -> Vec3 {
+        let to_eye = -d;
+        let mut color = m.ambient * m.color;
+        for (i, light) in self.lights.iter().enumerate() {
+            let Some(s) = shadow(i) else {
+                continue;
+            };
+            if self.integrator.count_own && self.blocks_itself(&s.ray, s.distance, sp.prim) {
+                log.own_met += 1;
+            }
+            if occluded(i, &s) {
+                continue;
+            }
+            color += m.direct(sp.shading_normal, s.to_light, to_eye) * light.intensity;
+        }
+        color
+    }
+
+    /// The shadow ray from `origin` (`shadow_origin(sp)`) to `light`; `None` where the surface
+    /// faces away from the light, which then adds nothing.
+    pub(super) fn shadow_ray(
+        &self,
+        sp: &SurfacePoint,
+        origin: Vec3,
+        light: &Light,
+    ) -> Option<ShadowRay> {
+        let l = (light.position - sp.position).normalize();
+        if sp.shading_normal.dot(l) <= 0.0 || self.self_shadowed(sp, l) {
+            return None;
+        }
+        let to_light = light.position - origin;
+        let distance = to_light.length();
+        Some(ShadowRay {
+            ray: Ray::new(origin, to_light / distance),
+            distance,
+            to_light: l,
+        })
+    }
+
+    /// Whether the flat facet itself faces away from the light `l`: then a shadow ray from
+    /// the facet cannot reach it. Hanika's lifted point is above the facet, so it is traced.
+    pub fn self_shadowed(&self, sp: &SurfacePoint, l: Vec3) -> bool {
+        self.integrator.terminator == Terminator::Flat && sp.geometric_normal.dot(l) <= 0.0
+    }
+
+    /// Where shadow rays from `sp` start: just above the geometric surface (never the shading
+    /// one), at the flat hit or, with `Terminator::Hanika`, at the point lifted towards the
+    /// smooth surface.
+    pub fn shadow_origin(&self, sp: &SurfacePoint) -> Vec3 {
+        let p = match (self.integrator.terminator, self.normals.corners(), sp.prim) {
+            (Terminator::Hanika, Some(corners), Prim::Triangle { index, barycentric }) => {
+                let side = if sp.front_face { 1.0 } else { -1.0 };
+                let normals = corners[index as usize].map(|n| n * side);
+                let triangle = self.mesh().corners(index as usize);
+                terminator_point(sp.position, barycentric, triangle, normals)
+            }
+            _ => sp.position,
+        };
+        // Hanika's point is a blend of exact-ish terms; bound it like the hit itself.
+        self.integrator.offset.apply(
+            p,
+            sp.geometric_normal,
+            sp.position_error + gamma(3) * (p - sp.position).abs(),
+        )
+    }
+
+    /// Whether `leaving` itself, a triangle of this mesh or a sphere, blocks `ray` before
+    /// `distance`: the test the hierarchy or the sphere does, on that one primitive.
+    fn blocks_itself(&self, ray: &Ray, distance: f32, leaving: Prim) -> bool {
+        match leaving {
+            Prim::Triangle { index, .. } if self.world.bvh().is_some() => {
+                let [a, b, c] = self.mesh().corners(index as usize);
+                intersect_watertight(&WatertightRay::new(ray), index, a, b, c, distance).is_some()
+            }
+            Prim::Sphere(i) => self.props.spheres[i].intersect(ray, distance).is_some(),
+            _ => false,
+        }
+    }
+
+    /// Whether the mesh, a sphere or the ground blocks `ray` (leaving `leaving`) before
+    /// `distance`. With `exclude_own`, `leaving` itself never does.
+    pub fn occluded(&self, ray: &Ray, distance: f32, leaving: Prim) -> bool {
+        let (t_min, exclude) = self.own_exclusion(ray.origin, Some(leaving));
+        self.props_block(ray, distance, leaving)
+            || self.world.occluded(ray, t_min, distance, exclude)
+    }
+
+    /// Whether the ground or a sphere blocks `ray` (leaving `leaving`) before `distance`.
+    pub(super) fn props_block(&self, ray: &Ray, distance: f32, leaving: Prim) -> bool {
+        let exclude_own = self.integrator.exclude_own;
+        let ground = self.props.ground.is_some_and(|g| {
+            ray.origin.y > g.height && g.distance(ray).is_some_and(|t| t < distance)
+        });
+        ground
+            || self.props.spheres.iter().enumerate().any(|(i, s)| {
+                !(exclude_own && leaving == Prim::Sphere(i)) && s.intersect(ray, distance).is_some()
+            })
+    }
+}
+
+/// A shadow ray toward one light (`Scene::shadow_ray`).
+#[derive(Clone, Copy)]
+pub(super) struct ShadowRay {
+    /// From the shadow origin toward the light.
+    pub(super) ray: Ray,
+    /// From the origin to the light.
+    pub(super) distance: f32,
+    /// The unit direction from the hit itself to the light: what the lighting uses (only the
+    /// shadow ray leaves from the offset origin).
+    pub(super) to_light: Vec3,
+}

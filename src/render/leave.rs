@@ -2,6 +2,7 @@
 //! again, bent so that interpolated normals do not send them into it, and, for shadow rays,
 //! from Hanika's point above a coarse smooth mesh's facets.
 
+use crate::trace::float::next_up;
 use crate::trace::ray::offset_ray_origin;
 use glam::Vec3;
 
@@ -53,9 +54,9 @@ pub fn offset_past_error(p: Vec3, n: Vec3, error: Vec3) -> Vec3 {
     let moved = p + offset;
     let away = |x: f32, o: f32| -> f32 {
         if o > 0.0 {
-            next_float_up(x)
+            next_up(x)
         } else if o < 0.0 {
-            -next_float_up(-x)
+            -next_up(-x)
         } else {
             x
         }
@@ -65,15 +66,6 @@ pub fn offset_past_error(p: Vec3, n: Vec3, error: Vec3) -> Vec3 {
         away(moved.y, offset.y),
         away(moved.z, offset.z),
     )
-}
-
-/// The smallest f32 greater than `x` (finite `x`).
-fn next_float_up(x: f32) -> f32 {
-    if x == 0.0 {
-        return f32::from_bits(1);
-    }
-    let bits = x.to_bits();
-    f32::from_bits(if x > 0.0 { bits + 1 } else { bits - 1 })
 }
 
 /// The mirror direction of `d` about the unit normal `n` (`d` need not be unit).

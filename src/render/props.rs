@@ -3,7 +3,8 @@
 //! surface point it shows there.
 
 use crate::render::material::Phong;
-use crate::render::surface_point::{gamma, Prim, SurfacePoint};
+use crate::render::surface_point::{Prim, SurfacePoint};
+use crate::trace::float::gamma;
 use crate::trace::ray::Ray;
 use glam::Vec3;
 

@@ -5,6 +5,7 @@
 use crate::geometry::barycentric::{article_blend, article_uv};
 use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::{corner_normals, Weighting};
+use crate::trace::float::gamma;
 use crate::trace::patches::{ExactPatches, PatchHit};
 use crate::trace::ray::Ray;
 use crate::trace::triangle::Hit;
@@ -201,12 +202,6 @@ impl SurfacePoint {
             position_error: error,
         }
     }
-}
-
-/// Higham's γ(n) = nε / (1 − nε): the relative error bound of n rounded f32 operations.
-pub fn gamma(n: u32) -> f32 {
-    let e = n as f32 * f32::EPSILON * 0.5;
-    e / (1.0 - e)
 }
 
 /// Builds the surface point for `hit` on `mesh`, seen along `ray`.

@@ -1,6 +1,7 @@
 //! Rays meeting geometry, and nothing about colour.
 //!
 //! - [`ray`]: a half-line.
+//! - [`float`]: floating-point utilities for robust tests: γ(n), the next float up, widening.
 //! - [`triangle`]: the watertight and Möller–Trumbore ray–triangle tests, and the hit record.
 //! - [`bvh`]: the bounding volume hierarchy: node layout, binned SAH build, traversal.
 //! - [`exact_shapes`]: the exact sphere and torus, traced as formulas.
@@ -10,6 +11,7 @@
 
 pub mod bvh;
 pub mod exact_shapes;
+pub mod float;
 pub mod patches;
 pub mod ray;
 pub mod triangle;

@@ -18,7 +18,7 @@ use smoothray::render::leave::{
 use smoothray::render::material::Phong;
 use smoothray::render::props::Sphere;
 use smoothray::render::scene::Scene;
-use smoothray::render::surface_point::gamma;
+use smoothray::trace::float::gamma;
 use smoothray::trace::ray::Ray;
 use smoothray::trace::world::Geometry;
 

@@ -15,11 +15,10 @@
 //! taken in the same order (the binary tree's for the rays' octant, which the packet must
 //! share, else its rays are traced one by one), and the leaf test is the single ray's.
 
-use super::traverse::{
-    in_order, octant, planes, slab_lanes, Entry, Visit, DEEPEST, FAR_WIDENING, SHALLOW,
-};
+use super::traverse::{in_order, octant, planes, slab_lanes, Entry, Visit, DEEPEST, SHALLOW};
 use super::wide::Wide;
 use super::Bvh;
+use crate::trace::float::FAR_WIDENING;
 use crate::trace::ray::Ray;
 use crate::trace::triangle::{Hit, TriangleTest, WatertightRay};
 use glam::{Vec3, Vec4};

@@ -3,6 +3,7 @@
 
 use super::wide::{Wide, BLOCK, WIDTH};
 use super::{Block, Bvh};
+use crate::trace::float::FAR_WIDENING;
 use crate::trace::ray::Ray;
 use crate::trace::triangle::{intersect_watertight4, Hit, TriangleTest, WatertightRay};
 use glam::{Vec3, Vec4};
@@ -16,11 +17,6 @@ pub(super) const SHALLOW: usize = 12;
 /// The most levels a tree has: one more than the binary tree's depth limit, and a few for
 /// leaves too large for one count (split in four until they fit).
 pub(super) const DEEPEST: usize = super::build::MAX_DEPTH + 8;
-
-/// Slab distances are rounded; widening the far one by 2γ₃ (pbrt-v4, after Ize 2013) keeps a
-/// triangle lying exactly on a box face from being culled by a rounding error.
-pub(super) const FAR_WIDENING: f32 =
-    1.0 + 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5);
 
 /// No triangle has this id: `skip` for traversals that skip none.
 const NO_TRIANGLE: u32 = u32::MAX;

@@ -2,6 +2,7 @@
 //! a sub-patch's parameter range.
 
 use super::DOMAIN_MARGIN;
+use crate::trace::float::{next_up, FAR_WIDENING};
 use crate::trace::ray::Ray;
 use glam::{DVec3, Vec3A, Vec4};
 
@@ -92,18 +93,6 @@ impl Box4 {
     }
 }
 
-/// The smallest f32 above `x` (finite `x`; the crate's Rust version predates `f32::next_up`).
-fn next_up(x: f32) -> f32 {
-    if x == 0.0 {
-        return f32::from_bits(1);
-    }
-    let bits = x.to_bits();
-    f32::from_bits(if x > 0.0 { bits + 1 } else { bits - 1 })
-}
-
-/// Slab distances in f32 are rounded; widening the far one by 2γ₃ (as the BVH does) keeps a
-/// box that the ray only touches from being culled.
-const FAR_WIDENING: f32 = 1.0 + 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5);
 /// An f32 entry distance may be this much too late (relative); it is moved this much earlier,
 /// so that no nearer root is pruned by a rounding.
 const ENTRY_SLACK: f64 = 1e-6;

@@ -3,25 +3,11 @@
 //! threads; min, max and counts do not depend on order, so the tree is the same for any thread
 //! count.
 
-use super::{binary_stats, wide, Aabb, Bvh, Node, Pair, TreeStats, AXIS_SHIFT};
-use glam::{Vec3, Vec4};
+use super::sah::{best_split, lanes_tested, Binning, Primitive};
+use super::{binary_stats, Aabb, Bvh, Node, Pair, TreeStats, AXIS_SHIFT};
+use super::{collapse, wide};
+use glam::Vec3;
 use rayon::prelude::*;
-
-/// A triangle's box during the build, with its mesh index in `bounds.min.w` (bit pattern).
-#[derive(Clone, Copy)]
-struct Primitive {
-    bounds: Aabb,
-}
-
-impl Primitive {
-    fn id(&self) -> u32 {
-        self.bounds.min.w.to_bits()
-    }
-    /// Twice the box centre (the factor cancels in binning); w is meaningless.
-    fn centroid2(&self) -> Vec4 {
-        self.bounds.min + self.bounds.max
-    }
-}
 
 /// The build's tree above `PARALLEL_THRESHOLD`; below it each subtree is built on one thread
 /// straight into its final layout (`Flat`), so the build makes a few hundred boxes, not one
@@ -47,31 +33,12 @@ impl BuildNode {
     }
 }
 
-/// SAH bins per axis; 16 is the usual quality/speed balance for binned builds.
-const BINS: usize = 16;
 /// Leaves never hold more than this many triangles (unless their centroids coincide).
 const MAX_LEAF: usize = 8;
-/// Deeper nodes become leaves, which bounds the traversal's stack (`traverse::DEEPEST`).
+/// Deeper nodes become leaves, which bounds the traversal's stack (`walk::DEEPEST`).
 pub(super) const MAX_DEPTH: usize = 60;
-/// Cost of visiting a node, relative to one triangle test. Four, chosen by measurement on the
-/// bench torus (4k to 10⁶ triangles) once leaves were tested four triangles at a time: against
-/// 1, single rays and packets are as fast (within the noise, 2-6% slower at 4k), the build is
-/// 29% faster at 10⁶ and the hierarchy 59.5 bytes per triangle instead of 71.4 (larger leaves
-/// fill their blocks). Measured again with leaves costed by blocks (`lanes_tested`): 3 is
-/// 4-5% slower at 10⁶, 5 and 6 no faster than 4.
-pub const TRAVERSAL_COST: f32 = 4.0;
-
-/// The triangle tests a leaf of `triangles` costs: a block tests its four lanes at once,
-/// filled or not, so the SAH counts whole blocks. Against counting triangles one by one, the
-/// bench torus's tree is 12% smaller and single rays 2-4% faster (4k to 10⁶ triangles).
-pub(super) fn lanes_tested(triangles: usize) -> usize {
-    triangles.div_ceil(wide::BLOCK) * wide::BLOCK
-}
-
 /// Subtrees at least this large are built on another thread.
 const PARALLEL_THRESHOLD: usize = 4096;
-/// Nodes at least this large are binned in parallel chunks of this size.
-const PARALLEL_BINNING: usize = 32 * 1024;
 
 impl Bvh {
     /// Builds the hierarchy. Triangles are given by vertex positions and index triples.
@@ -129,16 +96,16 @@ impl Bvh {
         let max_leaf = max_leaf.clamp(1, wide::MAX_LEAF);
         // Both collapses at once: each is one pass over the binary tree.
         let (four, eight) = rayon::join(
-            || wide::collapse(&root, &binary.pairs, max_leaf),
-            || eight_wide().then(|| wide::collapse8(&root, &binary.pairs, max_leaf)),
+            || collapse::collapse(&root, &binary.pairs, max_leaf),
+            || eight_wide().then(|| collapse::collapse8(&root, &binary.pairs, max_leaf)),
         );
         let runs;
         (bvh.nodes, runs, bvh.depth) = four;
         if let Some((nodes8, runs8, _)) = eight.filter(|e| e.2 <= wide::DEEPEST8) {
-            bvh.nodes8 = wide::share_blocks(nodes8, &runs8, &runs).unwrap_or_default();
+            bvh.nodes8 = collapse::share_blocks(nodes8, &runs8, &runs).unwrap_or_default();
         }
         drop(binary);
-        bvh.blocks = wide::fill_blocks(&runs, |s| {
+        bvh.blocks = collapse::fill_blocks(&runs, |s| {
             let id = ids[s];
             (id, triangles[id as usize].map(|v| positions[v as usize]))
         });
@@ -344,179 +311,4 @@ fn build_flat(
             Node::new(&bounds, pair as u32 | axis << AXIS_SHIFT, 0)
         }
     }
-}
-
-/// Maps a primitive's centroid to its bin on each axis.
-struct Binning {
-    lo: Vec4,
-    scale: Vec4,
-}
-
-impl Binning {
-    fn new(centroids: &Aabb) -> Binning {
-        let extent = centroids.max - centroids.min;
-        let scale = Vec4::select(
-            extent.cmpgt(Vec4::ZERO),
-            Vec4::splat(BINS as f32) / extent,
-            Vec4::ZERO,
-        );
-        Binning {
-            lo: centroids.min,
-            scale,
-        }
-    }
-    /// The side of the plane after bin `bin` on `axis` (below the last bin): the binning's
-    /// own arithmetic, compared with the plane instead of rounded to a bin.
-    fn left_of(&self, axis: usize, bin: usize) -> LeftOf {
-        LeftOf {
-            axis,
-            lo: self.lo[axis],
-            scale: self.scale[axis],
-            plane: (bin + 1) as f32,
-        }
-    }
-    #[inline]
-    fn bins(&self, p: &Primitive) -> [usize; 3] {
-        // Clamped before the conversion (NaN clamps to 0), so one SIMD truncation is exact
-        // for every lane; `as i32` per lane would check each for NaN and overflow again.
-        let b = ((p.centroid2() - self.lo) * self.scale)
-            .max(Vec4::ZERO)
-            .min(Vec4::splat((BINS - 1) as f32));
-        let b = ::wide::f32x4::from(b.to_array())
-            .fast_trunc_int()
-            .to_array();
-        [b[0], b[1], b[2]].map(|x| x as usize)
-    }
-}
-
-/// Which primitives fall in a bin at or before a split plane's.
-struct LeftOf {
-    axis: usize,
-    lo: f32,
-    scale: f32,
-    plane: f32,
-}
-
-impl LeftOf {
-    /// Whether `p`'s bin is at or before the plane's: `floor(x) <= bin` is `x < bin + 1`, and
-    /// a NaN or negative `x` is bin 0, as `Binning::bins` rounds them.
-    #[inline]
-    fn holds(&self, p: &Primitive) -> bool {
-        let c = p.bounds.min[self.axis] + p.bounds.max[self.axis];
-        let x = (c - self.lo) * self.scale;
-        x < self.plane || x.is_nan()
-    }
-}
-
-/// Per axis, per bin: the bounds and the number of primitives.
-/// (Bounds and counts apart: a pair would pad each count to 16 bytes.)
-struct Bins {
-    bounds: [[Aabb; BINS]; 3],
-    counts: [[u32; BINS]; 3],
-}
-
-impl Bins {
-    const EMPTY: Bins = Bins {
-        bounds: [[Aabb::EMPTY; BINS]; 3],
-        counts: [[0; BINS]; 3],
-    };
-}
-
-fn bin_primitives(prims: &[Primitive], binning: &Binning) -> Bins {
-    let mut bins = Bins::EMPTY;
-    add_to_bins(prims, binning, &mut bins);
-    bins
-}
-
-fn add_to_bins(prims: &[Primitive], binning: &Binning, bins: &mut Bins) {
-    for p in prims {
-        for (axis, bin) in binning.bins(p).into_iter().enumerate() {
-            bins.bounds[axis][bin].grow(&p.bounds);
-            bins.counts[axis][bin] += 1;
-        }
-    }
-}
-
-fn merge_bins(mut a: Bins, b: Bins) -> Bins {
-    for axis in 0..3 {
-        for bin in 0..BINS {
-            a.bounds[axis][bin].grow(&b.bounds[axis][bin]);
-            a.counts[axis][bin] += b.counts[axis][bin];
-        }
-    }
-    a
-}
-
-/// A SAH split plane: after bin `bin` on `axis`, with the two sides' bounds.
-struct Split {
-    axis: usize,
-    bin: usize,
-    cost: f32,
-    left: Aabb,
-    right: Aabb,
-}
-
-/// The best binned SAH plane, its cost in triangle tests, and the bounds either side.
-fn best_split(prims: &[Primitive], bounds: &Aabb, centroids: &Aabb) -> Option<Split> {
-    let binning = Binning::new(centroids);
-    // Min, max and counts do not depend on order: parallel binning gives the same bins.
-    // Binned where it stays (a Bins is 1.7 kB, and small nodes are most of the calls).
-    let mut bins = Bins::EMPTY;
-    if prims.len() >= PARALLEL_BINNING {
-        bins = prims
-            .par_chunks(PARALLEL_BINNING)
-            .map(|chunk| bin_primitives(chunk, &binning))
-            .reduce(|| Bins::EMPTY, merge_bins);
-    } else {
-        add_to_bins(prims, &binning, &mut bins);
-    }
-    let mut best: Option<Split> = None;
-    for (axis, (bins, counts)) in bins.bounds.iter().zip(&bins.counts).enumerate() {
-        if binning.scale[axis] == 0.0 {
-            continue;
-        }
-        // Only planes after a filled bin: one after an empty bin splits the primitives as
-        // the one after the filled bin before it does, at the same cost, and the first of
-        // equal costs wins. Small nodes fill few of their bins.
-        let mut filled = [0usize; BINS];
-        let mut m = 0;
-        for (i, &count) in counts.iter().enumerate() {
-            filled[m] = i;
-            m += (count > 0) as usize;
-        }
-        let filled = &filled[..m];
-        // Sweep from the right for the bounds and count right of each filled bin's plane.
-        let mut right = [(Aabb::EMPTY, 0u32); BINS];
-        for j in (1..m).rev() {
-            let (b, n) = if j + 1 < m {
-                right[j + 1]
-            } else {
-                (Aabb::EMPTY, 0)
-            };
-            right[j] = (b.union(&bins[filled[j]]), n + counts[filled[j]]);
-        }
-        let (mut left, mut n) = (Aabb::EMPTY, 0);
-        for j in 0..m.saturating_sub(1) {
-            left.grow(&bins[filled[j]]);
-            n += counts[filled[j]];
-            let (right_bounds, right_count) = right[j + 1];
-            // The sides' areas times their tests; normalised by the parent's area below.
-            let cost = left.half_area() * lanes_tested(n as usize) as f32
-                + right_bounds.half_area() * lanes_tested(right_count as usize) as f32;
-            if best.as_ref().is_none_or(|b| cost < b.cost) {
-                best = Some(Split {
-                    axis,
-                    bin: filled[j],
-                    cost,
-                    left,
-                    right: right_bounds,
-                });
-            }
-        }
-    }
-    let parent_area = bounds.half_area().max(f32::MIN_POSITIVE);
-    best.map(|b| Split {
-        cost: TRAVERSAL_COST + b.cost / parent_area,
-        ..b
-    })
 }

@@ -1,19 +1,31 @@
-//! A bounding volume hierarchy over a triangle mesh: its memory layout here, the binned SAH
-//! build in [`build`], the traversal and every query in [`traverse`].
+//! A bounding volume hierarchy over a triangle mesh: its memory layout here, and one idea a file:
+//!
+//! - `sah.rs`: the cost model and the binned search for the cheapest split;
+//! - [`build`]: the binned SAH build of a binary tree, parallel and deterministic;
+//! - `collapse.rs` and `plan.rs`: the binary tree collapsed four-wide, and eight-wide by an
+//!   SAH-optimal plan; `wide.rs`: the two node layouts;
+//! - `walk.rs`: what every walk shares (the stack, the children's order, the slab tests);
+//! - [`traverse`]: single rays on the four-wide tree, and every query; `traverse8.rs`: single
+//!   rays on the eight-wide tree in AVX2;
+//! - [`packet`] and `lanes.rs`: coherent rays walking together in SIMD lanes.
 //!
 //! The tutorial tests every triangle for every ray; chapter 8 shows why that cannot scale.
-//! The build makes a binary SAH tree and collapses it four-wide (`wide.rs`): a traversal step
-//! tests a node's four child boxes in one SIMD step, and a leaf's triangles, four to a block,
-//! in another. Where the CPU has AVX2 it also collapses it eight-wide over the same blocks,
-//! for single rays (`traverse8.rs`); packets walk the four-wide tree. The build is parallel
-//! (rayon) and deterministic: the trees depend only on the triangles (and, for the
+//! A traversal step tests a node's four child boxes in one SIMD step, and a leaf's triangles,
+//! four to a block, in another. Where the CPU has AVX2 the build also collapses the tree
+//! eight-wide over the same blocks, for single rays; packets walk the four-wide tree. The build
+//! is parallel (rayon) and deterministic: the trees depend only on the triangles (and, for the
 //! eight-wide one being there at all, on the CPU).
 
 pub mod build;
+mod collapse;
+mod lanes;
 pub mod packet;
+mod plan;
+mod sah;
 pub mod traverse;
 #[cfg(target_arch = "x86_64")]
 mod traverse8;
+mod walk;
 mod wide;
 
 use crate::trace::triangle::Corners4;
@@ -166,7 +178,7 @@ impl Bvh {
             + self.blocks.len() * std::mem::size_of::<Block>()
     }
 
-    /// The binary tree's size, depth and SAH cost (`build::TRAVERSAL_COST` per interior
+    /// The binary tree's size, depth and SAH cost (`sah::TRAVERSAL_COST` per interior
     /// node), as built, before it was collapsed four-wide.
     pub fn stats(&self) -> TreeStats {
         self.stats
@@ -193,8 +205,8 @@ fn binary_stats(root: &Node, pairs: &[Pair]) -> TreeStats {
     let cost = |n: &Node| {
         let area = n.bounds().half_area() as f64 / root_area;
         area * match n.count() {
-            0 => build::TRAVERSAL_COST as f64,
-            count => build::lanes_tested(count) as f64,
+            0 => sah::TRAVERSAL_COST as f64,
+            count => sah::lanes_tested(count) as f64,
         }
     };
     // Per pair, the height of the taller of its two subtrees (a leaf's is 0).

@@ -12,7 +12,7 @@
 //! 512 bytes (→ 9.0); and one copy of the walk per octant of ray direction, whose slab planes
 //! are then constants (→ 10.0).
 
-use super::traverse::{octant, octant_planes, pop_in_front, Visit};
+use super::walk::{octant, octant_planes, pop_in_front, Visit};
 use super::wide::{Wide8, DEEPEST8, INDEX_BITS, WIDTH8};
 use super::Bvh;
 use crate::trace::float::FAR_WIDENING;

@@ -1,0 +1,230 @@
+//! The kit every walk of the four-wide tree shares, single rays and packets alike: the
+//! stack's sizes and its pop, children taken in the binary tree's order, the slab tests (by
+//! octant, in four lanes, and for rays parallel to an axis), and what a hit tells a walk.
+
+use super::wide::{Wide, WIDTH};
+use crate::trace::float::FAR_WIDENING;
+use crate::trace::ray::Ray;
+use glam::{Vec3, Vec4};
+
+/// A wide node pushes at most three children, so a walk's stack holds at most three entries
+/// per level. Trees at most this many levels deep (every mesh here: the 10⁶-triangle torus
+/// has 11) walk with a short stack, which costs less to set up than the deepest tree's.
+/// Twelve rather than sixteen levels (432 bytes to clear rather than 576): single rays 2-3%
+/// faster at 4k, 100k and 10⁶ triangles.
+pub(super) const SHALLOW: usize = 12;
+/// The most levels a tree has: one more than the binary tree's depth limit, and a few for
+/// leaves too large for one count (split in four until they fit).
+pub(super) const DEEPEST: usize = super::build::MAX_DEPTH + 8;
+
+/// The next entry of a walk's `stack` (below `depth`) whose box the ray enters (at `near(e)`)
+/// in front of the nearest hit so far (`t_max`); the ones behind it are dropped. None when
+/// none is left.
+#[inline(always)]
+pub(super) fn pop_in_front<T: Copy, const N: usize>(
+    stack: &[T; N],
+    depth: &mut usize,
+    t_max: f32,
+    near: impl Fn(&T) -> f32,
+) -> Option<T> {
+    while *depth > 0 {
+        *depth -= 1;
+        if near(&stack[*depth]) <= t_max * FAR_WIDENING {
+            return Some(stack[*depth]);
+        }
+    }
+    None
+}
+
+/// `make(k)` for each lane `k` of `wide` set in `entered`, in the binary tree's order for
+/// `octant`: the first returned, the rest pushed on `stack`, the last deepest. Single rays and
+/// packets take children through this one loop.
+///
+/// Branches on the entered bits choose the lanes, which come from the node's order: the next
+/// node's address does not wait for the slab test (computing it from the bits, by a table or a
+/// bit scan, measured up to a third slower).
+#[inline(always)]
+pub(super) fn in_order<T, const N: usize>(
+    wide: &Wide,
+    octant: usize,
+    entered: u32,
+    stack: &mut [T; N],
+    depth: &mut usize,
+    make: impl Fn(usize) -> T,
+) -> Option<T> {
+    let order = wide.order[octant];
+    let mut next = None;
+    for position in (0..WIDTH).rev() {
+        let k = (order >> (2 * position) & 3) as usize;
+        if entered & (1 << k) != 0 {
+            if let Some(later) = next.replace(k) {
+                stack[*depth] = make(later);
+                *depth += 1;
+            }
+        }
+    }
+    next.map(make)
+}
+
+/// A child still to visit: an interior node (`blocks` 0) or a leaf's blocks, and where the
+/// ray enters its box.
+#[derive(Clone, Copy)]
+pub(super) struct Entry {
+    pub child: u32,
+    pub blocks: u16,
+    pub near: f32,
+}
+
+impl Entry {
+    pub const ROOT: Entry = Entry {
+        child: 0,
+        blocks: 0,
+        near: 0.0,
+    };
+    #[inline(always)]
+    pub fn child(wide: &Wide, k: usize, near: f32) -> Entry {
+        Entry {
+            child: wide.child[k],
+            blocks: wide.blocks[k],
+            near,
+        }
+    }
+}
+
+/// A ray's slab tests against a node's four child boxes at once. Its direction's signs say,
+/// per axis, which plane of a box the ray meets first (`near_plane`), so each box costs six
+/// multiply-subtracts and a few min/max, with no per-box comparison of planes.
+pub(super) struct Slabs<'r> {
+    pub ray: &'r Ray,
+    origin: [Vec4; 3],
+    inv_dir: [Vec4; 3],
+    /// The near and far planes per axis (`planes`).
+    planes: [[usize; 3]; 2],
+    /// Bit k set: direction component k is negative.
+    pub octant: usize,
+    /// A ray with a zero direction component (axis-aligned, common in tests) would make
+    /// 0 × ∞ = NaN on a slab plane through its origin; it takes an exact scalar path.
+    axis_parallel: bool,
+}
+
+impl<'r> Slabs<'r> {
+    #[inline(always)]
+    pub(super) fn new(ray: &'r Ray) -> Slabs<'r> {
+        let (o, d) = (ray.origin, ray.direction);
+        let inv = Vec3::ONE / d;
+        let negative = [d.x < 0.0, d.y < 0.0, d.z < 0.0];
+        Slabs {
+            ray,
+            origin: [o.x, o.y, o.z].map(Vec4::splat),
+            inv_dir: [inv.x, inv.y, inv.z].map(Vec4::splat),
+            planes: planes(negative),
+            octant: octant(negative),
+            axis_parallel: d.cmpeq(Vec3::ZERO).any(),
+        }
+    }
+
+    /// Which of `wide`'s children the ray enters before `t_max` (a bit per child), and the
+    /// distance where it enters each.
+    #[inline(always)]
+    pub(super) fn enter4(&self, wide: &Wide, t_max: f32) -> (u32, [f32; WIDTH]) {
+        if self.axis_parallel {
+            return enter4_axis_parallel(wide, self.ray, t_max);
+        }
+        let b = &wide.bounds;
+        let (entered, near) = slab_lanes(
+            |p, k| (b[p] - self.origin[k]) * self.inv_dir[k],
+            &self.planes,
+            Vec4::splat(t_max),
+        );
+        (entered, near.to_array())
+    }
+}
+
+/// `planes` for the direction signs of `octant` (bit k set: component k negative), for
+/// walks compiled once per octant.
+pub(super) const fn octant_planes(octant: usize) -> [[usize; 3]; 2] {
+    let mut planes = [[0; 3]; 2];
+    let mut k = 0;
+    while k < 3 {
+        let negative = octant >> k & 1 == 1;
+        planes[0][k] = if negative { 3 + k } else { k };
+        planes[1][k] = if negative { k } else { 3 + k };
+        k += 1;
+    }
+    planes
+}
+
+/// Per axis, the index in `Wide::bounds` of the plane a ray with these direction signs meets
+/// first (min, or max when the direction is negative), and of the other.
+pub(super) fn planes(negative: [bool; 3]) -> [[usize; 3]; 2] {
+    octant_planes(octant(negative))
+}
+
+/// The octant of a direction with these signs per axis: bit k set when component k is
+/// negative.
+pub(super) fn octant(negative: [bool; 3]) -> usize {
+    negative[0] as usize | (negative[1] as usize) << 1 | (negative[2] as usize) << 2
+}
+
+/// The slab test in four lanes (four boxes for a ray, or a box for four rays): `distance(p,
+/// k)` is each lane's distance to plane `p` of `Wide::bounds` on axis `k`, `planes` the near
+/// and far ones. A bit per lane that enters before `t_max`, and where each enters; the same
+/// arithmetic however the lanes are filled, so single rays and packets agree bit for bit.
+#[inline(always)]
+pub(super) fn slab_lanes(
+    distance: impl Fn(usize, usize) -> Vec4,
+    [near_plane, far_plane]: &[[usize; 3]; 2],
+    t_max: Vec4,
+) -> (u32, Vec4) {
+    let near = distance(near_plane[0], 0)
+        .max(distance(near_plane[1], 1))
+        .max(distance(near_plane[2], 2))
+        .max(Vec4::ZERO);
+    let far = distance(far_plane[0], 0)
+        .min(distance(far_plane[1], 1))
+        .min(distance(far_plane[2], 2))
+        .min(t_max);
+    (near.cmple(far * FAR_WIDENING).bitmask(), near)
+}
+
+/// `Slabs::enter4` for a ray parallel to an axis, out of line: rare, and it would crowd the
+/// common walk's registers.
+#[cold]
+#[inline(never)]
+fn enter4_axis_parallel(wide: &Wide, ray: &Ray, t_max: f32) -> (u32, [f32; WIDTH]) {
+    let mut near = [0.0; WIDTH];
+    let mut mask = 0;
+    for (k, near) in near.iter_mut().enumerate() {
+        let (lo, hi) = wide.child_bounds(k);
+        if let Some(t) = slab_axis_parallel(lo, hi, ray, t_max) {
+            *near = t;
+            mask |= 1 << k;
+        }
+    }
+    (mask, near)
+}
+
+/// The slab test for a ray parallel to an axis: on that axis the ray is inside the slab for
+/// every t (if its origin is between the planes, boundaries included) or for none.
+fn slab_axis_parallel(lo: [f32; 3], hi: [f32; 3], ray: &Ray, t_max: f32) -> Option<f32> {
+    let (o, d) = (ray.origin.to_array(), ray.direction.to_array());
+    let (mut near, mut far) = (0.0f32, t_max);
+    for k in 0..3 {
+        if d[k] == 0.0 {
+            if o[k] < lo[k] || o[k] > hi[k] {
+                return None;
+            }
+        } else {
+            let (a, b) = ((lo[k] - o[k]) / d[k], (hi[k] - o[k]) / d[k]);
+            near = near.max(a.min(b));
+            far = far.min(a.max(b));
+        }
+    }
+    (near <= far * FAR_WIDENING).then_some(near)
+}
+
+pub(super) enum Visit {
+    Stop,
+    Shrink,
+    Continue,
+}

@@ -18,11 +18,13 @@
 //! is held to the rung below it.
 
 mod classes;
+mod measured;
 mod pixels;
 pub mod predict;
 
 pub use classes::RateClasses;
 use classes::{choose, triangles};
+pub use measured::{measure, measure_by_patch, patch_errors, shaded_scene};
 pub use pixels::rates_for_pixels;
 pub use predict::{rung_deg, RATE_LADDER, RUNGS};
 
@@ -31,16 +33,11 @@ use crate::geometry::adaptive::{teapot_adaptive, Rates};
 use crate::geometry::bezier::BicubicPatch;
 use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::Weighting;
-use crate::geometry::surface::Surface;
 use crate::geometry::teapot::teapot;
 use crate::geometry::teapot::teapot_patches;
-use crate::measure::normal_error::{per_hit_pixel, shading_normal_at};
-use crate::measure::stats::angle_deg;
 use crate::measure::stats::AngleStats;
 use crate::render::camera::{par_pixels, Camera};
 use crate::render::scene::framing_camera;
-use crate::render::scene::Scene;
-use crate::render::surface_point::Interpolation;
 use crate::trace::patches::ExactPatches;
 use predict::{predict, PatchPixels, Prediction};
 
@@ -264,73 +261,6 @@ impl RatePlanner {
             "--adaptive {budget}: not met with every patch at rate {}",
             RATE_LADDER[top]
         )))
-    }
-}
-
-/// Like `measure`, and per patch the pixels over `budget_deg`.
-pub fn measure_by_patch(
-    rates: &[Rates],
-    view: &View,
-    weighting: Weighting,
-    budget_deg: f64,
-) -> Result<(AngleStats, Vec<usize>)> {
-    let scene = shaded_scene(teapot_adaptive(rates)?, view, weighting);
-    let errors = patch_errors(&scene, view);
-    let mut over = vec![0; rates.len()];
-    for &(patch, e) in &errors {
-        if e > budget_deg {
-            over[patch] += 1;
-        }
-    }
-    let all: Vec<f64> = errors.iter().map(|&(_, e)| e).collect();
-    Ok((AngleStats::of(&all), over))
-}
-
-/// Per hit pixel of a teapot scene, the patch hit and smooth shading's error there (chapter
-/// 5's measurement, with the patch kept).
-pub fn patch_errors(scene: &Scene, view: &View) -> Vec<(usize, f64)> {
-    let mesh = scene.mesh();
-    let Surface::Patches { triangle_patch, .. } = &mesh.surface else {
-        return Vec::new();
-    };
-    per_hit_pixel(
-        scene,
-        view.width,
-        view.height,
-        "adaptive: measuring",
-        |hit, p| {
-            let truth = mesh
-                .surface
-                .normal_at(hit.triangle as usize, hit.barycentric, p)?;
-            let shading = shading_normal_at(scene, hit, p, &scene.normals);
-            Some((
-                triangle_patch[hit.triangle as usize] as usize,
-                angle_deg(shading, truth),
-            ))
-        },
-    )
-    .into_iter()
-    .flatten()
-    .collect()
-}
-
-/// Smooth shading's error on the teapot at `rates` (vertex normals by `weighting`, blended by
-/// barycentrics), measured as chapter 5 measures it, at `view`.
-pub fn measure(rates: &[Rates], view: &View, weighting: Weighting) -> Result<AngleStats> {
-    let scene = shaded_scene(teapot_adaptive(rates)?, view, weighting);
-    let errors: Vec<f64> = patch_errors(&scene, view)
-        .into_iter()
-        .map(|(_, e)| e)
-        .collect();
-    Ok(AngleStats::of(&errors))
-}
-
-/// `mesh` smooth-shaded as chapter 5 shades it (vertex normals by `weighting`), seen from
-/// `view`'s camera.
-pub fn shaded_scene(mesh: Mesh, view: &View, weighting: Weighting) -> Scene {
-    Scene {
-        camera: view.camera,
-        ..Scene::smooth(mesh, weighting, None, Interpolation::Barycentric)
     }
 }
 

@@ -114,10 +114,14 @@ proptest! {
                 prop_assert!((-1e-6..=1.0 + 1e-6).contains(&w), "{hit:?}");
             }
             prop_assert!((hit.barycentric[0] + hit.barycentric[1] + hit.barycentric[2] - 1.0).abs() < 1e-4, "{hit:?}");
-            // Moving the origin back along the ray never brings the hit nearer.
+            // Moving the origin back along the ray finds the same point, within the distance's
+            // conditioning: t is ill-conditioned this close to the plane.
             let farther = Ray::new(origin - direction * back, direction);
             if let Some(h2) = intersect_watertight(&WatertightRay::new(&farther), 0, a, b, c, f32::INFINITY) {
-                prop_assert!(h2.t >= hit.t - 1e-4 * hit.t.max(1.0), "{} then {}", hit.t, h2.t);
+                let moved = (h2.t as f64 - back as f64) - hit.t as f64;
+                let bound = 2.0 * (hit_distance_condition([a, b, c], &ray, hit.t)
+                    + hit_distance_condition([a, b, c], &farther, h2.t));
+                prop_assert!(moved.abs() <= bound, "{} then {} (back {back}): {moved} against {bound}", hit.t, h2.t);
             }
         }
     }
@@ -149,6 +153,64 @@ proptest! {
             prop_assert!(image.pixels.iter().all(|p| p.is_finite()));
         }
     }
+}
+
+/// How far rounding may move the watertight test's hit distance along `ray` to triangle
+/// `[a, b, c]`, hit at `t`: its edge functions are 2 × 2 determinants of the vertices' coordinates
+/// relative to the origin (largest M), rounded by about εM², and t divides their sums by the
+/// triangle's area projected across the ray, 2·area·sin θ. So |Δt| ≈ εM²(M + t) / (2·area·sin θ),
+/// in f64 from the f32 inputs. The worst of 3 million random grazing cases (this test's
+/// distribution) moved 0.79 of it; the test allows twice it. A ray within an ulp of the plane
+/// has no meaningful t at all (the bound is then infinite).
+fn hit_distance_condition(triangle: [Vec3; 3], ray: &Ray, t: f32) -> f64 {
+    let [a, b, c] = triangle.map(|v| v.as_dvec3());
+    let cross = (b - a).cross(c - a);
+    let sin = ray
+        .direction
+        .as_dvec3()
+        .normalize()
+        .dot(cross.normalize())
+        .abs();
+    let o = ray.origin.as_dvec3();
+    let m = [a, b, c]
+        .iter()
+        .map(|v| (*v - o).abs().max_element())
+        .fold(0.0, f64::max);
+    let eps = f32::EPSILON as f64;
+    eps * m * m * (m + t as f64) / (cross.length() * sin)
+}
+
+/// The case that made the grazing-ray property flaky (1 run in 10): a ray 1.6e-7 rad from the
+/// triangle's plane, whose hit moved 0.17 nearer when its origin moved 0.088 back. Its t is that
+/// ill-conditioned: the move is within `hit_distance_condition`, which is what is true.
+#[test]
+fn a_grazing_hit_moves_only_within_its_conditioning() {
+    let (a, b, c) = (
+        Vec3::new(9.110532, 1.0, -1.0),
+        Vec3::new(0.0, 1.0, 1.0),
+        Vec3::X,
+    );
+    let (s, r, tilt, back) = (0.15280299f32, 0.2809212f32, -1.5702749e-7f32, 0.08799379f32);
+    let n = face_normal(a, b, c);
+    let target = a + s * (b - a) + r * (c - a);
+    let direction = ((b - a).normalize() + n.normalize() * tilt).normalize();
+    let origin = target - direction * 5.0;
+    let (ray, farther) = (
+        Ray::new(origin, direction),
+        Ray::new(origin - direction * back, direction),
+    );
+    let hit = |r: &Ray| intersect_watertight(&WatertightRay::new(r), 0, a, b, c, f32::INFINITY);
+    let (h1, h2) = (hit(&ray).unwrap(), hit(&farther).unwrap());
+    let moved = (h2.t as f64 - back as f64) - h1.t as f64;
+    assert!(moved < -0.1, "the case still moves the hit nearer: {moved}");
+    let bound = hit_distance_condition([a, b, c], &ray, h1.t)
+        + hit_distance_condition([a, b, c], &farther, h2.t);
+    assert!(moved.abs() <= bound, "{moved} against {bound}");
+    // The bound has teeth: a ray at 0.01 rad allows under a tenth of that move.
+    let steep = ((b - a).normalize() + n.normalize() * 1e-2).normalize();
+    let ray = Ray::new(target - steep * 5.0, steep);
+    let t = hit(&ray).unwrap().t;
+    assert!(hit_distance_condition([a, b, c], &ray, t) < 0.1 * moved.abs());
 }
 
 #[test]

@@ -46,11 +46,23 @@ fn main() {
         if args.json {
             let rows: Vec<_> = updates
                 .iter()
-                .map(|u| serde_json::json!({ "name": u.name, "change": u.change }))
+                .map(|u| {
+                    serde_json::json!({
+                        "name": u.name,
+                        "change": u.change,
+                        "within_tolerance": u.within_tolerance,
+                    })
+                })
+                .collect();
+            let outside: Vec<_> = updates
+                .iter()
+                .filter(|u| !u.within_tolerance)
+                .map(|u| &u.name)
                 .collect();
             let out = serde_json::json!({
                 "goldens": rows,
                 "changed": changed.iter().map(|u| &u.name).collect::<Vec<_>>(),
+                "outside_tolerance": outside,
                 "written": written,
                 "dry_run": args.dry_run,
             });
@@ -58,20 +70,25 @@ fn main() {
             return Ok(());
         }
         println!(
-            "{:<28} {:<9} {:>8} {:>8} {:>9} {:>8} {:>9}",
-            "golden", "status", "ssim", "rms", "changed%", "flip", "max_diff"
+            "{:<28} {:<9} {:>8} {:>8} {:>9} {:>8} {:>9} {:>9}",
+            "golden", "status", "ssim", "rms", "changed%", "flip", "max_diff", "tolerance"
         );
         for u in &updates {
             match &u.change {
                 Change::Changed(m) => println!(
-                    "{:<28} {:<9} {:>8.5} {:>8.5} {:>9.3} {:>8.5} {:>9}",
+                    "{:<28} {:<9} {:>8.5} {:>8.5} {:>9.3} {:>8.5} {:>9} {:>9}",
                     u.name,
                     "changed",
                     m.ssim,
                     m.rms,
                     m.changed_fraction * 100.0,
                     m.flip_mean,
-                    m.max_channel_diff
+                    m.max_channel_diff,
+                    if u.within_tolerance {
+                        "within"
+                    } else {
+                        "outside"
+                    }
                 ),
                 Change::New => println!("{:<28} new", u.name),
                 Change::Unchanged => println!("{:<28} unchanged", u.name),

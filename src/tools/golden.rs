@@ -38,6 +38,9 @@ pub struct Update {
     pub name: String,
     /// Against the file.
     pub change: Change,
+    /// Whether the render passes the golden's own tolerance against the file (what the golden
+    /// tests judge by): always when unchanged, never when new.
+    pub within_tolerance: bool,
     /// The fresh render.
     pub image: RgbImage,
 }
@@ -67,9 +70,15 @@ pub fn plan_updates(
                     Change::Changed(compare(&old, &image)?)
                 }
             };
+            let within_tolerance = match &change {
+                Change::Unchanged => true,
+                Change::Changed(m) => m.within(&golden.tolerance),
+                Change::New => false,
+            };
             Ok(Update {
                 name: name.to_string(),
                 change,
+                within_tolerance,
                 image,
             })
         })

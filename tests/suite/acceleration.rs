@@ -129,6 +129,17 @@ fn the_bvh_is_the_same_for_any_thread_count() {
     assert!(one.stats().interior_nodes > 10_000);
 }
 
+/// Whether this CPU has what the eight-wide walk needs (AVX2 and FMA, as pulp's x86-64-v3
+/// level), asked of the standard library rather than of the tracer: where it does, the
+/// eight-wide tests demand that the eight-wide path ran; elsewhere they say that they skip.
+fn cpu_has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    return std::arch::is_x86_feature_detected!("avx2")
+        && std::arch::is_x86_feature_detected!("fma");
+    #[cfg(not(target_arch = "x86_64"))]
+    return false;
+}
+
 /// The tree's quality, measured on fixed meshes: its SAH cost and the nodes a primary ray
 /// visits, four-wide and (where the CPU has AVX2) eight-wide, and the eight-wide nodes' bytes.
 /// A worse build (a cost that counts the wrong side, bins that split badly, a greedy
@@ -167,6 +178,14 @@ fn the_bvh_is_as_good_as_measured() {
         let eight: Option<usize> = (0..w * h)
             .map(|p| bvh.eight_wide_nodes_visited(&eye.ray(p % w, p / w, w, h)))
             .sum();
+        assert_eq!(
+            eight.is_some(),
+            cpu_has_avx2(),
+            "{name}: the eight-wide walk ran where the CPU has AVX2, and only there"
+        );
+        if eight.is_none() {
+            eprintln!("SKIPPED: {name}: eight-wide bounds (this CPU has no AVX2)");
+        }
         if let Some(eight) = eight {
             let per_ray = eight as f64 / (w * h) as f64;
             let four_wide = bvh.clone().four_wide_only().memory_bytes();
@@ -263,8 +282,16 @@ fn the_eight_wide_walk_finds_the_four_wide_walks_hits() {
             let origin = from_anywhere();
             rays.push(Ray::new(origin, *v - origin));
         }
-        if eight.eight_wide_nodes_visited(&rays[0]).is_none() {
-            eprintln!("{name}: no eight-wide walk on this CPU, nothing to compare");
+        let ran = eight.eight_wide_nodes_visited(&rays[0]).is_some();
+        assert_eq!(
+            ran,
+            cpu_has_avx2(),
+            "{name}: the eight-wide walk ran where the CPU has AVX2, and only there"
+        );
+        if !ran {
+            eprintln!(
+                "SKIPPED: {name}: no eight-wide walk (this CPU has no AVX2), nothing to compare"
+            );
             continue;
         }
         let mut hits = 0;

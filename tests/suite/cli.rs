@@ -10,6 +10,35 @@ fn run(bin: &str, args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
+/// Runs `bin` and demands success: on failure the assertion shows its stderr.
+fn run_ok(bin: &str, args: &[&str]) -> Output {
+    let o = run(bin, args);
+    assert!(
+        o.status.success(),
+        "{bin} {}: {}",
+        args.join(" "),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
+/// Runs `bin` with `--json` among `args`, demands success, and parses stdout as exactly one
+/// JSON object (progress and messages go to stderr).
+fn run_json(bin: &str, args: &[&str]) -> serde_json::Value {
+    let o = run_ok(bin, args);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap_or_else(|e| {
+        panic!(
+            "{bin}: stdout is not one JSON object ({e}): {}",
+            String::from_utf8_lossy(&o.stdout)
+        )
+    });
+    assert!(
+        v.is_object(),
+        "{bin}: stdout is JSON but not an object: {v}"
+    );
+    v
+}
+
 fn tmp(name: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli");
     std::fs::create_dir_all(&dir).unwrap();
@@ -30,7 +59,7 @@ const CH10: &str = env!("CARGO_BIN_EXE_ch10_curved_silhouettes");
 #[test]
 fn ch01_json_reports_the_teapot_figures() {
     let out = tmp("ch01.png");
-    let o = run(
+    let v = run_json(
         CH01,
         &[
             "--json",
@@ -42,9 +71,6 @@ fn ch01_json_reports_the_teapot_figures() {
             out.to_str().unwrap(),
         ],
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value =
-        serde_json::from_slice(&o.stdout).expect("stdout is one JSON object");
     let area = v["surface_area"].as_f64().unwrap();
     let limit = v["limit_surface_area"].as_f64().unwrap();
     assert!(
@@ -69,7 +95,7 @@ fn ch01_json_reports_the_teapot_figures() {
 #[test]
 fn ch02_writes_a_png_of_the_requested_size() {
     let out = tmp("ch02.png");
-    let o = run(
+    let o = run_ok(
         CH02,
         &[
             "--width",
@@ -80,7 +106,6 @@ fn ch02_writes_a_png_of_the_requested_size() {
             out.to_str().unwrap(),
         ],
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let img = image::open(&out).unwrap();
     assert_eq!((img.width(), img.height()), (80, 60));
     assert!(
@@ -164,7 +189,7 @@ fn help_lists_the_shared_flags() {
 fn ch08_sweeps_charts_and_reports_primary_ray_figures() {
     let dir = tmp("ch08");
     let out = dir.join("ch08.png");
-    let o = run(
+    let v = run_json(
         CH08,
         &[
             "--triangles",
@@ -180,8 +205,6 @@ fn ch08_sweeps_charts_and_reports_primary_ray_figures() {
             out.to_str().unwrap(),
         ],
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["disagreements"], 0);
     let sweep = v["sweep"].as_array().unwrap();
     // Torus 100 and 1000 (1024 triangles), teapot 1, 2, 4 (52, 240, 992).
@@ -208,7 +231,7 @@ fn ch08_sweeps_charts_and_reports_primary_ray_figures() {
     let csv = std::fs::read_to_string(v["csv"].as_str().unwrap()).unwrap();
     assert_eq!(csv.lines().count(), 6);
 
-    let o = run(
+    let v = run_json(
         CH08,
         &[
             "--mesh",
@@ -225,8 +248,6 @@ fn ch08_sweeps_charts_and_reports_primary_ray_figures() {
             "--json",
         ],
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     for key in [
         "build_ms",
         "build_ms_1t",
@@ -249,9 +270,7 @@ fn ch08_sweeps_charts_and_reports_primary_ray_figures() {
 
 #[test]
 fn ch09_prints_the_leak_table_as_json() {
-    let o = run(CH09, &["--json"]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let v = run_json(CH09, &["--json"]);
     let rows = v["leaks"].as_array().unwrap();
     assert_eq!(rows.len(), 30, "2 methods × 3 meshes × 5 transforms");
     assert_eq!(v["watertight_leaks"], 0);
@@ -274,7 +293,7 @@ fn ch09_prints_the_leak_table_as_json() {
 fn ch06_prints_acne_below_surface_and_terminator_figures() {
     let dir = tmp("ch06");
     let out = dir.join("ch06.png");
-    let o = run(
+    let v = run_json(
         CH06,
         &[
             "--json",
@@ -288,8 +307,6 @@ fn ch06_prints_acne_below_surface_and_terminator_figures() {
             out.to_str().unwrap(),
         ],
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["robust_acne_pixels"], 0);
     assert!(v["naive_acne_pixels"].as_u64().unwrap() > 0);
     assert_eq!(v["depth"], 2);
@@ -316,7 +333,7 @@ fn ch06_prints_acne_below_surface_and_terminator_figures() {
 fn ch07_sweeps_charts_and_picks_the_cheapest_point_within_budget() {
     let dir = tmp("ch07");
     let out = dir.join("ch07.png");
-    let o = run(
+    let v = run_json(
         CH07,
         &[
             "--json",
@@ -334,8 +351,6 @@ fn ch07_sweeps_charts_and_picks_the_cheapest_point_within_budget() {
             out.to_str().unwrap(),
         ],
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let points = v["points"].as_array().unwrap();
     assert_eq!(
         points.len(),
@@ -406,12 +421,10 @@ fn compare_two_files_writes_its_pictures_and_prints_json() {
     let golden = |n: &str| format!("{}/golden/{n}.png", env!("CARGO_MANIFEST_DIR"));
     let (a, b) = (golden("ch02_flat_shading"), golden("ch05_smooth_shading"));
     let out = dir.to_str().unwrap();
-    let o = run(
+    let v = run_json(
         COMPARE,
         &[&a, &b, "--json", "--out", out, "--threshold", "10"],
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     for key in ["side_by_side", "heatmap", "flip_map"] {
         assert!(image::open(v[key].as_str().unwrap()).is_ok(), "{key}");
     }
@@ -436,12 +449,18 @@ fn compare_two_files_writes_its_pictures_and_prints_json() {
     assert_one_line_error(&run(COMPARE, &[&a]), "B");
 }
 
+/// The dry run judges as the golden tests do, by each golden's tolerance: on another platform a
+/// golden may differ in a few pixels and still pass. It writes nothing.
 #[test]
-fn update_goldens_dry_run_finds_every_golden_unchanged() {
-    let o = run(UPDATE_GOLDENS, &["--dry-run", "--json"]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert_eq!(v["changed"].as_array().unwrap().len(), 0, "{v}");
+fn update_goldens_dry_run_finds_every_golden_within_tolerance() {
+    let v = run_json(UPDATE_GOLDENS, &["--dry-run", "--json"]);
+    assert_eq!(v["outside_tolerance"].as_array().unwrap().len(), 0, "{v}");
+    for g in v["goldens"].as_array().unwrap() {
+        assert_eq!(g["within_tolerance"], true, "{g}");
+        if g["change"]["status"] != "unchanged" {
+            eprintln!("{} changed, within its tolerance: {g}", g["name"]);
+        }
+    }
     assert_eq!(v["written"], 0);
     assert_eq!(
         v["goldens"].as_array().unwrap().len(),
@@ -454,7 +473,7 @@ fn update_goldens_dry_run_finds_every_golden_unchanged() {
 #[test]
 fn the_output_extension_names_the_format() {
     let jpg = tmp("flat.JPG");
-    let o = run(
+    let o = run_ok(
         CH02,
         &[
             "--width",
@@ -465,7 +484,6 @@ fn the_output_extension_names_the_format() {
             jpg.to_str().unwrap(),
         ],
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let bytes = std::fs::read(&jpg).unwrap();
     assert_eq!(&bytes[..3], &[0xFF, 0xD8, 0xFF], "a JPEG starts with SOI");
     assert_eq!(
@@ -487,7 +505,7 @@ fn an_obj_renders_in_its_material_colour() {
     let obj = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/with_mtl.obj");
     let render = |mesh: &str, name: &str| {
         let out = tmp(name);
-        let o = run(
+        let v = run_json(
             CH02,
             &[
                 "--json",
@@ -501,8 +519,6 @@ fn an_obj_renders_in_its_material_colour() {
                 out.to_str().unwrap(),
             ],
         );
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
         (v, image::open(&out).unwrap().into_rgb8())
     };
     let (v, image) = render(obj, "green.png");
@@ -555,13 +571,10 @@ fn geometry_exact_without_an_exact_surface_exits_1_and_curved_obj_meshes_render(
             ][..],
             &size,
         ];
-        let o = run(CH02, &args.concat());
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let v = run_json(CH02, &args.concat());
         assert_eq!(v["geometry"], geometry);
         assert_eq!(v["refine"], refine);
-        let flat = run(CH02, &[&["--json", "--mesh", obj][..], &size].concat());
-        let flat: serde_json::Value = serde_json::from_slice(&flat.stdout).unwrap();
+        let flat = run_json(CH02, &[&["--json", "--mesh", obj][..], &size].concat());
         assert_eq!(
             v["triangles"].as_u64().unwrap(),
             flat["triangles"].as_u64().unwrap() * (refine * refine) as u64
@@ -572,7 +585,7 @@ fn geometry_exact_without_an_exact_surface_exits_1_and_curved_obj_meshes_render(
 #[test]
 fn ch10_prints_rows_and_the_exact_figures_as_json() {
     let out = tmp("ch10.png");
-    let o = run(
+    let v = run_json(
         CH10,
         &[
             "--json",
@@ -586,8 +599,6 @@ fn ch10_prints_rows_and_the_exact_figures_as_json() {
             out.to_str().unwrap(),
         ],
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
     let rows = v["rows"].as_array().unwrap();
     assert_eq!(
         rows.len(),
@@ -665,7 +676,7 @@ fn adaptive_flag_errors_are_one_line() {
 #[test]
 fn chapters_take_the_adaptive_teapot() {
     let out = tmp("ch05_adaptive.png");
-    let o = run(
+    let v = run_json(
         CH05,
         &[
             "--json",
@@ -681,11 +692,9 @@ fn chapters_take_the_adaptive_teapot() {
             out.to_str().unwrap(),
         ],
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["adaptive_deg"], 4.0);
     assert!(v["tessellation"].is_null());
-    let o = run(
+    let v = run_json(
         CH09,
         &[
             "--json",
@@ -697,15 +706,13 @@ fn chapters_take_the_adaptive_teapot() {
             "72",
         ],
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["watertight_leaks"], 0, "{v}");
 }
 
 #[test]
 fn ch11_json_compares_uniform_and_adaptive() {
     let out = tmp("ch11.png");
-    let o = run(
+    let v = run_json(
         CH11,
         &[
             "--json",
@@ -719,8 +726,6 @@ fn ch11_json_compares_uniform_and_adaptive() {
             out.to_str().unwrap(),
         ],
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let budgets = v["budgets"].as_array().unwrap();
     assert_eq!(budgets.len(), 4);
     for b in budgets {

@@ -5,85 +5,49 @@
 use glam::Vec3;
 use smoothray::chapters::goldens::{self, golden_render, Golden, TOLERANCE};
 use smoothray::chapters::{
-    ch01_cross_product, ch02_flat_shading, ch03_vertex_normals, ch04_uv_vs_barycentric,
-    ch05_smooth_shading, ch06_reflective, ch09_stability, ch10_curved_silhouettes, ch11_adaptive,
-    CHAPTERS,
+    ch01_cross_product, ch02_flat_shading, ch03_vertex_normals, ch05_smooth_shading,
+    ch06_reflective, ch10_curved_silhouettes, ch11_adaptive, CHAPTERS,
 };
 use smoothray::measure::image_diff::compare;
 use smoothray::tools::golden;
 
-fn check_golden(g: &Golden) {
-    let image = g.render().unwrap();
-    let name = g.name;
-    match golden::check(name, &image, &g.tolerance) {
-        Ok(m) => insta::assert_json_snapshot!(format!("{name}_vs_golden"), m.rounded()),
-        Err(message) => panic!("{message}"),
+/// Every golden the chapters declare (`CHAPTERS`, through `goldens::all`) against its file,
+/// within its own tolerance, with its metrics snapshotted: generated from the registry, so a
+/// golden cannot be declared and left untested. Each is checked before any fails, so one run
+/// names every golden that moved.
+#[test]
+fn every_golden_matches_within_its_tolerance() {
+    let all = goldens::all();
+    assert!(all.len() >= 20, "only {} goldens declared", all.len());
+    let mut failures = Vec::new();
+    for g in &all {
+        let image = g.render().unwrap();
+        match golden::check(g.name, &image, &g.tolerance) {
+            Ok(m) => insta::assert_json_snapshot!(format!("{}_vs_golden", g.name), m.rounded()),
+            Err(message) => failures.push(message),
+        }
     }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
 }
 
+/// Each metric snapshot belongs to a declared golden: a golden removed or renamed leaves no
+/// stale snapshot behind that a review would still read.
 #[test]
-fn ch01_cross_product_matches_golden() {
-    check_golden(&ch01_cross_product::GOLDEN);
-}
-
-#[test]
-fn ch02_flat_shading_matches_golden() {
-    check_golden(&ch02_flat_shading::GOLDEN);
-}
-
-#[test]
-fn ch03_cube_no_crease_matches_golden() {
-    check_golden(&ch03_vertex_normals::CUBE_NO_CREASE);
-}
-
-#[test]
-fn ch03_cube_crease_matches_golden() {
-    check_golden(&ch03_vertex_normals::CUBE_CREASE);
-}
-
-#[test]
-fn ch04_uv_vs_barycentric_matches_golden() {
-    check_golden(&ch04_uv_vs_barycentric::GOLDEN);
-}
-
-#[test]
-fn ch05_smooth_shading_matches_golden() {
-    check_golden(&ch05_smooth_shading::SMOOTH);
-}
-
-#[test]
-fn ch05_smooth_article_uv_matches_golden() {
-    check_golden(&ch05_smooth_shading::ARTICLE_UV);
-}
-
-#[test]
-fn ch06_reflective_flat_matches_golden() {
-    check_golden(&ch06_reflective::FLAT);
-}
-
-#[test]
-fn ch06_reflective_smooth_matches_golden() {
-    check_golden(&ch06_reflective::SMOOTH);
-}
-
-#[test]
-fn ch06_below_surface_unbent_matches_golden() {
-    check_golden(&ch06_reflective::BELOW_SURFACE_UNBENT);
-}
-
-#[test]
-fn ch06_terminator_flat_matches_golden() {
-    check_golden(&ch06_reflective::TERMINATOR_FLAT);
-}
-
-#[test]
-fn ch06_terminator_hanika_matches_golden() {
-    check_golden(&ch06_reflective::TERMINATOR_HANIKA);
-}
-
-#[test]
-fn ch09_leaks_matches_golden() {
-    check_golden(&ch09_stability::GOLDEN);
+fn every_golden_snapshot_belongs_to_a_golden() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/suite/snapshots");
+    let mut snapshots: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter_map(|f| {
+            f.strip_prefix("suite__golden__")
+                .and_then(|f| f.strip_suffix("_vs_golden.snap"))
+                .map(str::to_owned)
+        })
+        .collect();
+    snapshots.sort();
+    let mut declared: Vec<String> = goldens::all().iter().map(|g| g.name.to_owned()).collect();
+    declared.sort();
+    assert_eq!(snapshots, declared);
 }
 
 /// The harness can fail: the flat teapot compared with the smooth golden is caught.

@@ -68,6 +68,11 @@ fn a_dimmer_key_light_updates_exactly_the_lit_goldens() {
                 "{}: {m:?}",
                 u.name
             );
+            assert!(
+                !u.within_tolerance,
+                "{}: a dimmer light passed: {m:?}",
+                u.name
+            );
         }
     }
     let before = std::fs::read(dir.join("ch01_cross_product.png")).unwrap();
@@ -105,7 +110,33 @@ fn unchanged_goldens_are_unchanged_and_missing_ones_new() {
             Change::Unchanged
         };
         assert_eq!(u.change, expected, "{}", u.name);
+        assert_eq!(
+            u.within_tolerance,
+            expected == Change::Unchanged,
+            "{}",
+            u.name
+        );
     }
+}
+
+/// A golden that differs from its file by rounding (two levels in 16 pixels, as another
+/// platform's libm might) is changed but within its tolerance: the dry run judges as the
+/// golden tests do.
+#[test]
+fn a_rounding_change_is_a_change_within_tolerance() {
+    let dir = golden_copy("pixel");
+    let g = &ch02_flat_shading::GOLDEN;
+    let rounded_otherwise = |golden: &Golden| {
+        let mut image = golden.render()?;
+        for x in 100..116 {
+            let p = image.get_pixel_mut(x, 100);
+            p.0[0] = p.0[0].saturating_add(2);
+        }
+        Ok(image)
+    };
+    let updates = plan_updates(&[g], &dir, rounded_otherwise).unwrap();
+    assert!(matches!(updates[0].change, Change::Changed(_)));
+    assert!(updates[0].within_tolerance, "{:?}", updates[0].change);
 }
 
 #[test]

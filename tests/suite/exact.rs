@@ -60,14 +60,26 @@ fn the_exact_outline_agrees_with_a_fine_mesh_and_coarse_meshes_converge_to_it() 
     assert_eq!(silhouette_error(&exact, &exact).silhouette_pixels, 0);
     let fine = against(128);
     eprintln!("n = 128: {fine:?}");
-    assert!(fine.silhouette_per_mille < 2.0, "n = 128: {fine:?}");
+    // Measured: 0 of 15534 object pixels differ at n = 128. 0.5‰ leaves room for another
+    // platform's rounding to flip a few outline pixels (about 8), as the golden tolerance does.
+    assert!(fine.silhouette_per_mille < 0.5, "n = 128: {fine:?}");
     let coarse: Vec<usize> = [4, 8, 16].map(|n| against(n).silhouette_pixels).into();
     eprintln!("n = 4, 8, 16 differ on {coarse:?}");
     for pair in coarse.windows(2) {
         let ratio = pair[0] as f64 / pair[1].max(1) as f64;
-        assert!((3.0..5.5).contains(&ratio), "halving the edge: {coarse:?}");
+        assert!(
+            CHORD_HALVING.contains(&ratio),
+            "halving the edge: {coarse:?}"
+        );
     }
 }
+
+/// How much halving a mesh's edge shrinks its outline's error: a chord's distance from its
+/// curve is quadratic in its length, so 4×. Measured: 3.79 and 3.92 for the teapot (n = 4 → 8
+/// → 16 at 320 × 240), 3.77 and 3.94 for the sphere; the torus's first step is 5.44 (at n = 4
+/// its tube's cross-section is a square, whose outline is off more than quadratically), 3.89
+/// the next. The range holds them all with pixel counts' quantisation around them.
+const CHORD_HALVING: std::ops::Range<f64> = 3.0..5.5;
 
 /// A mesh's distance from its patches shrinks about 4× per halving of the edge (the chord
 /// error of a curve is quadratic in its length), and a PN-triangle refinement of a coarse mesh
@@ -149,14 +161,21 @@ fn brute_force(exact: &ExactPatches, ray: &Ray) -> Option<f64> {
     best
 }
 
-/// The exact teapot is small: 32 patches and their quadtrees in well under a megabyte.
+/// The exact teapot is small: 32 patches and their quadtrees in well under a megabyte, and
+/// `memory_bytes` says what it really holds: the heap the build kept (counted by the suite's
+/// allocator), the struct itself and the shared patches, within 2% (vectors' spare capacity).
 #[test]
 fn the_exact_teapot_fits_in_a_megabyte() {
-    let exact = ExactPatches::new(teapot_patches());
+    let patches = teapot_patches();
+    let shared = patches.len() * std::mem::size_of_val(&patches[0]);
+    let (exact, held) = crate::heap::held_by(|| ExactPatches::new(patches));
+    let counted = exact.memory_bytes();
+    let real = held + std::mem::size_of::<ExactPatches>() + shared;
+    eprintln!("memory_bytes {counted}, really held {real}");
+    assert!(counted < 1 << 20, "{counted} bytes");
     assert!(
-        exact.memory_bytes() < 1 << 20,
-        "{} bytes",
-        exact.memory_bytes()
+        (real as f64 / counted as f64 - 1.0).abs() < 0.02,
+        "memory_bytes says {counted}, the build holds {real}"
     );
 }
 
@@ -224,7 +243,7 @@ fn the_exact_sphere_and_torus_are_traced_as_formulas() {
         eprintln!("{name}: n = 4, 8, 16 differ on {coarse:?} pixels");
         for pair in coarse.windows(2) {
             let ratio = pair[0] as f64 / pair[1].max(1) as f64;
-            assert!((3.0..5.5).contains(&ratio), "{name}: {coarse:?}");
+            assert!(CHORD_HALVING.contains(&ratio), "{name}: {coarse:?}");
         }
     }
 }

@@ -8,6 +8,7 @@ mod curved;
 mod exact;
 mod geometry;
 mod golden;
+mod heap;
 mod obj;
 mod reflective;
 mod smooth;

@@ -195,6 +195,8 @@ fn reflections_converge_with_depth() {
         .map(|w| compare(&w[0], &w[1]).unwrap().changed_fraction)
         .collect();
     eprintln!("changed fraction per doubling: {changed:?}");
+    // Measured: the first reflection changes 8.8% of the pixels (the teapot's mirror shows the
+    // ground and the props); 5% is well above what depth 1 -> 2 changes (0.9%).
     assert!(
         changed[0] > 0.05,
         "the first reflection changes little: {changed:?}"

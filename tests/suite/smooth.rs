@@ -381,11 +381,17 @@ fn the_crease_angle_separates_only_sharper_edges() {
         |t: usize, k: usize| smoothray::measure::stats::angle_deg(creased[t][k], face(t));
     // Triangle 0 is in the first quad; its corner at vertex 2 (x = 1) blends across 10°.
     let at = |t: usize, v: u32| mesh.triangles[t].iter().position(|&w| w == v).unwrap();
-    assert!(
-        deviation(0, at(0, 2)) > 2.0,
-        "the 10° edge was not smoothed"
+    eprintln!(
+        "across 10°: {}°, at the 60° edge: {}°",
+        deviation(0, at(0, 2)),
+        deviation(4, at(4, 4))
     );
-    // Triangle 4 is in the third quad; at vertex 4 (x = 2) the 60° edge stays sharp on its side.
+    // Angle weights give both faces at the 10° edge the same share (each meets it with a right
+    // angle), so the normal lies halfway: 5° from each face (measured 5.0000005°).
+    let smoothed = deviation(0, at(0, 2));
+    assert!((smoothed - 5.0).abs() < 1e-3, "the 10° edge: {smoothed}°");
+    // Triangle 4 is in the third quad; at vertex 4 (x = 2) the 60° edge stays sharp on its side:
+    // the face's own normal, to rounding (measured 2e-6°).
     let sharp = deviation(4, at(4, 4));
-    assert!(sharp < 6.0, "the 60° edge was smoothed: {sharp}°");
+    assert!(sharp < 1e-3, "the 60° edge was smoothed: {sharp}°");
 }

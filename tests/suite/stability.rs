@@ -33,7 +33,9 @@ fn the_watertight_test_never_leaks_and_moller_trumbore_does() {
         .filter(|r| r.method == "moller_trumbore" && r.transform == "origin")
         .map(|r| r.near_leaks)
         .sum();
-    assert!(mt > 50, "Möller–Trumbore leaked only {mt} rays");
+    // Measured: 707 rays at n = 4. Half of that still shows the classic test leaking.
+    eprintln!("Möller–Trumbore near leaks at the origin: {mt}");
+    assert!(mt > 350, "Möller–Trumbore leaked only {mt} rays");
 }
 
 fn coordinate() -> impl Strategy<Value = f32> {
@@ -319,5 +321,11 @@ fn the_leak_picture_marks_only_moller_trumbore() {
             .count()
     };
     assert_eq!(red(0), 0, "the watertight half shows leaks");
-    assert!(red(w + 4) > 50, "the Möller–Trumbore half shows few leaks");
+    let leaks_shown = red(w + 4);
+    eprintln!("Möller–Trumbore half: {leaks_shown} red pixels");
+    // Measured: 1877 red pixels; half of that still shows the classic test leaking.
+    assert!(
+        leaks_shown > 900,
+        "the Möller–Trumbore half shows few leaks"
+    );
 }

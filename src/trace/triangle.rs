@@ -311,3 +311,24 @@ pub fn intersect_moller_trumbore(
         barycentric: [1.0 - b1 - b2, b1, b2],
     })
 }
+
+/// Whether the ray meets the triangle at some t > 0, judged in f64 from the f32 inputs: a
+/// reference for the f32 tests, whose rounding (about 1e-16 of the coordinates) is far below
+/// theirs. Chapter 9 asks it whether a ray that missed truly passed outside. Edges count as
+/// inside.
+pub fn crosses_in_f64(ray: &Ray, corners: [Vec3; 3]) -> bool {
+    let [p0, p1, p2] = corners.map(|p| p.as_dvec3());
+    let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3());
+    let (e1, e2) = (p1 - p0, p2 - p0);
+    let pvec = d.cross(e2);
+    let det = e1.dot(pvec);
+    if det == 0.0 {
+        return false;
+    }
+    let tvec = o - p0;
+    let b1 = tvec.dot(pvec) / det;
+    let qvec = tvec.cross(e1);
+    let b2 = d.dot(qvec) / det;
+    let t = e2.dot(qvec) / det;
+    b1 >= 0.0 && b2 >= 0.0 && b1 + b2 <= 1.0 && t > 0.0
+}

@@ -274,6 +274,10 @@ fn ch09_prints_the_leak_table_as_json() {
     let rows = v["leaks"].as_array().unwrap();
     assert_eq!(rows.len(), 30, "2 methods × 3 meshes × 5 transforms");
     assert_eq!(v["watertight_leaks"], 0);
+    // The watertight test leaks nowhere, not even 1e5 from the origin: the near rays that miss
+    // there pass outside the triangles (an ulp is 0.008 there), and are counted apart.
+    assert_eq!(v["watertight_near_leaks"], 0);
+    assert!(v["near_rays_outside"].as_u64().unwrap() > 0);
     assert!(v["moller_trumbore_near_leaks"].as_u64().unwrap() > 0);
     for key in [
         "method",
@@ -283,6 +287,7 @@ fn ch09_prints_the_leak_table_as_json() {
         "leaks",
         "near_rays",
         "near_leaks",
+        "near_outside",
         "bvh_losses",
     ] {
         assert!(rows[0].get(key).is_some(), "{key}");

@@ -22,9 +22,8 @@ fn the_watertight_test_never_leaks_and_moller_trumbore_does() {
         if r.method == "watertight" {
             assert_eq!(r.leaks, 0, "{r:?}");
             assert_eq!(r.bvh_losses, 0, "the BVH loses no hit: {r:?}");
-            if r.transform != "moved_1e5" {
-                assert_eq!(r.near_leaks, 0, "{r:?}");
-            }
+            // Near rays that truly cross a triangle (judged in f64) are hit, at every scale.
+            assert_eq!(r.near_leaks, 0, "{r:?}");
         }
     }
     // The comparison can fail: the classic test slips between neighbours at the origin.

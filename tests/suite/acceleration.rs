@@ -488,3 +488,61 @@ fn uniform_from(seed: u32) -> impl FnMut() -> f32 {
         state as f32 / u32::MAX as f32 - 0.5
     }
 }
+
+/// Tiles of camera rays traced as packets (their hits in one walk, their shadow rays toward
+/// each light in one more) light every pixel exactly as rays traced one by one do, with one,
+/// three and five lights (five is past what a tile packs: made where used), each light
+/// somewhere else, so a shadow ray sent toward the wrong light, or blocked for the wrong one,
+/// changes a colour.
+#[test]
+fn packet_shadows_light_each_pixel_as_single_rays_do() {
+    use glam::Vec3;
+    use smoothray::geometry::normals::Weighting;
+    use smoothray::geometry::teapot::teapot;
+    use smoothray::render::scene::{Light, Scene};
+    use smoothray::render::surface_point::Interpolation;
+    use smoothray::trace::ray::Ray;
+    let base = Scene::smooth(
+        teapot(8).unwrap(),
+        Weighting::Area,
+        None,
+        Interpolation::Barycentric,
+    );
+    let places = [
+        Vec3::new(-6.0, 8.0, 5.0),
+        Vec3::new(7.0, 2.0, 3.0),
+        Vec3::new(0.5, 3.0, -7.0),
+        Vec3::new(-4.0, 0.6, 2.0),
+        Vec3::new(2.0, 9.0, -1.0),
+    ];
+    let (w, h) = (48u32, 36u32);
+    for lights in [1, 3, 5] {
+        let scene = Scene {
+            lights: places[..lights]
+                .iter()
+                .enumerate()
+                .map(|(k, &position)| Light {
+                    position,
+                    intensity: Vec3::new(0.2 + 0.15 * k as f32, 0.5, 0.7 - 0.1 * k as f32),
+                })
+                .collect(),
+            ..base.clone()
+        };
+        let mut differing = 0;
+        for ty in (0..h).step_by(4) {
+            for tx in (0..w).step_by(4) {
+                let ray = |x: u32, y: u32| scene.camera.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
+                let rows: [[Ray; 4]; 4] = std::array::from_fn(|g| {
+                    std::array::from_fn(|r| ray(tx + r as u32, ty + g as u32))
+                });
+                let tiled = scene.trace_rows(&rows);
+                for g in 0..4 {
+                    for r in 0..4 {
+                        differing += (tiled[g][r] != scene.trace(&rows[g][r])) as usize;
+                    }
+                }
+            }
+        }
+        assert_eq!(differing, 0, "{lights} lights: {differing} pixels differ");
+    }
+}

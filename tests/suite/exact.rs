@@ -389,7 +389,9 @@ fn the_exact_torus_root_does_not_depend_on_t_min() {
             continue;
         };
         for fraction in [1e-3, 0.37, 0.999] {
-            let later = torus.intersect(&ray, hit.t * fraction, f64::INFINITY).unwrap();
+            let later = torus
+                .intersect(&ray, hit.t * fraction, f64::INFINITY)
+                .unwrap();
             assert_eq!(later.t, hit.t, "{ray:?} from {}", hit.t * fraction);
         }
         compared += 1;
@@ -408,4 +410,63 @@ fn silhouette_error_counts_per_thousand_object_pixels() {
     let e = silhouette_error(&reference, &mask);
     assert_eq!((e.object_pixels, e.silhouette_pixels), (400, 4));
     assert_eq!(e.silhouette_per_mille, 10.0);
+}
+
+/// The distance from a mesh to its patches (chapter 10's position error) is the true nearest
+/// distance: Newton's answer agrees with a brute-force search of each sample point's patch
+/// near its parameters (a 33 × 33 grid over ±0.25, then 17 × 17 over ±1/32 around the best)
+/// to within 0.1% at n = 2. A Newton step that went the wrong way would leave the distance
+/// from the starting parameters, too far.
+#[test]
+fn the_position_error_is_the_nearest_distance() {
+    use glam::{DVec2, DVec3};
+    use smoothray::geometry::surface::Surface;
+    let mesh = teapot(2).unwrap();
+    let Surface::Patches {
+        patches,
+        triangle_patch,
+        corner_uv,
+    } = &mesh.surface
+    else {
+        panic!("the teapot knows its patches");
+    };
+    let k = 6;
+    let mut brute = 0.0f64;
+    for t in 0..mesh.triangles.len() {
+        let corners = mesh.triangles[t].map(|v| mesh.positions[v as usize].as_dvec3());
+        let uv = corner_uv[t].map(|c| c.as_dvec2());
+        let patch = &patches[triangle_patch[t] as usize];
+        for i in 0..=k {
+            for j in 0..=k - i {
+                let b = [(k - i - j) as f64, i as f64, j as f64].map(|x| x / k as f64);
+                let p: DVec3 = corners[0] * b[0] + corners[1] * b[1] + corners[2] * b[2];
+                let mut centre: DVec2 = uv[0] * b[0] + uv[1] * b[1] + uv[2] * b[2];
+                let mut best = f64::INFINITY;
+                for (half, n) in [(0.25, 33), (1.0 / 32.0, 17)] {
+                    let mut found = centre;
+                    for a in 0..n {
+                        for c in 0..n {
+                            let step = |m: usize| 2.0 * half * m as f64 / (n - 1) as f64 - half;
+                            let at = (centre + DVec2::new(step(a), step(c)))
+                                .clamp(DVec2::ZERO, DVec2::ONE);
+                            let d = (patch.evaluate(at.x, at.y).0 - p).length();
+                            if d < best {
+                                (best, found) = (d, at);
+                            }
+                        }
+                    }
+                    centre = found;
+                }
+                brute = brute.max(best);
+            }
+        }
+    }
+    let newton = max_distance_to_patches(&mesh).unwrap();
+    eprintln!("largest distance: Newton {newton}, brute force {brute}");
+    // Measured: they agree to 1.4e-7 (Newton stops at 12 steps or a step of 1e-12); the
+    // reversed step gives 0.352 against 0.296.
+    assert!(
+        (newton / brute - 1.0).abs() < 1e-3,
+        "{newton} against {brute}"
+    );
 }

@@ -309,3 +309,66 @@ fn a_stitched_patch_as_triangles() {
         .collect();
     insta::assert_json_snapshot!("stitched_patch_2x3", text);
 }
+
+/// `--adaptive-px`: each patch gets the fewest triangles whose chords stay within the bound.
+/// Measured here independently, at every cell's edge and diagonal midpoints: on screen (both
+/// the patch's point and the chord's midpoint projected through the camera), the chosen rates
+/// stay within 1 pixel; and by the bound's own definition (the 3D distance times the pixels a
+/// unit spans at that depth, never less than the projected one) one rung coarser along u or
+/// along v leaves it, for every patch whose rates are not already the least.
+#[test]
+fn pixel_bound_rates_are_the_fewest_within_the_bound() {
+    use smoothray::measure::adaptive_rates::RATE_LADDER;
+    let view = standard_view(320, 240).unwrap();
+    let px = 1.0;
+    let rates = rates_for_pixels(&view, px);
+    let project = |p: DVec3| {
+        view.camera
+            .project(p.as_vec3(), view.width, view.height)
+            .map(|(x, y)| glam::DVec2::new(x as f64, y as f64))
+    };
+    // The largest deviation, projected and by the bound's definition.
+    let deviation = |patch: &BicubicPatch, ru: u32, rv: u32| {
+        let point = |i: f64, j: f64| patch.evaluate(i / ru as f64, j / rv as f64).0;
+        let (mut on_screen, mut scaled) = (0.0f64, 0.0f64);
+        for i in 0..ru {
+            for j in 0..rv {
+                let (i, j) = (i as f64, j as f64);
+                for (a, b) in [
+                    ((i, j), (i + 1.0, j)),
+                    ((i, j), (i, j + 1.0)),
+                    ((i, j), (i + 1.0, j + 1.0)),
+                    ((i + 1.0, j), (i + 1.0, j + 1.0)),
+                    ((i, j + 1.0), (i + 1.0, j + 1.0)),
+                ] {
+                    let mid = point(0.5 * (a.0 + b.0), 0.5 * (a.1 + b.1));
+                    let chord = 0.5 * (point(a.0, a.1) + point(b.0, b.1));
+                    if let (Some(p), Some(q)) = (project(mid), project(chord)) {
+                        on_screen = on_screen.max(p.distance(q));
+                    }
+                    let per_unit = view.camera.pixels_per_unit(mid.as_vec3(), view.height);
+                    let scale = per_unit.unwrap_or(0.0) as f64;
+                    scaled = scaled.max(mid.distance(chord) * scale);
+                }
+            }
+        }
+        (on_screen, scaled)
+    };
+    let coarser = |r: u32| {
+        let k = RATE_LADDER.iter().position(|&x| x == r).unwrap();
+        (k > 0).then(|| RATE_LADDER[k - 1])
+    };
+    let mut checked = 0;
+    for (patch, r) in teapot_patches().iter().zip(&rates) {
+        let (on_screen, _) = deviation(patch, r.u, r.v);
+        assert!(on_screen <= px, "{r:?}: {on_screen} px on screen");
+        for (ru, rv) in [(coarser(r.u), Some(r.v)), (Some(r.u), coarser(r.v))] {
+            if let (Some(ru), Some(rv)) = (ru, rv) {
+                let (_, d) = deviation(patch, ru, rv);
+                assert!(d > px, "{r:?} is not the fewest: {ru} × {rv} is {d} px");
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 20, "{checked} coarser rates checked");
+}

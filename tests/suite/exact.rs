@@ -470,3 +470,17 @@ fn the_position_error_is_the_nearest_distance() {
         "{newton} against {brute}"
     );
 }
+
+/// Every leaf's cone holds all of the leaf's normals, not just the 5 × 5 it was built from:
+/// sampled 17 × 17 per leaf, each normal lies inside, by a margin. The grazing test's proof
+/// (a ray steeper than the cone crosses the leaf once) rests on it. Measured: 0.0218 rad (the
+/// widening); with no widening a normal lies 9.3e-6 rad outside.
+#[test]
+fn each_leaf_cone_holds_its_normals() {
+    let margin = ExactPatches::new(teapot_patches()).cone_margin(17);
+    eprintln!("least cone margin: {margin} rad");
+    assert!(
+        margin > 0.0,
+        "a normal lies {margin} rad outside its leaf's cone"
+    );
+}

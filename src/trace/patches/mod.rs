@@ -210,6 +210,31 @@ impl ExactPatches {
             + self.scales.len() * 8
     }
 
+    /// The least margin, in radians, by which a leaf's cone holds the patch's normals sampled
+    /// on a `samples × samples` grid over each leaf (finer than the cone's own 5 × 5): positive
+    /// when every normal is inside, as the grazing test's proof needs.
+    pub fn cone_margin(&self, samples: usize) -> f64 {
+        let leaves = 1usize << LEVELS;
+        let at = |k: usize, x: usize| (k as f64 + x as f64 / (samples - 1) as f64) / leaves as f64;
+        let mut least = f64::INFINITY;
+        for (p, patch) in self.patches.iter().enumerate() {
+            for i in 0..leaves {
+                for j in 0..leaves {
+                    let cone = &self.cones[(p * leaves + i) * leaves + j];
+                    for a in 0..samples {
+                        for b in 0..samples {
+                            let n = patch.normal(at(i, a), at(j, b));
+                            if n.is_finite() && n != DVec3::ZERO {
+                                least = least.min(cone.margin(n));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        least
+    }
+
     /// The nearest hit with `t_min < t < t_max`.
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<PatchHit> {
         self.intersect_excluding(ray, t_min, t_max, None)

@@ -20,6 +20,12 @@ pub(super) struct Cone {
 }
 
 impl Cone {
+    /// How far the unit normal `n` lies inside the cone, in radians (negative: outside).
+    pub(super) fn margin(&self, n: DVec3) -> f64 {
+        let half_angle = (self.sine as f64).min(1.0).asin();
+        half_angle - n.dot(self.axis.as_dvec3()).clamp(-1.0, 1.0).acos()
+    }
+
     /// Whether `ray` is steep enough to cross the leaf at most once.
     #[inline]
     pub(super) fn is_steep(&self, ray: &Ray64) -> bool {

@@ -11,7 +11,7 @@
 use clap::Parser;
 use smoothray::chapters::ch06_reflective::{run, DEFAULT_REFLECTANCE};
 use smoothray::io::cli::{self, CommonArgs};
-use smoothray::render::integrator::DEFAULT_DEPTH;
+use smoothray::render::settings::DEFAULT_DEPTH;
 
 /// A mirror teapot beside two spheres, and the acne, below-surface and terminator counts.
 #[derive(Parser)]

@@ -13,7 +13,7 @@ use crate::measure::adaptive_rates::{
     adaptive_teapot, standard_view, RatePlanner, ADAPTIVE_WEIGHTING,
 };
 use crate::measure::cost::elapsed_ms;
-use crate::render::camera::render;
+use crate::render::film::render;
 use crate::render::scene::Scene;
 use crate::trace::world::Geometry;
 use std::time::Instant;

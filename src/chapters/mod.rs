@@ -20,7 +20,7 @@ pub mod goldens;
 use crate::error::Result;
 use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
-use crate::render::integrator::DEFAULT_DEPTH;
+use crate::render::settings::DEFAULT_DEPTH;
 use crate::render::surface_point::Interpolation;
 use goldens::Golden;
 

@@ -1,6 +1,7 @@
 //! Indexed triangle meshes: positions, shared vertices, and what is known of the true surface.
 
 use crate::error::{Error, Result};
+use crate::geometry::bounds::Bounds;
 use crate::geometry::surface::Surface;
 use glam::{DVec3, Vec3};
 use std::collections::HashMap;
@@ -22,26 +23,6 @@ pub struct Mesh {
     pub dropped_degenerate: usize,
     /// The diffuse colour its file gives (an OBJ's `Kd`), linear RGB; `None` for built meshes.
     pub color: Option<Vec3>,
-}
-
-/// Axis-aligned bounds.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Bounds {
-    /// Smallest coordinates.
-    pub min: Vec3,
-    /// Largest coordinates.
-    pub max: Vec3,
-}
-
-impl Bounds {
-    /// `max - min`.
-    pub fn extent(&self) -> Vec3 {
-        self.max - self.min
-    }
-    /// The centre.
-    pub fn center(&self) -> Vec3 {
-        (self.min + self.max) * 0.5
-    }
 }
 
 impl Mesh {

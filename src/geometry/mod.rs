@@ -1,6 +1,7 @@
 //! What the surfaces are: meshes and the exact surfaces they approximate.
 //!
-//! - [`mesh`]: indexed triangle meshes, their bounds, and the welder that shares seam vertices.
+//! - [`mesh`]: indexed triangle meshes and the welder that shares seam vertices.
+//! - [`bounds`]: axis-aligned bounds, of a mesh or of the exact surface behind it.
 //! - [`registry`]: every `--mesh` name (and OBJ paths) resolved in one place, with warnings.
 //! - [`teapot`]: Newell's 32 Bézier patches, tessellated on demand.
 //! - [`adaptive`]: the teapot at a rate of its own per patch and direction, crack-free.
@@ -15,6 +16,7 @@
 pub mod adaptive;
 pub mod barycentric;
 pub mod bezier;
+pub mod bounds;
 pub mod curved;
 pub mod mesh;
 pub mod normals;

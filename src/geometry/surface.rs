@@ -1,7 +1,7 @@
 //! The exact surface a mesh approximates, so that any hit can be compared with the truth.
 
 use crate::geometry::bezier::BicubicPatch;
-use crate::geometry::mesh::Bounds;
+use crate::geometry::bounds::Bounds;
 use glam::{Vec2, Vec3};
 use std::f64::consts::PI;
 use std::sync::Arc;

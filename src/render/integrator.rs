@@ -4,7 +4,7 @@
 //! way, leaving the surface as `leave.rs` says. `tile.rs` traces 4 × 4 tiles of camera rays
 //! as packets through the same steps.
 
-use crate::render::leave::{bend_above, clears_the_bend, reflect, RayOffset, Terminator};
+use crate::render::leave::{bend_above, clears_the_bend, reflect};
 use crate::render::material::Phong;
 use crate::render::props::sky;
 use crate::render::scene::{Scene, Shader};
@@ -12,42 +12,6 @@ use crate::render::surface_point::{world_point, Prim, SurfacePoint};
 use crate::trace::ray::Ray;
 use crate::trace::world::WorldHit;
 use glam::Vec3;
-
-/// The most reflections a path follows unless told otherwise.
-pub const DEFAULT_DEPTH: u32 = 4;
-
-/// How paths are followed: the integrator's settings, apart from the scene's contents.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Integrator {
-    /// The most reflections a path follows (`--depth`).
-    pub max_depth: u32,
-    /// How secondary rays leave a surface.
-    pub offset: RayOffset,
-    /// Bend reflections that point below the geometric surface back above it.
-    pub bend_reflections: bool,
-    /// Where shadow rays from mesh hits start.
-    pub terminator: Terminator,
-    /// Never let a secondary ray hit what it leaves: the oracle chapter 6's acne count
-    /// compares against (a flat triangle or a convex sphere cannot truly be met again).
-    pub exclude_own: bool,
-    /// Count in the path log the secondary rays that meet the triangle or sphere they leave
-    /// (`PathLog::own_met`): the oracle traces the same path wherever none does, so chapter 6
-    /// re-traces only the other pixels. Costs one triangle or sphere test per shadow ray.
-    pub count_own: bool,
-}
-
-impl Default for Integrator {
-    fn default() -> Self {
-        Integrator {
-            max_depth: DEFAULT_DEPTH,
-            offset: RayOffset::ErrorBound,
-            bend_reflections: true,
-            terminator: Terminator::Flat,
-            exclude_own: false,
-            count_own: false,
-        }
-    }
-}
 
 /// What a path's secondary rays did: chapter 6 counts pixels by these.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

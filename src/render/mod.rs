@@ -1,7 +1,9 @@
 //! From a camera ray to a pixel's colour.
 //!
-//! - [`camera`]: the pinhole camera and its film: the pixel loop, one writer per pixel.
+//! - [`camera`]: the pinhole camera: rays through the image, points projected into it.
+//! - [`film`]: the framebuffer, sRGB, and the pixel and tile loops, one writer per pixel.
 //! - [`scene`]: what a render needs: the world, camera, lights, props, material, normals.
+//! - [`settings`]: the integrator's settings: depth, offsets, bending, the terminator, oracles.
 //! - [`integrator`]: the radiance along a ray: nearest hit, direct light, mirror recursion.
 //! - [`tile`]: camera rays traced as 4 × 4 packets through the same steps, bit for bit.
 //! - [`shadow`]: shadow rays and direct light: where they start, what blocks them.
@@ -11,11 +13,13 @@
 //! - [`props`]: the sphere props, the checkered ground, the sky.
 
 pub mod camera;
+pub mod film;
 pub mod integrator;
 pub mod leave;
 pub mod material;
 pub mod props;
 pub mod scene;
+pub mod settings;
 pub mod shadow;
 pub mod surface_point;
 pub mod tile;

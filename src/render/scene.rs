@@ -3,13 +3,14 @@
 //! How a ray's radiance is found is the integrator's (`render::integrator`).
 
 use crate::error::Result;
+use crate::geometry::bounds::Bounds;
 use crate::geometry::curved;
-use crate::geometry::mesh::{Bounds, Mesh};
+use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::Weighting;
 use crate::render::camera::Camera;
-use crate::render::integrator::Integrator;
 use crate::render::material::Phong;
 use crate::render::props::{Ground, Props};
+use crate::render::settings::Integrator;
 use crate::render::surface_point::{world_point, Interpolation, ShadingNormals, SurfacePoint};
 use crate::trace::ray::Ray;
 use crate::trace::world::{Geometry, World, WorldHit};

@@ -10,14 +10,15 @@ use smoothray::chapters::ch06_reflective::{
 };
 use smoothray::geometry::mesh::Mesh;
 use smoothray::measure::image_diff::compare;
-use smoothray::render::camera::render;
-use smoothray::render::integrator::{PathLog, DEFAULT_DEPTH};
+use smoothray::render::film::render;
+use smoothray::render::integrator::PathLog;
 use smoothray::render::leave::{
     bend_above, offset_past_error, reflect, terminator_point, RayOffset, BENT_MIN_COS,
 };
 use smoothray::render::material::Phong;
 use smoothray::render::props::Sphere;
 use smoothray::render::scene::Scene;
+use smoothray::render::settings::DEFAULT_DEPTH;
 use smoothray::trace::float::gamma;
 use smoothray::trace::ray::Ray;
 use smoothray::trace::world::Geometry;

@@ -1,7 +1,9 @@
 //! The house rules, checked so they hold after the next feature: small files, layers that
-//! import only the layers above them in `lib.rs`'s list, and no import cycle that leaves a
-//! folder. The source is read as text: imports are the `crate::…`, `super::…` and `self::…`
-//! paths outside comments, resolved to the file of the longest module they name.
+//! import only the layers above them in `lib.rs`'s list, and no import cycle between files.
+//! The source is read as text: imports are the `crate::…`, `super::…` and `self::…` paths
+//! outside comments, resolved to the file of the longest module they name. A parent module
+//! naming its own children by a bare path (`sah::TRAVERSAL_COST` in `bvh/mod.rs`) is not
+//! counted: a folder's `mod.rs` declares its children and holds what they share.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -329,23 +331,25 @@ fn violations(files: &[SourceFile]) -> Vec<String> {
             }
         }
     }
-    // No import cycle leaves a folder.
+    // No import cycle: each file reads after the files it imports (the restructure removed
+    // the last ones, within folders too: camera ↔ scene ↔ integrator, build ↔ wide ↔
+    // traverse, mesh ↔ surface).
     for component in cycles(&graph) {
         let folders: BTreeSet<&[String]> = component
             .iter()
             .map(|&k| files[k].folder.as_slice())
             .collect();
-        if folders.len() > 1 {
-            let mut names: Vec<String> = component
-                .iter()
-                .map(|&k| format!("src/{}", files[k].path.display()))
-                .collect();
-            names.sort();
-            found.push(format!(
-                "an import cycle spans folders: {}",
-                names.join(" ↔ ")
-            ));
-        }
+        let mut names: Vec<String> = component
+            .iter()
+            .map(|&k| format!("src/{}", files[k].path.display()))
+            .collect();
+        names.sort();
+        let span = if folders.len() > 1 {
+            "spans folders"
+        } else {
+            "within one folder"
+        };
+        found.push(format!("an import cycle {span}: {}", names.join(" ↔ ")));
     }
     found
 }
@@ -405,13 +409,17 @@ fn each_house_rule_catches_its_breach() {
         "{v:?}"
     );
 
-    // A cycle inside one folder is allowed; one through two folders is not.
+    // A cycle is caught inside one folder, and through two.
     let in_folder = tree(
         "",
         "use super::scene::Scene;\n",
         "use super::camera::Camera;\n",
     );
-    assert_eq!(violations(&in_folder), Vec::<String>::new());
+    let v = violations(&in_folder);
+    assert!(
+        v.iter().any(|l| l.contains("cycle within one folder")),
+        "{v:?}"
+    );
     let mut across = tree("fn f() { crate::render::scene::g() }\n", "", "");
     across.push(file("geometry/shape.rs", ""));
     across[5].text = "use crate::geometry::mesh::Mesh;\n".into();

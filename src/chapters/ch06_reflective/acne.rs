@@ -4,9 +4,10 @@
 use super::{differing_pixels, render_logged, retraced, scene, DEFAULT_REFLECTANCE, TRANSLATIONS};
 use crate::error::Result;
 use crate::geometry::mesh::Mesh;
-use crate::render::integrator::{PathLog, DEFAULT_DEPTH};
+use crate::render::integrator::PathLog;
 use crate::render::leave::RayOffset;
 use crate::render::scene::Scene;
+use crate::render::settings::DEFAULT_DEPTH;
 use crate::trace::world::Geometry;
 use glam::Vec3;
 use image::RgbImage;

@@ -1,7 +1,7 @@
 //! Chapter 11's picture: the smooth render with the mesh's wireframe drawn over it, so that a
 //! reader sees where the triangles went.
 
-use crate::render::camera::{par_pixels, render};
+use crate::render::film::{par_pixels, render};
 use crate::render::scene::Scene;
 use crate::trace::world::WorldHit;
 use image::{Rgb, RgbImage};

@@ -4,6 +4,7 @@
 //! count.
 
 use super::sah::{best_split, lanes_tested, Binning, Primitive};
+use super::walk::MAX_DEPTH;
 use super::{binary_stats, Aabb, Bvh, Node, Pair, TreeStats, AXIS_SHIFT};
 use super::{collapse, wide};
 use glam::Vec3;
@@ -35,8 +36,6 @@ impl BuildNode {
 
 /// Leaves never hold more than this many triangles (unless their centroids coincide).
 const MAX_LEAF: usize = 8;
-/// Deeper nodes become leaves, which bounds the traversal's stack (`walk::DEEPEST`).
-pub(super) const MAX_DEPTH: usize = 60;
 /// Subtrees at least this large are built on another thread.
 const PARALLEL_THRESHOLD: usize = 4096;
 

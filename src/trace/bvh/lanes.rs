@@ -2,12 +2,14 @@
 //! of a whole packet's rays per axis (`Interval`), on which a node's children are culled for
 //! every ray at once.
 
-use super::packet::PACKET;
 use super::walk::{octant, planes, slab_lanes};
 use super::wide::Wide;
 use crate::trace::float::FAR_WIDENING;
 use crate::trace::ray::Ray;
 use glam::{Vec3, Vec4};
+
+/// Rays per group: one per SIMD lane.
+pub const PACKET: usize = 4;
 
 /// A group's four rays' origins and inverse directions, lane k for ray k.
 #[derive(Clone, Copy)]

@@ -15,6 +15,7 @@
 //! taken in the same order (the binary tree's for the rays' octant, which the packet must
 //! share, else its rays are traced one by one), and the leaf test is the single ray's.
 
+pub use super::lanes::PACKET;
 use super::lanes::{Interval, Lanes};
 use super::walk::{in_order, Entry, Visit, DEEPEST, SHALLOW};
 use super::wide::Wide;
@@ -23,9 +24,6 @@ use crate::trace::float::FAR_WIDENING;
 use crate::trace::ray::Ray;
 use crate::trace::triangle::{Hit, TriangleTest, WatertightRay};
 use glam::Vec4;
-
-/// Rays per group: one per SIMD lane.
-pub const PACKET: usize = 4;
 
 /// A child still to visit, and for a leaf the node above it and the leaf's lane there (whose
 /// box each ray tests before the leaf's triangles).

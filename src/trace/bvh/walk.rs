@@ -15,7 +15,9 @@ use glam::{Vec3, Vec4};
 pub(super) const SHALLOW: usize = 12;
 /// The most levels a tree has: one more than the binary tree's depth limit, and a few for
 /// leaves too large for one count (split in four until they fit).
-pub(super) const DEEPEST: usize = super::build::MAX_DEPTH + 8;
+pub(super) const DEEPEST: usize = MAX_DEPTH + 8;
+/// The build makes nodes deeper than this leaves, which bounds the traversal's stack (`DEEPEST`).
+pub(super) const MAX_DEPTH: usize = 60;
 
 /// The next entry of a walk's `stack` (below `depth`) whose box the ray enters (at `near(e)`)
 /// in front of the nearest hit so far (`t_max`); the ones behind it are dropped. None when

@@ -62,6 +62,7 @@ impl Scene {
 
     /// What `ray` shows where it meets `nearest`: a colour (the sky, or a shader that is not
     /// lit), or a surface point to light and its material.
+    #[inline]
     pub(super) fn surface(&self, ray: &Ray, nearest: Option<Nearest>) -> Seen {
         let Some(nearest) = nearest else {
             return Seen::Shown(sky(ray.direction));
@@ -96,6 +97,7 @@ impl Scene {
     }
 
     /// `radiance` once the first thing the ray meets is known.
+    #[inline]
     fn radiance_at(
         &self,
         ray: &Ray,
@@ -115,6 +117,7 @@ impl Scene {
 
     /// The lit colour `local` at `sp`, seen along the unit direction `d`, blended with what
     /// the mirror reflection sees.
+    #[inline]
     pub(super) fn mirrored(
         &self,
         d: Vec3,
@@ -159,6 +162,7 @@ impl Scene {
     }
 
     /// The first thing `ray` meets. With `exclude_own`, never `leaving` itself (the acne oracle).
+    #[inline]
     fn nearest(&self, ray: &Ray, leaving: Option<Prim>, log: &mut PathLog) -> Option<Nearest> {
         let (t_min, exclude) = self.own_exclusion(ray.origin, leaving);
         let mesh_hit = self.world.intersect(ray, t_min, f32::INFINITY, exclude);
@@ -166,6 +170,7 @@ impl Scene {
     }
 
     /// `nearest`, given what the ray meets in the world: the props may still be nearer.
+    #[inline]
     pub(super) fn nearest_given(
         &self,
         ray: &Ray,
@@ -223,6 +228,7 @@ impl Scene {
     /// concave patch, the spout where it meets the body), so only the start's own
     /// neighbourhood on its own patch is: `OWN_NEIGHBOURHOOD` of the object's size, plus a
     /// few ulps of the start (other patches are never excluded).
+    #[inline]
     pub(super) fn own_exclusion(&self, origin: Vec3, leaving: Option<Prim>) -> (f32, Option<u32>) {
         if !self.integrator.exclude_own {
             return (0.0, None);

@@ -38,6 +38,7 @@ pub enum RayOffset {
 impl RayOffset {
     /// Moves `p` off its surface to the side of the unit geometric normal `n`; `error`
     /// bounds the rounding error of each coordinate of `p` (used by `ErrorBound`).
+    #[inline]
     pub fn apply(self, p: Vec3, n: Vec3, error: Vec3) -> Vec3 {
         match self {
             RayOffset::WaechterBinder => offset_ray_origin(p, n),
@@ -49,6 +50,7 @@ impl RayOffset {
 
 /// pbrt-v4's `OffsetRayOrigin`: move `p` along `n` by the error box's extent in that
 /// direction, then one more float away on each axis so the rounding of the sum cannot undo it.
+#[inline]
 pub fn offset_past_error(p: Vec3, n: Vec3, error: Vec3) -> Vec3 {
     let offset = n * n.abs().dot(error);
     let moved = p + offset;
@@ -69,6 +71,7 @@ pub fn offset_past_error(p: Vec3, n: Vec3, error: Vec3) -> Vec3 {
 }
 
 /// The mirror direction of `d` about the unit normal `n` (`d` need not be unit).
+#[inline]
 pub fn reflect(d: Vec3, n: Vec3) -> Vec3 {
     d - 2.0 * d.dot(n) * n
 }
@@ -81,6 +84,7 @@ pub const BENT_MIN_COS: f32 = 1e-3;
 /// Bending rather than mirroring keeps the reflection continuous with neighbouring pixels
 /// (the adaptation Iray makes; Keller et al., "The Iray Light Transport Simulation and
 /// Rendering System", 2017).
+#[inline]
 pub fn bend_above(r: Vec3, n_g: Vec3) -> Vec3 {
     let cos = r.dot(n_g);
     if clears_the_bend(cos) {
@@ -93,6 +97,7 @@ pub fn bend_above(r: Vec3, n_g: Vec3) -> Vec3 {
 
 /// Whether `bend_above` keeps a reflection with cosine `cos` to the geometric normal as it is
 /// (`PathLog::grazing` counts the others).
+#[inline]
 pub(super) fn clears_the_bend(cos: f32) -> bool {
     cos >= BENT_MIN_COS
 }
@@ -102,6 +107,7 @@ pub(super) fn clears_the_bend(cos: f32) -> bool {
 /// smooth surface the corner normals describe. Each corner's tangent plane lifts `p` if `p`
 /// lies below it; the lifts are blended by the barycentrics. Convex regions move outwards, so
 /// shadow rays leave from above the neighbouring facets instead of through them.
+#[inline]
 pub fn terminator_point(p: Vec3, bary: [f32; 3], corners: [Vec3; 3], normals: [Vec3; 3]) -> Vec3 {
     (0..3).fold(p, |lifted, k| {
         let below = (p - corners[k]).dot(normals[k]).min(0.0);

@@ -14,6 +14,7 @@ use glam::Vec3;
 impl Scene {
     /// Phong lighting at a surface point seen along the unit direction `d`: ambient plus each
     /// light it can see.
+    #[inline]
     pub(super) fn shade(&self, sp: &SurfacePoint, d: Vec3, m: &Phong, log: &mut PathLog) -> Vec3 {
         let origin = self.shadow_origin(sp);
         self.shade_given(
@@ -56,6 +57,7 @@ impl Scene {
 
     /// The shadow ray from `origin` (`shadow_origin(sp)`) to `light`; `None` where the surface
     /// faces away from the light, which then adds nothing.
+    #[inline]
     pub(super) fn shadow_ray(
         &self,
         sp: &SurfacePoint,
@@ -77,6 +79,7 @@ impl Scene {
 
     /// Whether the flat facet itself faces away from the light `l`: then a shadow ray from
     /// the facet cannot reach it. Hanika's lifted point is above the facet, so it is traced.
+    #[inline]
     pub fn self_shadowed(&self, sp: &SurfacePoint, l: Vec3) -> bool {
         self.integrator.terminator == Terminator::Flat && sp.geometric_normal.dot(l) <= 0.0
     }
@@ -84,6 +87,7 @@ impl Scene {
     /// Where shadow rays from `sp` start: just above the geometric surface (never the shading
     /// one), at the flat hit or, with `Terminator::Hanika`, at the point lifted towards the
     /// smooth surface.
+    #[inline]
     pub fn shadow_origin(&self, sp: &SurfacePoint) -> Vec3 {
         let p = match (self.integrator.terminator, self.normals.corners(), sp.prim) {
             (Terminator::Hanika, Some(corners), Prim::Triangle { index, barycentric }) => {
@@ -104,6 +108,7 @@ impl Scene {
 
     /// Whether `leaving` itself, a triangle of this mesh or a sphere, blocks `ray` before
     /// `distance`: the test the hierarchy or the sphere does, on that one primitive.
+    #[inline]
     fn blocks_itself(&self, ray: &Ray, distance: f32, leaving: Prim) -> bool {
         match leaving {
             Prim::Triangle { index, .. } if self.world.bvh().is_some() => {
@@ -117,6 +122,7 @@ impl Scene {
 
     /// Whether the mesh, a sphere or the ground blocks `ray` (leaving `leaving`) before
     /// `distance`. With `exclude_own`, `leaving` itself never does.
+    #[inline]
     pub fn occluded(&self, ray: &Ray, distance: f32, leaving: Prim) -> bool {
         let (t_min, exclude) = self.own_exclusion(ray.origin, Some(leaving));
         self.props_block(ray, distance, leaving)
@@ -124,6 +130,7 @@ impl Scene {
     }
 
     /// Whether the ground or a sphere blocks `ray` (leaving `leaving`) before `distance`.
+    #[inline]
     pub(super) fn props_block(&self, ray: &Ray, distance: f32, leaving: Prim) -> bool {
         let exclude_own = self.integrator.exclude_own;
         let ground = self.props.ground.is_some_and(|g| {

@@ -2,6 +2,7 @@
 //! the error bound of n rounded operations, the next float up, and the slab test's widening.
 
 /// Higham's γ(n) = nε / (1 − nε): the relative error bound of n rounded f32 operations.
+#[inline]
 pub const fn gamma(n: u32) -> f32 {
     let e = n as f32 * f32::EPSILON * 0.5;
     e / (1.0 - e)
@@ -13,6 +14,7 @@ pub const fn gamma(n: u32) -> f32 {
 pub const FAR_WIDENING: f32 = 1.0 + 2.0 * gamma(3);
 
 /// The smallest f32 above `x` (finite `x`; the crate's Rust version predates `f32::next_up`).
+#[inline]
 pub fn next_up(x: f32) -> f32 {
     if x == 0.0 {
         return f32::from_bits(1);

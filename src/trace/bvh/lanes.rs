@@ -19,6 +19,7 @@ pub(super) struct Lanes {
 }
 
 impl Lanes {
+    #[inline]
     pub(super) fn new([a, b, c, d]: &[Ray; PACKET]) -> Lanes {
         let lanes = |f: fn(&Ray) -> Vec3, k: usize| Vec4::new(f(a)[k], f(b)[k], f(c)[k], f(d)[k]);
         let (origin, direction) = (|r: &Ray| r.origin, |r: &Ray| r.direction);
@@ -62,6 +63,7 @@ impl Interval {
     /// The bounds of the groups' rays, if they share every direction component's sign and
     /// have no zero, vanishing or infinite one (the signs choose the planes and the children's
     /// order), and their octant.
+    #[inline]
     pub(super) fn new(groups: &[Lanes]) -> Option<(Interval, usize)> {
         let (o, i) = (&groups[0].origin, &groups[0].inv_dir);
         let (mut o_lo, mut o_hi, mut i_lo, mut i_hi) = (*o, *o, *i, *i);

@@ -158,12 +158,14 @@ pub(super) const fn octant_planes(octant: usize) -> [[usize; 3]; 2] {
 
 /// Per axis, the index in `Wide::bounds` of the plane a ray with these direction signs meets
 /// first (min, or max when the direction is negative), and of the other.
+#[inline]
 pub(super) fn planes(negative: [bool; 3]) -> [[usize; 3]; 2] {
     octant_planes(octant(negative))
 }
 
 /// The octant of a direction with these signs per axis: bit k set when component k is
 /// negative.
+#[inline]
 pub(super) fn octant(negative: [bool; 3]) -> usize {
     negative[0] as usize | (negative[1] as usize) << 1 | (negative[2] as usize) << 2
 }

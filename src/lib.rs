@@ -1,6 +1,6 @@
 //! smoothray: a step-by-step CPU ray tracer that shows how triangle meshes go from faceted to
 //! smooth, and measures every step. The folders are the layers, each using only those above it
-//! in this list (README.md draws the same map and follows a camera ray through it; the suite's
+//! in this list (README.md draws the same map, the book's first page follows a camera ray through it; the suite's
 //! `structure` test reads this list and enforces it):
 //!
 //! - [`error`]: errors as values, one line that names the input; every layer returns them.

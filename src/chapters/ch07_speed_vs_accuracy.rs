@@ -167,6 +167,7 @@ fn frame_like(scene: &mut Scene, reference: &Scene) {
     );
 }
 
+// ANCHOR: mark_pareto
 /// Marks the points no other point of the same surface dominates: cheaper or as cheap, and
 /// more accurate or as accurate, better in one of the two.
 pub fn mark_pareto(points: &mut [Point]) {
@@ -185,6 +186,7 @@ pub fn mark_pareto(points: &mut [Point]) {
         p.pareto = !d;
     }
 }
+// ANCHOR_END: mark_pareto
 
 /// The cheapest measured point of `surface` whose mean angle error is within `max_deg`.
 pub fn cheapest_within<'a>(points: &'a [Point], surface: &str, max_deg: f64) -> Option<&'a Point> {

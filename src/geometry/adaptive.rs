@@ -146,6 +146,7 @@ pub fn patch_samples(r: Rates, edges: [u32; 4]) -> PatchSamples {
     PatchSamples { samples, triangles }
 }
 
+// ANCHOR: zipper
 /// Triangles joining polyline `outer` (m + 1 points) to polyline `inner` (n + 1 points), both
 /// running the same way along one side: each step advances whichever line's next point comes
 /// first along the side, so each triangle joins points that are near each other on the patch
@@ -169,6 +170,7 @@ fn zipper(outer: &[(f64, f64)], inner: &[(f64, f64)]) -> Vec<[(f64, f64); 3]> {
     }
     out
 }
+// ANCHOR_END: zipper
 
 /// Triangle `t` wound clockwise in the (u, v) plane, as the teapot's outward faces are.
 fn clockwise(t: [(f64, f64); 3]) -> [(f64, f64); 3] {

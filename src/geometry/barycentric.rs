@@ -6,6 +6,7 @@
 
 use glam::Vec3;
 
+// ANCHOR: barycentric
 /// True barycentric coordinates of `p` (projected onto the triangle's plane) by signed areas:
 /// weights of `a`, `b`, `c` that sum to 1 and rebuild the point. `None` for a zero-area triangle.
 pub fn barycentric(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Option<[f32; 3]> {
@@ -19,6 +20,7 @@ pub fn barycentric(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Option<[f32; 3]> {
     let w1 = n.dot((a - c).cross(p - c)) / nn;
     Some([w0, w1, 1.0 - w0 - w1])
 }
+// ANCHOR_END: barycentric
 
 /// The tutorial's coordinates of a point, and which of its special cases were met.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -37,6 +39,7 @@ pub struct ArticleUv {
     pub degenerate: bool,
 }
 
+// ANCHOR: article_uv
 /// The tutorial's method, as written: with U = va − vb, V = vc − vb and N = P − vb,
 /// t = acos(clamp(N̂·Û, 0, 1)), u = |N|·cos t / |U|, v = |N|·sin t / |V|.
 ///
@@ -70,6 +73,7 @@ pub fn article_uv(p: Vec3, va: Vec3, vb: Vec3, vc: Vec3) -> ArticleUv {
         ..Default::default()
     }
 }
+// ANCHOR_END: article_uv
 
 /// The tutorial's interpolated normal: (1 − u − v)·n_b + u·n_a + v·n_c, unnormalised.
 pub fn article_blend(uv: &ArticleUv, na: Vec3, nb: Vec3, nc: Vec3) -> Vec3 {

@@ -101,6 +101,7 @@ impl Patch {
         self.straight[k]
     }
 
+    // ANCHOR: control_points
     /// The ten control points, in the order b300 b030 b003 b210 b120 b021 b012 b102 b201 b111
     /// (corners 0, 1, 2 are the 3s).
     fn control_points(&self) -> [Vec3; 10] {
@@ -137,6 +138,7 @@ impl Patch {
             e + (e - v) * 0.5,
         ]
     }
+    // ANCHOR_END: control_points
 
     /// The unit shading normal at barycentrics `b`.
     fn normal(&self, curving: Curving, b: [f32; 3]) -> Vec3 {

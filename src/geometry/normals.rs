@@ -4,12 +4,14 @@
 use crate::geometry::mesh::Mesh;
 use glam::Vec3;
 
+// ANCHOR: face_normal
 /// The face normal of triangle (a, b, c): the cross product of the edges `b − a` and `c − a`.
 /// Its length is twice the triangle's area; it points towards a viewer who sees a, b, c
 /// counter-clockwise.
 pub fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
     (b - a).cross(c - a)
 }
+// ANCHOR_END: face_normal
 
 /// The same cross product written out component by component, as the tutorial does.
 pub fn face_normal_written_out(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
@@ -62,6 +64,7 @@ impl Weighting {
         }
     }
 
+    // ANCHOR: contribution
     /// This face's contribution to the normal at corner `k` of triangle `[p0, p1, p2]`.
     pub fn contribution(self, corners: [Vec3; 3], k: usize) -> Vec3 {
         let p = corners[k];
@@ -81,6 +84,7 @@ impl Weighting {
             }
         }
     }
+    // ANCHOR_END: contribution
 }
 
 /// The angle between two vectors in radians, accurate near 0 and π (atan2, not acos).
@@ -98,6 +102,7 @@ pub struct CornerNormals {
     pub fallbacks: usize,
 }
 
+// ANCHOR: vertex_normals
 /// One unit normal per vertex: the weighted sum of its faces' normals. A vertex whose sum
 /// vanishes (faces that cancel) takes its largest face's normal, and one used by no triangle
 /// takes +y; both are counted in the second value.
@@ -131,6 +136,7 @@ pub fn vertex_normals(mesh: &Mesh, weighting: Weighting) -> (Vec<Vec3>, usize) {
         .collect();
     (normals, fallbacks)
 }
+// ANCHOR_END: vertex_normals
 
 /// Per-corner normals. Without a crease angle every corner takes its vertex's normal. With one,
 /// a corner sums only the faces around its vertex whose normal is within `crease_deg` of its own

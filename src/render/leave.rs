@@ -48,6 +48,7 @@ impl RayOffset {
     }
 }
 
+// ANCHOR: offset_past_error
 /// pbrt-v4's `OffsetRayOrigin`: move `p` along `n` by the error box's extent in that
 /// direction, then one more float away on each axis so the rounding of the sum cannot undo it.
 #[inline]
@@ -69,6 +70,7 @@ pub fn offset_past_error(p: Vec3, n: Vec3, error: Vec3) -> Vec3 {
         away(moved.z, offset.z),
     )
 }
+// ANCHOR_END: offset_past_error
 
 /// The mirror direction of `d` about the unit normal `n` (`d` need not be unit).
 #[inline]
@@ -79,6 +81,7 @@ pub fn reflect(d: Vec3, n: Vec3) -> Vec3 {
 /// The smallest cosine a bent reflection keeps with the geometric surface: just above it.
 pub const BENT_MIN_COS: f32 = 1e-3;
 
+// ANCHOR: bend_above
 /// A reflected unit direction `r` that points below the geometric surface (unit normal `n_g`,
 /// on the side the ray came from), bent back to graze just above it; others unchanged.
 /// Bending rather than mirroring keeps the reflection continuous with neighbouring pixels
@@ -94,6 +97,7 @@ pub fn bend_above(r: Vec3, n_g: Vec3) -> Vec3 {
         .try_normalize()
         .unwrap_or(n_g)
 }
+// ANCHOR_END: bend_above
 
 /// Whether `bend_above` keeps a reflection with cosine `cos` to the geometric normal as it is
 /// (`PathLog::grazing` counts the others).

@@ -51,6 +51,7 @@ impl Phong {
         }
     }
 
+    // ANCHOR: direct
     /// Light reflected towards `to_eye` from one light in direction `to_light` (both unit)
     /// at a point with unit normal `n`, per unit of light intensity. Zero below the horizon.
     pub fn direct(&self, n: Vec3, to_light: Vec3, to_eye: Vec3) -> Vec3 {
@@ -62,4 +63,5 @@ impl Phong {
         let highlight = mirror.dot(to_eye).max(0.0).powf(self.shininess);
         self.diffuse * cos * self.color + Vec3::splat(self.specular * highlight)
     }
+    // ANCHOR_END: direct
 }

@@ -102,6 +102,7 @@ pub fn normals_at(mesh: &Mesh, hit: &Hit, position: Vec3, normals: &ShadingNorma
     ]
 }
 
+// ANCHOR: shading_normal
 /// The unit shading normal at `position` on the triangle `hit` names, on the side its unit
 /// face normal `geometric` points to.
 pub fn shading_normal(
@@ -137,6 +138,7 @@ pub fn shading_normal(
     // A zero-length blend (opposite corner normals) has no direction: use the face's.
     blend.try_normalize().unwrap_or(geometric)
 }
+// ANCHOR_END: shading_normal
 
 /// What a surface point lies on.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -97,6 +97,7 @@ impl WatertightRay {
     }
 }
 
+// ANCHOR: intersect_watertight
 /// The watertight test of triangle number `triangle`: a hit with `0 < t < t_max`, either side.
 /// Cost: three 2D cross products, and one division for a hit.
 #[inline]
@@ -119,6 +120,7 @@ pub fn intersect_watertight(
         _ => sheared::<0, 2, 1>(ray, triangle, p0, p1, p2, t_max),
     }
 }
+// ANCHOR_END: intersect_watertight
 
 /// Woop et al.'s test with the ray's axes `KX, KY, KZ` (the ray runs along `KZ`).
 #[inline(always)]

@@ -3,6 +3,7 @@
 
 mod acceleration;
 mod adaptive;
+mod book;
 mod cli;
 mod curved;
 mod exact;

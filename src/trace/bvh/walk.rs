@@ -38,6 +38,7 @@ pub(super) fn pop_in_front<T: Copy, const N: usize>(
     None
 }
 
+// ANCHOR: in_order
 /// `make(k)` for each lane `k` of `wide` set in `entered`, in the binary tree's order for
 /// `octant`: the first returned, the rest pushed on `stack`, the last deepest. Single rays and
 /// packets take children through this one loop.
@@ -67,6 +68,7 @@ pub(super) fn in_order<T, const N: usize>(
     }
     next.map(make)
 }
+// ANCHOR_END: in_order
 
 /// A child still to visit: an interior node (`blocks` 0) or a leaf's blocks, and where the
 /// ray enters its box.

@@ -1,0 +1,134 @@
+//! The book (`book/src/`) cannot drift from the code: every `{{#include path:anchor}}` names a
+//! file and an anchor that exist (the fragment at most 40 lines: the idea, not the file), every
+//! chapter has a page in `SUMMARY.md` that shows some of its code, and every link and picture a
+//! page names is there.
+
+use smoothray::chapters::CHAPTERS;
+use std::path::{Path, PathBuf};
+
+/// The most lines an included fragment may have.
+const MAX_FRAGMENT: usize = 40;
+
+fn book() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("book/src")
+}
+
+fn pages() -> Vec<(PathBuf, String)> {
+    let mut pages: Vec<_> = std::fs::read_dir(book())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "md"))
+        .map(|p| {
+            let text = std::fs::read_to_string(&p).unwrap();
+            (p, text)
+        })
+        .collect();
+    pages.sort();
+    pages
+}
+
+/// The `{{#include path:anchor}}` directives of `text`, as (path, anchor).
+fn includes(text: &str) -> Vec<(String, String)> {
+    text.split("{{#include ")
+        .skip(1)
+        .filter_map(|rest| rest.split_once("}}"))
+        .map(|(inner, _)| match inner.trim().rsplit_once(':') {
+            Some((path, anchor)) => (path.to_owned(), anchor.to_owned()),
+            None => (inner.trim().to_owned(), String::new()),
+        })
+        .collect()
+}
+
+/// What is wrong with one include, relative to the page in `dir`: None when it resolves.
+fn include_problem(dir: &Path, path: &str, anchor: &str) -> Option<String> {
+    let Ok(source) = std::fs::read_to_string(dir.join(path)) else {
+        return Some(format!("{path}: no such file"));
+    };
+    if anchor.is_empty() {
+        return Some(format!("{path}: a whole file, not an anchored fragment"));
+    }
+    let lines: Vec<&str> = source.lines().collect();
+    let at = |marker: &str| {
+        lines
+            .iter()
+            .position(|l| l.trim() == format!("// {marker}: {anchor}"))
+    };
+    match (at("ANCHOR"), at("ANCHOR_END")) {
+        (Some(start), Some(end)) if end > start + 1 => {
+            let n = end - start - 1;
+            (n > MAX_FRAGMENT)
+                .then(|| format!("{path}:{anchor}: {n} lines (at most {MAX_FRAGMENT})"))
+        }
+        (Some(_), Some(_)) => Some(format!("{path}:{anchor}: empty")),
+        _ => Some(format!(
+            "{path}: no anchor {anchor} (ANCHOR and ANCHOR_END)"
+        )),
+    }
+}
+
+#[test]
+fn every_include_names_an_anchor_that_exists() {
+    let mut problems = Vec::new();
+    let mut count = 0;
+    for (page, text) in pages() {
+        for (path, anchor) in includes(&text) {
+            count += 1;
+            if let Some(p) = include_problem(page.parent().unwrap(), &path, &anchor) {
+                problems.push(format!("{}: {p}", page.display()));
+            }
+        }
+    }
+    assert!(problems.is_empty(), "\n{}", problems.join("\n"));
+    assert!(count >= CHAPTERS.len(), "{count} includes");
+}
+
+/// The check can fail: a missing anchor, a missing file and an overlong fragment are caught.
+#[test]
+fn a_missing_anchor_is_caught() {
+    let dir = book();
+    let src = "../../src/geometry/normals.rs";
+    assert_eq!(include_problem(&dir, src, "face_normal"), None);
+    let missing = include_problem(&dir, src, "no_such_anchor").unwrap();
+    assert!(missing.contains("no anchor no_such_anchor"), "{missing}");
+    let file = include_problem(&dir, "../../src/no_such.rs", "x").unwrap();
+    assert!(file.contains("no such file"), "{file}");
+    let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("book");
+    std::fs::create_dir_all(&tmp).unwrap();
+    let long = format!(
+        "// ANCHOR: long\n{}// ANCHOR_END: long\n",
+        "x\n".repeat(MAX_FRAGMENT + 1)
+    );
+    std::fs::write(tmp.join("long.rs"), long).unwrap();
+    let p = include_problem(&tmp, "long.rs", "long").unwrap();
+    assert!(p.contains("41 lines"), "{p}");
+}
+
+/// Every chapter has its page, listed in SUMMARY.md, and the page includes code; every page
+/// SUMMARY.md lists exists, and every relative link or picture a page names is there.
+#[test]
+fn every_chapter_has_a_page_and_every_link_resolves() {
+    let summary = std::fs::read_to_string(book().join("SUMMARY.md")).unwrap();
+    for c in CHAPTERS {
+        let page = format!("{}.md", c.name);
+        assert!(
+            summary.contains(&format!("]({page})")),
+            "{page} not in SUMMARY.md"
+        );
+        let text = std::fs::read_to_string(book().join(&page)).unwrap();
+        assert!(!includes(&text).is_empty(), "{page} shows none of its code");
+    }
+    let mut missing = Vec::new();
+    for (page, text) in pages() {
+        for target in text.split("](").skip(1).filter_map(|r| r.split_once(')')) {
+            let link = target.0.split('#').next().unwrap();
+            // Links into out/ are the tour's own output, there after a run.
+            if link.is_empty() || link.contains("://") || link.contains("/out/") {
+                continue;
+            }
+            if !page.parent().unwrap().join(link).exists() {
+                missing.push(format!("{}: {link}", page.display()));
+            }
+        }
+    }
+    assert!(missing.is_empty(), "\n{}", missing.join("\n"));
+}

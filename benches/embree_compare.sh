@@ -23,9 +23,11 @@ if ! dpkg -s libembree-dev >/dev/null 2>&1; then
   sudo=$([ "$(id -u)" -eq 0 ] || echo sudo)
   ($sudo apt-get update -qq && $sudo apt-get install -y -qq libembree-dev) >&2
 fi
-embree=target/embree_side
+# Cargo's target folder: CARGO_TARGET_DIR when it is set, as cargo itself honours it.
+target_dir=${CARGO_TARGET_DIR:-target}
+embree=$target_dir/embree_side
 if [ ! -x "$embree" ] || [ benches/embree/embree_side.c -nt "$embree" ]; then
-  mkdir -p target
+  mkdir -p "$target_dir"
   cc -O3 -march=native -std=c11 -D_GNU_SOURCE -Wall -Wextra -o "$embree" \
     benches/embree/embree_side.c -lembree3 -lpthread -lm
 fi
@@ -38,7 +40,7 @@ for tris in "${counts[@]}"; do
   for round in $(seq 1 "$rounds"); do
     run_embree() { "$embree" --triangles "$tris" --width $width --height $height --reps $reps --threads "$threads"; }
     run_ours() {
-      RAYON_NUM_THREADS=$threads ./target/release/ch08_acceleration --mesh bench-torus \
+      RAYON_NUM_THREADS=$threads "$target_dir/release/ch08_acceleration" --mesh bench-torus \
         --triangles "$tris" --width $width --height $height --primary-only --reps $reps --json
     }
     if [ $((round % 2)) -eq 1 ]; then e=$(run_embree); o=$(run_ours); else o=$(run_ours); e=$(run_embree); fi

@@ -1,7 +1,7 @@
 //! smoothray: a step-by-step CPU ray tracer that shows how triangle meshes go from faceted to
 //! smooth, and measures every step. The folders are the layers, each using only those above it
-//! in this list (README.md draws the same map, the book's first page follows a camera ray through it; the suite's
-//! `structure` test reads this list and enforces it):
+//! in this list (README.md draws the same map; the book's first page follows a camera ray
+//! through it; the suite's `structure` test reads this list and enforces it):
 //!
 //! - [`error`]: errors as values, one line that names the input; every layer returns them.
 //! - [`progress`]: progress bars on stderr for long work, from the pixel loop up.

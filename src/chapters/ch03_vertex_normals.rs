@@ -173,9 +173,10 @@ pub fn run(args: &CommonArgs, crease_deg: f32) -> Result<Figures> {
     note_geometry(&mut f, args, &sharp);
     // Each half keeps the image's aspect ratio (the camera frames for it): half width, half height.
     let (w, h) = ((args.width / 2).max(1), (args.height / 2).max(1));
+    let crease = format!("crease {crease_deg}°");
     let pair = side_by_side(&[
-        &render(&blob, w, h, args.samples).to_rgb8(),
-        &render(&sharp, w, h, args.samples).to_rgb8(),
+        (&render(&blob, w, h, args.samples).to_rgb8(), "no crease"),
+        (&render(&sharp, w, h, args.samples).to_rgb8(), &crease),
     ]);
     let path = args.out_path("ch03_vertex_normals");
     crate::io::files::write_image(&path, &pair)?;

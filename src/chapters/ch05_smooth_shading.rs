@@ -121,7 +121,11 @@ pub fn run(
     let diff = difference_heatmap(&flat_image, &smooth_image);
     write_image(
         &comparison_path,
-        &side_by_side(&[&flat_image, &smooth_image, &diff]),
+        &side_by_side(&[
+            (&flat_image, "flat"),
+            (&smooth_image, "smooth"),
+            (&diff, "difference"),
+        ]),
     )?;
     let accuracy = accuracy(&smooth, w, h);
     let mean_of = |m: &str| {

@@ -319,9 +319,9 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
     write_image(
         &acne_path,
         &side_by_side(&[
-            &robust_far,
-            &naive_far,
-            &difference_heatmap(&robust_far, &naive_far),
+            (&robust_far, "error-bound offset, 1e5 away"),
+            (&naive_far, "fixed 1e-4 offset"),
+            (&difference_heatmap(&robust_far, &naive_far), "difference"),
         ]),
     )?;
 
@@ -332,7 +332,11 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
     let below_path = beside(&path, "below_surface", "png");
     write_image(
         &below_path,
-        &side_by_side(&[&before, &after, &difference_heatmap(&before, &after)]),
+        &side_by_side(&[
+            (&before, "reflections unbent"),
+            (&after, "bent above the surface"),
+            (&difference_heatmap(&before, &after), "difference"),
+        ]),
     )?;
 
     let terminator = terminator_table((w, h))?;
@@ -342,7 +346,11 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
     let terminator_path = beside(&path, "terminator", "png");
     write_image(
         &terminator_path,
-        &side_by_side(&[&jagged, &lifted, &difference_heatmap(&jagged, &lifted)]),
+        &side_by_side(&[
+            (&jagged, "shadows from the flat hit"),
+            (&lifted, "from Hanika's point"),
+            (&difference_heatmap(&jagged, &lifted), "difference"),
+        ]),
     )?;
 
     note_geometry(&mut f, args, &smooth);

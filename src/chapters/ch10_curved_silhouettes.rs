@@ -86,6 +86,16 @@ impl Rung {
         smooth: true,
     };
 
+    /// What a picture's panel says it is: "flat, n = 2", "Phong, n = 2", "exact".
+    pub fn label(&self, n: u32) -> String {
+        match (self.geometry, self.smooth) {
+            (Geometry::Exact, _) => "exact".into(),
+            (Geometry::Phong, _) => format!("Phong, n = {n}"),
+            (Geometry::Pn, _) => format!("PN, n = {n}"),
+            (Geometry::Mesh, _) => format!("{}, n = {n}", self.shading()),
+        }
+    }
+
     /// flat, smooth or exact.
     pub fn shading(&self) -> &'static str {
         match (self.geometry, self.smooth) {
@@ -344,7 +354,8 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
     let mut panels = Vec::new();
     for rung in RUNGS.into_iter().chain([Rung::EXACT]) {
         let scene = rung_scene(&reference, rung, PICTURE_TESSELLATION, args.refine)?;
-        panels.push(marked_panel(&scene, panel, args.samples));
+        let image = marked_panel(&scene, panel, args.samples);
+        panels.push((image, rung.label(PICTURE_TESSELLATION)));
     }
     let path = args.out_path("ch10_curved_silhouettes");
     write_image(&path, &strip(&panels))?;

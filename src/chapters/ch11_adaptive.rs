@@ -244,13 +244,10 @@ pub fn budget_table(view: &View, px: Option<f64>, samples: u32) -> Result<Vec<Bu
     Ok(rows)
 }
 
-/// Two teapot scenes wireframed side by side, each panel `panel` pixels.
-pub fn wire_pair(scenes: [&Scene; 2], panel: (u32, u32), samples: u32) -> RgbImage {
-    side_by_side(
-        &scenes
-            .map(|s| picture::wireframe(s, panel.0, panel.1, samples))
-            .each_ref(),
-    )
+/// Two teapot scenes wireframed side by side, each panel `panel` pixels and labelled.
+pub fn wire_pair(scenes: [(&Scene, &str); 2], panel: (u32, u32), samples: u32) -> RgbImage {
+    let [a, b] = scenes.map(|(s, _)| picture::wireframe(s, panel.0, panel.1, samples));
+    side_by_side(&[(&a, scenes[0].1), (&b, scenes[1].1)])
 }
 
 /// The adaptive teapot for `budget` at `view`, shaded.
@@ -357,7 +354,21 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
     );
     let uniform_n = shown.uniform.tessellation.unwrap_or(1);
     let uniform = shaded_scene(teapot(uniform_n)?, &standard, ADAPTIVE_WEIGHTING);
-    let image = wire_pair([&adaptive, &uniform], panel, args.samples);
+    let labels = [
+        format!(
+            "adaptive {PICTURE_BUDGET}°, {} triangles",
+            adaptive.mesh().triangles.len()
+        ),
+        format!(
+            "uniform n = {uniform_n}, {} triangles",
+            uniform.mesh().triangles.len()
+        ),
+    ];
+    let image = wire_pair(
+        [(&adaptive, &labels[0]), (&uniform, &labels[1])],
+        panel,
+        args.samples,
+    );
     let path = args.out_path("ch11_adaptive");
     write_image(&path, &image)?;
     let min_ratio = rows

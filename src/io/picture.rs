@@ -1,5 +1,6 @@
-//! Pictures of figures: heatmaps with a legend, and images side by side.
+//! Pictures of figures: heatmaps with a legend, and labelled images side by side.
 
+use crate::io::label::labelled;
 use image::{Rgb, RgbImage};
 
 /// Height of the legend strip under a heatmap, in pixels.
@@ -90,16 +91,17 @@ pub fn draw_text(img: &mut RgbImage, x: u32, y: u32, text: &str) {
     }
 }
 
-/// Images placed left to right with a 4-pixel gap, top-aligned on black.
-pub fn side_by_side(images: &[&RgbImage]) -> RgbImage {
+/// Panels placed left to right with a 4-pixel gap, top-aligned on black, each with its label
+/// drawn in its top-left corner: a reader never has to guess which panel is which.
+pub fn side_by_side(panels: &[(&RgbImage, &str)]) -> RgbImage {
     const GAP: u32 = 4;
-    let width =
-        images.iter().map(|i| i.width()).sum::<u32>() + GAP * images.len().saturating_sub(1) as u32;
-    let height = images.iter().map(|i| i.height()).max().unwrap_or(0);
+    let width = panels.iter().map(|p| p.0.width()).sum::<u32>()
+        + GAP * panels.len().saturating_sub(1) as u32;
+    let height = panels.iter().map(|p| p.0.height()).max().unwrap_or(0);
     let mut out = RgbImage::new(width, height);
     let mut left = 0;
-    for img in images {
-        image::imageops::replace(&mut out, *img, left as i64, 0);
+    for (img, text) in panels {
+        image::imageops::replace(&mut out, &labelled(img, text), left as i64, 0);
         left += img.width() + GAP;
     }
     out

@@ -46,7 +46,10 @@ pub fn compare_images(
     let path = |what: &str| dir.join(format!("{stem}_{what}.png"));
     let heatmap = difference_heatmap(a, b);
     let written = [
-        (path("side_by_side"), side_by_side(&[a, b, &heatmap])),
+        (
+            path("side_by_side"),
+            side_by_side(&[(a, a_name), (b, b_name), (&heatmap, "difference")]),
+        ),
         (path("heatmap"), heatmap.clone()),
         (path("flip"), flip_image(a, b)),
     ];

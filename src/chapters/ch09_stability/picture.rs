@@ -53,7 +53,7 @@ pub fn leak_picture(scene: &Scene, width: u32, height: u32) -> image::RgbImage {
         img
     };
     crate::io::picture::side_by_side(&[
-        &marked(TriangleTest::Watertight),
-        &marked(TriangleTest::MollerTrumbore),
+        (&marked(TriangleTest::Watertight), "watertight"),
+        (&marked(TriangleTest::MollerTrumbore), "Möller–Trumbore"),
     ])
 }

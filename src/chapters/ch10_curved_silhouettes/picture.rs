@@ -39,9 +39,14 @@ pub fn marked_panel(scene: &Scene, (w, h): (u32, u32), samples: u32) -> RgbImage
     image
 }
 
-/// The panels side by side.
-pub fn strip(panels: &[RgbImage]) -> RgbImage {
-    side_by_side(&panels.iter().collect::<Vec<_>>())
+/// The panels side by side, each with its label.
+pub fn strip(panels: &[(RgbImage, String)]) -> RgbImage {
+    side_by_side(
+        &panels
+            .iter()
+            .map(|(image, label)| (image, label.as_str()))
+            .collect::<Vec<_>>(),
+    )
 }
 
 /// Silhouette error (per 1000 object pixels) against ns per primary ray, one line per rung

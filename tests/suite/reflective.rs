@@ -409,3 +409,63 @@ fn packet_renders_are_the_ray_by_ray_image() {
         }
     }
 }
+
+/// Hanika's shadow origin lies past the lifted point's rounding: the lift (three tangent-plane
+/// corrections, blended) is computed in f32, and the origin must still lie on the outer side of
+/// the lifted point computed exactly (in f64 from the same f32 inputs), along the geometric
+/// normal. Tested where rounding is relatively largest: hits near the origin, in the middle of
+/// a coarse sphere's triangle, where the lift is largest. Without the offset the origin lies
+/// 2.6e-8 below the lifted point. (Dropping the bound's γ₃ term alone changes nothing here: the
+/// hit's own bound, γ₇ over its corners, already exceeds it, as a lift never exceeds the
+/// triangle.)
+#[test]
+fn hanikas_shadow_origin_clears_the_lifted_points_rounding() {
+    use glam::{DVec3, Vec3};
+    use smoothray::geometry::normals::Weighting;
+    use smoothray::geometry::shapes::uv_sphere;
+    use smoothray::render::leave::Terminator;
+    use smoothray::render::surface_point::{Interpolation, Prim};
+    use smoothray::trace::ray::Ray;
+    // A coarse sphere moved so that the centre of a front triangle, where the lift is largest,
+    // sits at the origin: hits there have tiny coordinates.
+    let sphere = uv_sphere(2).unwrap();
+    let front = (0..sphere.triangles.len())
+        .map(|t| sphere.corners(t).iter().sum::<Vec3>() / 3.0)
+        .max_by(|a, b| (a.z - a.x.abs() - a.y.abs()).total_cmp(&(b.z - b.x.abs() - b.y.abs())))
+        .unwrap();
+    let mesh = sphere.transformed(1.0, -front);
+    let mut scene = Scene::smooth(mesh, Weighting::Angle, None, Interpolation::Barycentric);
+    scene.integrator.terminator = Terminator::Hanika;
+    let corners = scene.normals.corners().unwrap().to_vec();
+    let (mut checked, mut worst) = (0, f64::INFINITY);
+    for i in 0..41 {
+        for j in 0..41 {
+            let aim = Vec3::new((i as f32 - 20.0) * 1e-3, (j as f32 - 20.0) * 1e-3, 0.0);
+            let ray = Ray::new(aim + Vec3::Z * 3.0, -Vec3::Z);
+            let Some((_, sp)) = scene.first_hit(&ray) else {
+                continue;
+            };
+            let Prim::Triangle { index, barycentric } = sp.prim else {
+                continue;
+            };
+            // The lifted point in f64, from the same f32 corners, normals and hit.
+            let triangle = scene.mesh().corners(index as usize).map(|c| c.as_dvec3());
+            let side = if sp.front_face { 1.0 } else { -1.0 };
+            let normals = corners[index as usize].map(|n| n.as_dvec3() * side);
+            let p = sp.position.as_dvec3();
+            let lifted = (0..3).fold(p, |lifted: DVec3, k| {
+                let below = (p - triangle[k]).dot(normals[k]).min(0.0);
+                lifted - barycentric[k] as f64 * below * normals[k]
+            });
+            let origin = scene.shadow_origin(&sp).as_dvec3();
+            let clearance = (origin - lifted).dot(sp.geometric_normal.as_dvec3());
+            worst = worst.min(clearance);
+            checked += 1;
+        }
+    }
+    assert!(checked > 500, "{checked} hits");
+    assert!(
+        worst > 0.0,
+        "a shadow origin lies {worst} below the lifted point"
+    );
+}

@@ -372,3 +372,88 @@ fn pixel_bound_rates_are_the_fewest_within_the_bound() {
     }
     assert!(checked > 20, "{checked} coarser rates checked");
 }
+
+/// Chapter 11's rate classes tie a patch's rate along u or v to its welded neighbours' along
+/// the seam they share: whatever rates the planner picks per class, every welded seam (same
+/// part, not a pole) is sampled alike from both sides; and two (patch, direction) pairs share
+/// a class exactly when such seams connect them (found here by a search of the seams), so no
+/// rate is tied to another for nothing.
+#[test]
+fn rate_classes_are_the_welded_seams_components() {
+    use smoothray::geometry::bezier::{edge_point, shared_edges};
+    use smoothray::geometry::teapot::part_of_patch;
+    use smoothray::measure::adaptive_rates::{RateClasses, RATE_LADDER};
+    let patches = teapot_patches();
+    let classes = RateClasses::new(&patches);
+    let seams = shared_edges(&patches);
+    let pole = |k: usize, e: usize| {
+        let (a, b) = (
+            edge_point(&patches[k], e, 0.0),
+            edge_point(&patches[k], e, 1.0),
+        );
+        (a - b).length() + (a - edge_point(&patches[k], e, 0.5)).length() < 1e-9
+    };
+    // Edges u = 0 and u = 1 run along v (direction 1); v = 0 and v = 1 along u (direction 0).
+    let along = |e: usize| if e < 2 { 1 } else { 0 };
+    let welded: Vec<((usize, usize), (usize, usize))> = seams
+        .iter()
+        .enumerate()
+        .flat_map(|(k, s)| {
+            (0..4).flat_map(move |e| s[e].iter().map(move |&(other, f)| (k, e, other, f)))
+        })
+        .filter(|&(k, e, other, _)| part_of_patch(k) == part_of_patch(other) && !pole(k, e))
+        .map(|(k, e, other, f)| ((k, along(e)), (other, along(f))))
+        .collect();
+    assert!(welded.len() > 40, "{} welded seams", welded.len());
+    // Any choice per class: here each class its own rung.
+    let choice: Vec<usize> = (0..classes.count).map(|c| c % RATE_LADDER.len()).collect();
+    let rates = classes.rates(&choice);
+    let rate = |(k, d): (usize, usize)| if d == 0 { rates[k].u } else { rates[k].v };
+    for &(a, b) in &welded {
+        assert_eq!(
+            rate(a),
+            rate(b),
+            "seam {a:?} - {b:?} sampled otherwise from its sides"
+        );
+    }
+    // The components of the seams, by a search from each (patch, direction).
+    let n = patches.len();
+    let mut component = vec![usize::MAX; 2 * n];
+    let mut count = 0;
+    for start in 0..2 * n {
+        if component[start] != usize::MAX {
+            continue;
+        }
+        let mut stack = vec![start];
+        component[start] = count;
+        while let Some(x) = stack.pop() {
+            for &((k, d), (o, g)) in &welded {
+                for (from, to) in [(2 * k + d, 2 * o + g), (2 * o + g, 2 * k + d)] {
+                    if from == x && component[to] == usize::MAX {
+                        component[to] = count;
+                        stack.push(to);
+                    }
+                }
+            }
+        }
+        count += 1;
+    }
+    assert_eq!(
+        classes.count, count,
+        "classes against the seams' components"
+    );
+    for x in 0..2 * n {
+        for y in 0..2 * n {
+            let class = |z: usize| classes.of_patch[z / 2][z % 2];
+            assert_eq!(
+                class(x) == class(y),
+                component[x] == component[y],
+                "(patch {}, direction {}) and (patch {}, direction {})",
+                x / 2,
+                x % 2,
+                y / 2,
+                y % 2
+            );
+        }
+    }
+}

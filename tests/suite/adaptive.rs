@@ -457,3 +457,23 @@ fn rate_classes_are_the_welded_seams_components() {
         }
     }
 }
+
+/// The planner's budget rungs: 8° halved every four rungs, exact at 8, 4, 2, 1, 0.5 and 0.25
+/// (so those budgets are met on a rung of their own, not the one below), evenly spaced in
+/// log between them, the last at 0.25° (`MIN_BUDGET_DEG`).
+#[test]
+fn budget_rungs_halve_every_four() {
+    use smoothray::measure::adaptive_rates::{rung_deg, MIN_BUDGET_DEG, RUNGS};
+    for j in 0..RUNGS {
+        let expected = 8.0 * 2f64.powf(-(j as f64) / 4.0);
+        assert!(
+            (rung_deg(j) / expected - 1.0).abs() < 1e-12,
+            "rung {j}: {}",
+            rung_deg(j)
+        );
+        if j % 4 == 0 {
+            assert_eq!(rung_deg(j), 8.0 / 2f64.powi(j as i32 / 4), "rung {j}");
+        }
+    }
+    assert_eq!(rung_deg(RUNGS - 1), MIN_BUDGET_DEG);
+}

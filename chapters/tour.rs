@@ -8,6 +8,7 @@ use smoothray::chapters::CHAPTERS;
 use smoothray::io::cli::{self, CommonArgs};
 use smoothray::io::files::write_atomic;
 use smoothray::progress::Progress;
+use smoothray::tools::book::{book_dir, write_book};
 use smoothray::tools::report::write_report;
 use std::time::Instant;
 
@@ -49,6 +50,12 @@ fn main() {
             .map(|d| d.to_path_buf())
             .unwrap_or_default();
         let report = write_report(&dir)?;
+        // The book's pages, with this run's figures: out/book/index.html.
+        let book = write_book(&book_dir(), &dir)?;
+        let book_page = book
+            .first()
+            .map(|p| p.display().to_string())
+            .unwrap_or_default();
         if a.json {
             let summary: Vec<_> = rows
                 .iter()
@@ -58,9 +65,12 @@ fn main() {
                 .collect();
             println!(
                 "{}",
-                serde_json::to_string_pretty(
-                    &serde_json::json!({ "chapters": summary, "report": report.page })
-                )
+                serde_json::to_string_pretty(&serde_json::json!({
+                    "chapters": summary,
+                    "report": report.page,
+                    "book": book_page,
+                    "book_pages": book.len(),
+                }))
                 .unwrap_or_default()
             );
         } else {
@@ -83,6 +93,7 @@ fn main() {
                 "report: {} ({} images; open it in a browser)",
                 report.page, report.images
             );
+            println!("book: {book_page} ({} pages)", book.len());
         }
         Ok(())
     });

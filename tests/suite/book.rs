@@ -132,3 +132,45 @@ fn every_chapter_has_a_page_and_every_link_resolves() {
     }
     assert!(missing.is_empty(), "\n{}", missing.join("\n"));
 }
+
+/// The book builds as HTML with nothing but the crate: every page SUMMARY.md lists, its code
+/// included from the source (the text of the anchored function is in the page, the include
+/// directive is not), a chapter's figures from its JSON; and a missing anchor stops the build
+/// with an error that names it.
+#[test]
+fn the_book_builds_as_html_with_its_code_and_figures() {
+    use smoothray::tools::book::{book_dir, expand_includes, summary, write_book};
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("book_out");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(
+        out.join("ch09_stability.json"),
+        r#"{"chapter": "ch09_stability", "watertight_leaks": 0, "moller_trumbore_near_leaks": 10837}"#,
+    )
+    .unwrap();
+    let pages = write_book(&book_dir(), &out).unwrap();
+    assert_eq!(pages.len(), summary(&book_dir()).unwrap().len());
+    let read = |name: &str| std::fs::read_to_string(out.join("book").join(name)).unwrap();
+    let ch01 = read("ch01_cross_product.html");
+    assert!(
+        ch01.contains("pub fn face_normal"),
+        "the included code is in the page"
+    );
+    assert!(
+        !ch01.contains("{{#include") && !ch01.contains("ANCHOR"),
+        "{ch01}"
+    );
+    let ch09 = read("ch09_stability.html");
+    assert!(
+        ch09.contains("This run's figures") && ch09.contains("10837"),
+        "{ch09}"
+    );
+    assert!(read("index.html").contains("<nav>"));
+    let page = book_dir().join("ch01_cross_product.md");
+    let err = expand_includes("{{#include ../../src/geometry/normals.rs:gone}}", &page)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("no anchor 'gone'") && err.contains("normals.rs"),
+        "{err}"
+    );
+}

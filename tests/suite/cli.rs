@@ -478,7 +478,7 @@ fn update_goldens_dry_run_finds_every_golden_within_tolerance() {
 #[test]
 fn the_output_extension_names_the_format() {
     let jpg = tmp("flat.JPG");
-    let o = run_ok(
+    run_ok(
         CH02,
         &[
             "--width",

@@ -71,6 +71,7 @@ pub fn run(args: &CommonArgs) -> Result<Figures> {
         super::common::tessellation_figure(args, DEFAULT_MESH.1),
     );
     note_geometry(&mut f, args, &scene);
+    super::common::export_obj(&mut f, args, &scene)?;
     render_and_write(&scene, args, "ch01_cross_product", &mut f)?;
     Ok(f)
 }

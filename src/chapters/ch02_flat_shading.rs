@@ -42,6 +42,7 @@ pub fn run(args: &CommonArgs) -> Result<Figures> {
         .set("bvh_build_ms", build_ms);
     note_color(&mut f, &scene);
     note_geometry(&mut f, args, &scene);
+    super::common::export_obj(&mut f, args, &scene)?;
     render_and_write(&scene, args, "ch02_flat_shading", &mut f)?;
     Ok(f)
 }

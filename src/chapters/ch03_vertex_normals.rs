@@ -171,6 +171,7 @@ pub fn run(args: &CommonArgs, crease_deg: f32) -> Result<Figures> {
     // Rendered as --geometry asks: the crease keeps a curved cube's edges straight too.
     let (blob, sharp) = (with_geometry(blob, args)?, with_geometry(sharp, args)?);
     note_geometry(&mut f, args, &sharp);
+    super::common::export_obj(&mut f, args, &sharp)?;
     // Each half keeps the image's aspect ratio (the camera frames for it): half width, half height.
     let (w, h) = ((args.width / 2).max(1), (args.height / 2).max(1));
     let crease = format!("crease {crease_deg}°");

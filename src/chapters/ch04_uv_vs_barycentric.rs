@@ -184,6 +184,7 @@ pub fn run(args: &CommonArgs) -> Result<Figures> {
     let (_, right_summary) = difference_map(&right, args.width, args.height);
     let rows = angle_table();
     note_geometry(&mut f, args, &scene);
+    super::common::export_obj(&mut f, args, &scene)?;
     f.set(
         "tessellation",
         super::common::tessellation_figure(args, DEFAULT_MESH.1),

@@ -144,6 +144,7 @@ pub fn run(
     );
     note_color(&mut f, &smooth);
     note_geometry(&mut f, args, &smooth);
+    super::common::export_obj(&mut f, args, &smooth)?;
     f.set("mesh", &smooth.mesh().name)
         .set(
             "tessellation",

@@ -354,6 +354,7 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
     )?;
 
     note_geometry(&mut f, args, &smooth);
+    super::common::export_obj(&mut f, args, &smooth)?;
     f.set("robust_acne_pixels", acne_of(true))
         .set("naive_acne_pixels", acne_of(false))
         .set("mesh", &mesh.name)

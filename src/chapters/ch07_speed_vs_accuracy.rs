@@ -205,6 +205,11 @@ pub fn run(
     sweep_size: Option<(u32, u32)>,
 ) -> Result<Figures> {
     let mut f = Figures::new("ch07_speed_vs_accuracy");
+    super::common::refuse_export(
+        args,
+        "chapter 7",
+        "export one with chapter 5 and the same flags",
+    )?;
     if args.geometry != Geometry::Mesh {
         return Err(Error::new(
             "--geometry: chapter 7 sweeps every geometry (mesh, phong, pn, exact) itself",

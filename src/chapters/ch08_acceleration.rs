@@ -233,6 +233,7 @@ pub fn run(
     f.set("largest_teapot_bvh_speedup", speedup)
         .set("teapot_tessellation", teapot_n)
         .set("triangles", scene.mesh().triangles.len());
+    super::common::export_obj(&mut f, args, &scene)?;
     super::common::render_and_write(&scene, args, "ch08_acceleration", &mut f)?;
     let [csv, speed, build] = write_sweep(&points, &args.out_path("ch08_acceleration"))?;
     let peak = peak_memory_bytes();

@@ -133,6 +133,11 @@ pub fn leak_table(meshes: &[Mesh]) -> Vec<LeakRow> {
 /// Runs chapter 9: the leak table.
 pub fn run(args: &crate::io::cli::CommonArgs) -> Result<Figures> {
     let mut f = Figures::new("ch09_stability");
+    super::common::refuse_export(
+        args,
+        "chapter 9",
+        "export one with chapter 2 and the same flags",
+    )?;
     let n = args.tessellation_or(8);
     let meshes = match (args.mesh.as_deref(), args.adaptive) {
         // The adaptive teapot in place of the uniform one, beside the same icosphere and cube.

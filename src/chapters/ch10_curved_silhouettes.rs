@@ -331,6 +331,11 @@ pub const EXACT: Golden = panel_golden!("ch10_exact", Rung::EXACT);
 /// intersector's figures, and the strip (five panels, each half the image size).
 pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figures> {
     let mut f = Figures::new("ch10_curved_silhouettes");
+    super::common::refuse_export(
+        args,
+        "chapter 10",
+        "export one rung with chapter 5 and --tessellation 2 --geometry phong or pn",
+    )?;
     let size = measured_size.unwrap_or((args.width, args.height));
     let panel = ((args.width / 2).max(1), (args.height / 2).max(1));
     eprintln!(

@@ -352,6 +352,7 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
         &standard,
         ADAPTIVE_WEIGHTING,
     );
+    super::common::export_obj(&mut f, args, &adaptive)?;
     let uniform_n = shown.uniform.tessellation.unwrap_or(1);
     let uniform = shaded_scene(teapot(uniform_n)?, &standard, ADAPTIVE_WEIGHTING);
     let labels = [

@@ -137,3 +137,33 @@ pub fn load_named(name: &str, n: u32) -> Result<Mesh> {
     }
     Ok(loaded.mesh)
 }
+
+/// With `--export-obj PATH`: writes the mesh `scene` traces, with its shading normals, as OBJ
+/// (atomically, as images are), and records the path. The exact surface has no mesh to write.
+pub fn export_obj(figures: &mut Figures, args: &CommonArgs, scene: &Scene) -> Result<()> {
+    let Some(path) = &args.export_obj else {
+        return Ok(());
+    };
+    if scene.world.is_exact() {
+        return Err(Error::new(format!(
+            "--export-obj {}: --geometry exact traces the surface itself, not a mesh",
+            path.display()
+        )));
+    }
+    let text = crate::geometry::obj::to_obj_text(scene.mesh(), scene.normals.corners());
+    crate::io::files::write_atomic(path, text.as_bytes())?;
+    figures.set("exported_obj", path.display().to_string());
+    Ok(())
+}
+
+/// For chapters that trace many meshes and no one of them is *the* mesh: `--export-obj` is
+/// a one-line error before any work, naming the chapter that would export it.
+pub fn refuse_export(args: &CommonArgs, chapter: &str, instead: &str) -> Result<()> {
+    match &args.export_obj {
+        Some(path) => Err(Error::new(format!(
+            "--export-obj {}: {chapter} traces many meshes; {instead}",
+            path.display()
+        ))),
+        None => Ok(()),
+    }
+}

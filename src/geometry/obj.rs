@@ -236,3 +236,37 @@ pub fn triangulate(polygon: &[u32], positions: &[Vec3]) -> Vec<[u32; 3]> {
     ]);
     out
 }
+
+/// `mesh` as Wavefront OBJ text: its vertices, one normal per triangle corner (`corners`, the
+/// shading normals; the unit face normal where `None`, as flat shading has them), and its
+/// triangles as `f v//vn`, counting from 1. `parse_obj` reads it back to the same triangles.
+pub fn to_obj_text(mesh: &Mesh, corners: Option<&[[Vec3; 3]]>) -> String {
+    use std::fmt::Write as _;
+    let mut out = format!(
+        "# {}: {} vertices, {} triangles, written by smoothray\n",
+        mesh.name,
+        mesh.positions.len(),
+        mesh.triangles.len()
+    );
+    for p in &mesh.positions {
+        let _ = writeln!(out, "v {} {} {}", p.x, p.y, p.z);
+    }
+    for t in 0..mesh.triangles.len() {
+        let normals = match corners {
+            Some(c) => c[t],
+            None => {
+                let [a, b, c] = mesh.corners(t);
+                [crate::geometry::normals::face_normal(a, b, c).normalize_or(Vec3::Y); 3]
+            }
+        };
+        for n in normals {
+            let _ = writeln!(out, "vn {} {} {}", n.x, n.y, n.z);
+        }
+    }
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        let [a, b, c] = tri.map(|v| v + 1);
+        let n = 3 * t + 1;
+        let _ = writeln!(out, "f {a}//{n} {b}//{} {c}//{}", n + 1, n + 2);
+    }
+    out
+}

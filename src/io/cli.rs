@@ -53,6 +53,36 @@ pub struct CommonArgs {
     /// (1 to 64).
     #[arg(long, default_value_t = DEFAULT_REFINE, value_parser = clap::value_parser!(u32).range(1..=64))]
     pub refine: u32,
+    /// Also write the mesh the chapter traced (uniform, adaptive, or refined by --geometry
+    /// phong|pn) with its shading normals, as a Wavefront OBJ that Blender, MeshLab and every
+    /// chapter's --mesh read
+    #[arg(long, value_name = "PATH", value_parser = obj_path)]
+    pub export_obj: Option<PathBuf>,
+}
+
+/// `--export-obj`: a Wavefront OBJ path in a folder that exists, checked before any work.
+fn obj_path(s: &str) -> std::result::Result<PathBuf, String> {
+    let path = PathBuf::from(s);
+    if !path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("obj"))
+    {
+        return Err(format!("{s}: an OBJ file's name ends in .obj"));
+    }
+    let folder = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    if !folder.is_dir() {
+        return Err(format!(
+            "{s}: the folder {} does not exist",
+            folder.display()
+        ));
+    }
+    if path.is_dir() {
+        return Err(format!("{s}: is a folder"));
+    }
+    Ok(path)
 }
 
 /// `--refine`'s default: 16 sub-triangles per triangle.

@@ -770,3 +770,56 @@ fn ch11_json_compares_uniform_and_adaptive() {
     assert_eq!(v["every_budget_met"], true);
     assert!(out.exists());
 }
+
+/// `--export-obj` writes the mesh the chapter traced, refined meshes too, with a normal per
+/// corner; the file loads back into the chapters with the same triangles. A path that cannot
+/// be written, a chapter with no single mesh, and the exact surface are one-line errors.
+#[test]
+fn export_obj_writes_the_traced_mesh_and_it_loads_back() {
+    let obj = tmp("exported.obj");
+    let _ = std::fs::remove_file(&obj);
+    let out = tmp("exported.png");
+    let (o, p) = (obj.to_str().unwrap(), out.to_str().unwrap());
+    let size = ["--width", "40", "--height", "30", "--out", p];
+    let refined = [
+        &["--json", "--geometry", "phong", "--refine", "2"][..],
+        &size,
+    ]
+    .concat();
+    let v = run_json(CH05, &[&refined[..], &["--export-obj", o]].concat());
+    assert_eq!(v["exported_obj"], o);
+    let traced = v["triangles_traced"].as_u64().unwrap();
+    assert_eq!(
+        traced,
+        4032 * 4,
+        "teapot n = 8, each triangle refined 2 × 2"
+    );
+    let text = std::fs::read_to_string(&obj).unwrap();
+    assert_eq!(
+        text.lines().filter(|l| l.starts_with("f ")).count() as u64,
+        traced
+    );
+    assert_eq!(
+        text.lines().filter(|l| l.starts_with("vn ")).count() as u64,
+        3 * traced
+    );
+    let back = run_json(CH02, &[&["--json", "--mesh", o][..], &size].concat());
+    assert_eq!(back["triangles_traced"].as_u64().unwrap(), traced);
+    let missing = tmp("no_such_folder").join("x.obj");
+    assert_one_line_error(
+        &run(CH05, &["--export-obj", missing.to_str().unwrap()]),
+        "does not exist",
+    );
+    assert_one_line_error(&run(CH05, &["--export-obj", "mesh.stl"]), ".obj");
+    assert_one_line_error(
+        &run(CH07, &["--export-obj", o]),
+        "chapter 7 traces many meshes",
+    );
+    assert_one_line_error(
+        &run(
+            CH05,
+            &[&size[..], &["--geometry", "exact", "--export-obj", o]].concat(),
+        ),
+        "not a mesh",
+    );
+}

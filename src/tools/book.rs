@@ -103,8 +103,8 @@ fn figures_table(json: &Value) -> String {
             _ => continue,
         };
         rows.push_str(&format!(
-            "<tr><td>{}</td><td>{}</td></tr>\n",
-            key.replace('_', " "),
+            "<tr><td>{}</td><td>{}</td><td><code>{key}</code></td></tr>\n",
+            escape(&person_name(key)),
             escape(&shown)
         ));
     }
@@ -113,9 +113,47 @@ fn figures_table(json: &Value) -> String {
     }
     format!(
         "<h2>This run's figures</h2>\n<p>From <code>out/{}.json</code>, written by this tour.</p>\n\
-         <table class=\"figures\">\n<tr><th>figure</th><th>value</th></tr>\n{rows}</table>\n",
+         <table class=\"figures\">\n<tr><th>figure</th><th>value</th><th>JSON key</th></tr>\n\
+         {rows}</table>\n",
         json["chapter"].as_str().unwrap_or("chapter")
     )
+}
+
+/// A figure's key as a person would say it, its unit after a comma: `smooth_p95_deg` is
+/// "smooth 95th percentile, degrees", `render_ms` "render, ms".
+pub fn person_name(key: &str) -> String {
+    const UNITS: [(&str, &str); 9] = [
+        ("_deg", "degrees"),
+        ("_ms", "ms"),
+        ("_percent", "%"),
+        ("_per_mille", "‰"),
+        ("_mrays_per_s", "Mrays/s"),
+        ("_ns", "ns"),
+        ("_bytes", "bytes"),
+        ("_px", "pixels"),
+        ("_s", "s"),
+    ];
+    let (stem, unit) = UNITS
+        .iter()
+        .find_map(|(suffix, unit)| key.strip_suffix(suffix).map(|stem| (stem, Some(*unit))))
+        .unwrap_or((key, None));
+    let words: Vec<&str> = stem
+        .split('_')
+        .map(|w| match w {
+            "p95" => "95th percentile",
+            "mt" => "Möller–Trumbore",
+            "bvh" => "BVH",
+            "n8" => "n = 8",
+            w => w,
+        })
+        .collect();
+    let name = words
+        .join(" ")
+        .replace("moller trumbore", "Möller–Trumbore");
+    match unit {
+        Some(u) => format!("{name}, {u}"),
+        None => name,
+    }
 }
 
 fn escape(s: &str) -> String {

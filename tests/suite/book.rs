@@ -174,3 +174,20 @@ fn the_book_builds_as_html_with_its_code_and_figures() {
         "{err}"
     );
 }
+
+/// Figures are shown by the names a person would say, with their units.
+#[test]
+fn figure_keys_become_names_with_units() {
+    use smoothray::tools::book::person_name;
+    assert_eq!(
+        person_name("smooth_p95_deg"),
+        "smooth 95th percentile, degrees"
+    );
+    assert_eq!(person_name("render_ms"), "render, ms");
+    assert_eq!(person_name("silhouette_per_mille"), "silhouette, ‰");
+    assert_eq!(
+        person_name("moller_trumbore_near_leaks"),
+        "Möller–Trumbore near leaks"
+    );
+    assert_eq!(person_name("triangles"), "triangles");
+}

@@ -58,7 +58,7 @@ pub fn expand_includes(text: &str, page: &Path) -> Result<String> {
 
 /// The lines of `source` between its `ANCHOR` and `ANCHOR_END` comments for `anchor`, with
 /// their common indentation removed.
-fn fragment(source: &Path, anchor: &str) -> Result<String> {
+pub fn fragment(source: &Path, anchor: &str) -> Result<String> {
     let text = std::fs::read_to_string(source)
         .map_err(|e| Error::new(format!("{}: cannot read: {e}", source.display())))?;
     let lines: Vec<&str> = text.lines().collect();

@@ -41,28 +41,18 @@ fn includes(text: &str) -> Vec<(String, String)> {
 
 /// What is wrong with one include, relative to the page in `dir`: None when it resolves.
 fn include_problem(dir: &Path, path: &str, anchor: &str) -> Option<String> {
-    let Ok(source) = std::fs::read_to_string(dir.join(path)) else {
-        return Some(format!("{path}: no such file"));
-    };
     if anchor.is_empty() {
         return Some(format!("{path}: a whole file, not an anchored fragment"));
     }
-    let lines: Vec<&str> = source.lines().collect();
-    let at = |marker: &str| {
-        lines
-            .iter()
-            .position(|l| l.trim() == format!("// {marker}: {anchor}"))
-    };
-    match (at("ANCHOR"), at("ANCHOR_END")) {
-        (Some(start), Some(end)) if end > start + 1 => {
-            let n = end - start - 1;
+    // The book's own reader of anchors, as the tour's HTML build uses it.
+    match smoothray::tools::book::fragment(&dir.join(path), anchor) {
+        Err(e) => Some(e.to_string()),
+        Ok(text) if text.trim().is_empty() => Some(format!("{path}:{anchor}: empty")),
+        Ok(text) => {
+            let n = text.lines().count();
             (n > MAX_FRAGMENT)
                 .then(|| format!("{path}:{anchor}: {n} lines (at most {MAX_FRAGMENT})"))
         }
-        (Some(_), Some(_)) => Some(format!("{path}:{anchor}: empty")),
-        _ => Some(format!(
-            "{path}: no anchor {anchor} (ANCHOR and ANCHOR_END)"
-        )),
     }
 }
 
@@ -89,9 +79,9 @@ fn a_missing_anchor_is_caught() {
     let src = "../../src/geometry/normals.rs";
     assert_eq!(include_problem(&dir, src, "face_normal"), None);
     let missing = include_problem(&dir, src, "no_such_anchor").unwrap();
-    assert!(missing.contains("no anchor no_such_anchor"), "{missing}");
+    assert!(missing.contains("no anchor 'no_such_anchor'"), "{missing}");
     let file = include_problem(&dir, "../../src/no_such.rs", "x").unwrap();
-    assert!(file.contains("no such file"), "{file}");
+    assert!(file.contains("cannot read"), "{file}");
     let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("book");
     std::fs::create_dir_all(&tmp).unwrap();
     let long = format!(

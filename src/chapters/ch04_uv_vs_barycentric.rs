@@ -171,7 +171,8 @@ pub fn angle_table_text(rows: &[AngleRow]) -> String {
 /// error against the angle at vb.
 pub fn run(args: &CommonArgs) -> Result<Figures> {
     let mut f = Figures::new("ch04_uv_vs_barycentric");
-    let scene = smooth(curved_mesh(load(args, DEFAULT_MESH)?, args, "chapter 4")?);
+    let scene =
+        smooth(curved_mesh(load(args, DEFAULT_MESH)?, args, "chapter 4")?).seen_from(args.view);
     let (map, teapot) = difference_map(&scene, args.width, args.height);
     let path = args.out_path("ch04_uv_vs_barycentric");
     write_image(

@@ -1,7 +1,7 @@
 //! Chapter 5 — smooth shading: interpolated vertex normals, compared with flat shading and
 //! measured against the exact surface normal at every hit.
 
-use super::common::{load, note_color, note_geometry, with_geometry, DEFAULT_MESH};
+use super::common::{as_asked, load, note_color, note_geometry, DEFAULT_MESH};
 use super::goldens::{golden_render, golden_teapot, Golden, TOLERANCE};
 use crate::error::Result;
 use crate::geometry::mesh::Mesh;
@@ -106,7 +106,7 @@ pub fn run(
 ) -> Result<Figures> {
     let mut f = Figures::new("ch05_smooth_shading");
     let mesh = load(args, DEFAULT_MESH)?;
-    let smooth = with_geometry(scene(mesh, weighting, interpolation), args)?;
+    let smooth = as_asked(scene(mesh, weighting, interpolation), args)?;
     // The flat scene is the same scene (and hierarchy) without the corner normals: chapter 2's.
     let flat = Scene {
         normals: ShadingNormals::Flat,

@@ -12,7 +12,7 @@ use crate::io::figures::Figures;
 use crate::io::files::{beside, write_csv, write_image};
 use crate::measure::adaptive_rates::RatePlanner;
 use crate::render::film::render;
-use crate::render::scene::Scene;
+use crate::render::scene::{Scene, Viewpoint};
 use crate::render::surface_point::ShadingNormals;
 use crate::trace::world::Geometry;
 
@@ -131,6 +131,8 @@ pub struct SweepConfig {
     pub adaptive_budgets: Vec<f64>,
     /// The adaptive teapots' bound on chord deviation in pixels, if any (`--adaptive-px`).
     pub adaptive_px: Option<f64>,
+    /// Where every render and measurement looks from (`--view`).
+    pub view: Viewpoint,
 }
 
 /// Chapter 11's budgets, and `--adaptive DEG` among them if given (checked as chapter 11
@@ -236,6 +238,7 @@ pub fn run(
         reps,
         adaptive_budgets: adaptive_budgets(args.adaptive)?,
         adaptive_px: args.adaptive_px,
+        view: args.view,
     };
     let points = sweep(&config)?;
     let path = args.out_path("ch07_speed_vs_accuracy");
@@ -283,7 +286,7 @@ pub fn run(
             .cloned()
             .expect("the sweep measured this surface")
     });
-    let reference = reference_scene(surface)?;
+    let reference = reference_scene(surface)?.seen_from(args.view);
     let scene = if let Some(rates) = &shown.patch_rates {
         let mut base = Scene::standard(teapot_adaptive(rates)?);
         frame_like(&mut base, &reference);
@@ -329,6 +332,7 @@ pub fn run(
         .set_with_table("points", &points, points_text(&points))
         .set("csv", csv.display().to_string())
         .set("charts", &charts)
+        .set("view", args.view)
         .set("image", path.display().to_string());
     if let Some(c) = &choice {
         eprintln!(

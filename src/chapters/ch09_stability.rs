@@ -185,13 +185,14 @@ pub fn run(args: &crate::io::cli::CommonArgs) -> Result<Figures> {
             .sum::<usize>()
     };
     let image = leak_picture(
-        &picture_scene(crate::geometry::teapot::teapot(n)?),
+        &picture_scene(crate::geometry::teapot::teapot(n)?).seen_from(args.view),
         args.width,
         args.height,
     );
     let path = args.out_path("ch09_stability");
     crate::io::files::write_image(&path, &image)?;
     f.set("tessellation", super::common::tessellation_figure(args, 8))
+        .set("view", args.view)
         .set("geometry", args.geometry)
         .set("image", path.display().to_string())
         .set_with_table("leaks", &rows, table)

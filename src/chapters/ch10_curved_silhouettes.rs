@@ -345,7 +345,7 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
         size.0,
         size.1
     );
-    let reference = reference_scene()?;
+    let reference = reference_scene()?.seen_from(args.view);
     let mut rows = table(&reference, &TESSELLATIONS, args.refine, size)?;
     if let Some(budget) = args.adaptive {
         // Before the exact surface's row, which stays last.
@@ -374,6 +374,7 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
         .set("terminator_radius_of_height", TERMINATOR_RADIUS)
         .set("measured_width", size.0)
         .set("measured_height", size.1)
+        .set("view", args.view)
         .set("image", path.display().to_string())
         .set("chart", chart_path.display().to_string());
     Ok(f)

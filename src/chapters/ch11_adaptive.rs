@@ -29,7 +29,7 @@ use crate::measure::cost::elapsed_ms;
 use crate::measure::silhouette::{exact_mask, mesh_mask, silhouette_error};
 use crate::measure::stats::{angle_deg, AngleStats};
 use crate::render::film::render;
-use crate::render::scene::{framing_camera_from, Scene, STANDARD_DIRECTION};
+use crate::render::scene::{framing_camera_from, Scene, Viewpoint, STANDARD_DIRECTION};
 use crate::trace::patches::ExactPatches;
 use crate::trace::triangle::TriangleTest;
 use glam::Vec3;
@@ -41,13 +41,6 @@ pub const BUDGETS: [f64; 4] = [4.0, 2.0, 1.0, 0.5];
 
 /// The budget the picture shows.
 pub const PICTURE_BUDGET: f64 = 4.0;
-
-/// Where the teapot is seen from: the standard camera and two others.
-pub const CAMERAS: [(&str, Vec3); 3] = [
-    ("standard", STANDARD_DIRECTION),
-    ("left_low", Vec3::new(-1.0, 0.2, 0.5)),
-    ("high_back", Vec3::new(0.6, 1.4, -0.8)),
-];
 
 /// The view from camera `direction` at `width × height`, framing the teapot as chapter 10 does.
 pub fn view_from(direction: Vec3, width: u32, height: u32) -> Result<View> {
@@ -317,8 +310,8 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
     let standard = view_from(STANDARD_DIRECTION, w, h)?;
     let rows = budget_table(&standard, args.adaptive_px, args.samples)?;
     let mut cameras = Vec::new();
-    for &(name, direction) in &CAMERAS[1..] {
-        let view = view_from(direction, w, h)?;
+    for viewpoint in &Viewpoint::ALL[1..] {
+        let (name, view) = (viewpoint.name(), view_from(viewpoint.direction(), w, h)?);
         let mut planner = RatePlanner::new(view, ADAPTIVE_WEIGHTING);
         let mut n = 1;
         for &budget in &BUDGETS {

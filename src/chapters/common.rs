@@ -10,7 +10,7 @@ use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
 use crate::io::files::write_image;
 use crate::measure::adaptive_rates::{
-    adaptive_teapot, standard_view, RatePlanner, ADAPTIVE_WEIGHTING,
+    adaptive_teapot, standard_view, RatePlanner, View, ADAPTIVE_WEIGHTING,
 };
 use crate::measure::cost::elapsed_ms;
 use crate::render::film::render;
@@ -53,9 +53,12 @@ pub fn note_color(figures: &mut Figures, scene: &Scene) {
         .set("material_color_from", from);
 }
 
-/// `scene` with its mesh traced as `args` ask (`--geometry`, `--refine`).
-pub fn with_geometry(scene: Scene, args: &CommonArgs) -> Result<Scene> {
-    scene.with_geometry(args.geometry, args.refine)
+/// `scene` as `args` ask: its mesh traced as `--geometry` (and `--refine`) say, seen from
+/// `--view`.
+pub fn as_asked(scene: Scene, args: &CommonArgs) -> Result<Scene> {
+    Ok(scene
+        .with_geometry(args.geometry, args.refine)?
+        .seen_from(args.view))
 }
 
 /// `mesh` as `args` ask, for chapters that measure triangles themselves (4, 8, 9): refined and
@@ -74,12 +77,14 @@ pub fn curved_mesh(mesh: Mesh, args: &CommonArgs, chapter: &str) -> Result<Mesh>
     }
 }
 
-/// Records what the mesh was traced as: the geometry, the refinement (curved meshes only),
-/// the triangles traced (none on the exact surface) and the adaptive budget, if any.
+/// Records what the mesh was traced as and from where: the geometry, the refinement (curved
+/// meshes only), the triangles traced (none on the exact surface), the adaptive budget, if
+/// any, and the view.
 pub fn note_geometry(figures: &mut Figures, args: &CommonArgs, scene: &Scene) {
     let curved = args.geometry.curving().is_some();
     let traced = (!scene.world.is_exact()).then(|| scene.mesh().triangles.len());
     figures
+        .set("view", args.view)
         .set("geometry", args.geometry)
         .set("refine", curved.then_some(args.refine))
         .set("triangles_traced", traced)
@@ -108,7 +113,7 @@ pub fn load(args: &CommonArgs, default: (&str, u32)) -> Result<Mesh> {
 }
 
 /// The adaptive teapot `--adaptive DEG` (and `--adaptive-px`) ask for, planned at the
-/// standard camera and the chapter's image size, and its rates per patch.
+/// chapter's camera (`--view`) and image size, and its rates per patch.
 pub fn adaptive_mesh(args: &CommonArgs, default: &str, deg: f64) -> Result<(Mesh, Vec<Rates>)> {
     let name = args.mesh_or(default);
     if MeshName::parse(name)? != MeshName::Teapot {
@@ -116,7 +121,11 @@ pub fn adaptive_mesh(args: &CommonArgs, default: &str, deg: f64) -> Result<(Mesh
             "--adaptive: only the teapot has patches to tessellate adaptively, not '{name}'"
         )));
     }
-    let view = standard_view(args.width, args.height)?;
+    let standard = standard_view(args.width, args.height)?;
+    let view = View {
+        camera: standard.camera.orbit(args.view.direction()),
+        ..standard
+    };
     let mut planner = RatePlanner::new(view, ADAPTIVE_WEIGHTING);
     let (mesh, rates, step) = adaptive_teapot(&mut planner, deg, args.adaptive_px)?;
     eprintln!(

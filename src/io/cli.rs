@@ -3,13 +3,13 @@
 use crate::error::Result;
 use crate::io::files::image_format;
 use crate::measure::adaptive_rates::MIN_BUDGET_DEG;
+use crate::render::scene::Viewpoint;
 use crate::trace::world::Geometry;
 use clap::Parser;
 use std::path::PathBuf;
 
 /// `--width --height --out --mesh --tessellation --adaptive --adaptive-px --json --samples
-/// --geometry --refine`, shared
-/// by every chapter.
+/// --geometry --refine --view --export-obj`, shared by every chapter.
 #[derive(clap::Args, Debug, Clone)]
 pub struct CommonArgs {
     /// Image width in pixels (1 to 16384).
@@ -53,6 +53,10 @@ pub struct CommonArgs {
     /// (1 to 64).
     #[arg(long, default_value_t = DEFAULT_REFINE, value_parser = clap::value_parser!(u32).range(1..=64))]
     pub refine: u32,
+    /// Where the camera looks from: standard (in front, slightly right and above), left_low or
+    /// high_back; the framing is the same, and --adaptive plans for this view.
+    #[arg(long, value_enum, default_value_t = Viewpoint::Standard)]
+    pub view: Viewpoint,
     /// Also write the mesh the chapter traced (uniform, adaptive, or refined by --geometry
     /// phong|pn) with its shading normals, as a Wavefront OBJ that Blender, MeshLab and every
     /// chapter's --mesh read

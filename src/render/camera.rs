@@ -9,6 +9,8 @@ use glam::Vec3;
 pub struct Camera {
     /// The centre of projection.
     pub eye: Vec3,
+    /// The point looked at: what the camera orbits about when the view changes.
+    target: Vec3,
     forward: Vec3,
     right: Vec3,
     up: Vec3,
@@ -25,6 +27,7 @@ impl Camera {
         let up = right.cross(forward);
         Camera {
             eye,
+            target,
             forward,
             right,
             up,
@@ -36,15 +39,26 @@ impl Camera {
     /// the old eye: a small perturbation for tolerance tests.
     pub fn nudged(&self, offset: Vec3, pivot: f32) -> Self {
         let eye = self.eye + offset;
-        let forward = (self.eye + self.forward * pivot - eye).normalize();
+        let target = self.eye + self.forward * pivot;
+        let forward = (target - eye).normalize();
         let right = forward.cross(Vec3::Y).normalize();
         Camera {
             eye,
+            target,
             forward,
             right,
             up: right.cross(forward),
             tan_half_fov: self.tan_half_fov,
         }
+    }
+
+    /// The same camera moved around its target to look from `direction` (from the target
+    /// towards the eye), at the same distance: the framing is kept, the viewpoint changes.
+    pub fn orbit(&self, direction: Vec3) -> Self {
+        let distance = (self.eye - self.target).length();
+        let fov_deg = (self.tan_half_fov.atan() * 2.0).to_degrees();
+        let eye = self.target + direction.normalize() * distance;
+        Camera::look_at(eye, self.target, Vec3::Y, fov_deg)
     }
 
     /// Where `p` appears in the image (pixels, `y = 0` at the top), if it is in front of the

@@ -156,6 +156,18 @@ impl Scene {
         })
     }
 
+    /// The same scene seen from `view`: the camera orbits its target, keeping its distance,
+    /// so the framing holds; the standard view leaves the scene exactly as it was.
+    pub fn seen_from(self, view: Viewpoint) -> Scene {
+        match view {
+            Viewpoint::Standard => self,
+            other => Scene {
+                camera: self.camera.orbit(other.direction()),
+                ..self
+            },
+        }
+    }
+
     /// The same scene around another mesh (its hierarchy built anew), everything else kept.
     pub fn with_mesh(self, mesh: Mesh) -> Scene {
         Scene {
@@ -172,6 +184,45 @@ pub fn framing_camera(bounds: Bounds) -> Camera {
 
 /// Where the standard camera looks from, seen from the mesh's centre.
 pub const STANDARD_DIRECTION: Vec3 = Vec3::new(0.25, 0.5, 1.0);
+
+/// Where a chapter looks from (`--view`): the standard camera or one of two others that show
+/// what it hides (the spout's far side from low left, the lid and back from high behind).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum Viewpoint {
+    /// In front, slightly right and above.
+    #[default]
+    Standard,
+    /// From the left, low down.
+    #[value(name = "left_low")]
+    LeftLow,
+    /// From behind, high up.
+    #[value(name = "high_back")]
+    HighBack,
+}
+
+impl Viewpoint {
+    /// Every viewpoint, the standard one first.
+    pub const ALL: [Viewpoint; 3] = [Viewpoint::Standard, Viewpoint::LeftLow, Viewpoint::HighBack];
+
+    /// From the framed centre towards the eye.
+    pub fn direction(self) -> Vec3 {
+        match self {
+            Viewpoint::Standard => STANDARD_DIRECTION,
+            Viewpoint::LeftLow => Vec3::new(-1.0, 0.2, 0.5),
+            Viewpoint::HighBack => Vec3::new(0.6, 1.4, -0.8),
+        }
+    }
+
+    /// The name `--view` takes and the figures report.
+    pub fn name(self) -> &'static str {
+        match self {
+            Viewpoint::Standard => "standard",
+            Viewpoint::LeftLow => "left_low",
+            Viewpoint::HighBack => "high_back",
+        }
+    }
+}
 
 /// A camera framing a mesh with these bounds from `direction` (from the centre to the eye).
 pub fn framing_camera_from(bounds: Bounds, direction: Vec3) -> Camera {

@@ -477,3 +477,32 @@ fn budget_rungs_halve_every_four() {
     }
     assert_eq!(rung_deg(RUNGS - 1), MIN_BUDGET_DEG);
 }
+
+/// `--view` and chapter 11's cameras are one set of cameras: the standard scene seen from each
+/// viewpoint has the eye chapter 11 frames there, and a point lands on the same pixel.
+#[test]
+fn every_view_is_chapter_11s_camera() {
+    use smoothray::chapters::ch11_adaptive::view_from;
+    use smoothray::render::scene::{Scene, Viewpoint};
+    let mesh = teapot(8).unwrap();
+    let spout_tip = mesh.bounds().max;
+    for view in Viewpoint::ALL {
+        let ours = Scene::standard(mesh.clone()).seen_from(view).camera;
+        let chapter_11 = view_from(view.direction(), 64, 48).unwrap().camera;
+        assert!(
+            (ours.eye - chapter_11.eye).length() < 1e-4,
+            "{}: eye {} against {}",
+            view.name(),
+            ours.eye,
+            chapter_11.eye
+        );
+        let (a, b) = (
+            ours.project(spout_tip, 64, 48).unwrap(),
+            chapter_11.project(spout_tip, 64, 48).unwrap(),
+        );
+        assert!(
+            (a.0 - b.0).abs() < 1e-3 && (a.1 - b.1).abs() < 1e-3,
+            "{a:?} against {b:?}"
+        );
+    }
+}

@@ -180,6 +180,10 @@ fn help_lists_the_shared_flags() {
         "--json",
         "--geometry",
         "--refine",
+        "--adaptive",
+        "--samples",
+        "--view",
+        "--export-obj",
     ] {
         assert!(text.contains(flag), "--help lacks {flag}");
     }
@@ -822,4 +826,39 @@ fn export_obj_writes_the_traced_mesh_and_it_loads_back() {
         ),
         "not a mesh",
     );
+}
+
+/// `--view` moves the camera around the same framing: every view renders a different image,
+/// the figures say which view they were measured from (chapter 5's error follows the camera),
+/// and a view that does not exist is a one-line error naming the choices.
+#[test]
+fn view_moves_the_camera_and_the_measurement_follows() {
+    let mut images = Vec::new();
+    let mut p95 = Vec::new();
+    for view in ["standard", "left_low", "high_back"] {
+        let out = tmp(&format!("view_{view}.png"));
+        let size = [
+            "--width",
+            "48",
+            "--height",
+            "36",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        let v = run_json(CH05, &[&["--json", "--view", view][..], &size].concat());
+        assert_eq!(v["view"], view);
+        p95.push(v["accuracy"][2]["p95_deg"].as_f64().unwrap());
+        assert_eq!(v["accuracy"][2]["method"], "smooth_barycentric");
+        images.push(std::fs::read(&out).unwrap());
+    }
+    for i in 0..3 {
+        for j in i + 1..3 {
+            assert_ne!(
+                images[i], images[j],
+                "views {i} and {j} show the same image"
+            );
+            assert_ne!(p95[i], p95[j], "views {i} and {j} measured the same p95");
+        }
+    }
+    assert_one_line_error(&run(CH05, &["--view", "above"]), "high_back");
 }

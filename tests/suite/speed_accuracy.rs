@@ -6,6 +6,7 @@ use smoothray::chapters::ch07_speed_vs_accuracy::{
     SweepConfig, ADAPTIVE_METHOD,
 };
 use smoothray::measure::cost::median;
+use smoothray::render::scene::Viewpoint;
 
 /// A small sweep: the teapot at three tessellations, tiny images, one timed render each.
 fn small_sweep() -> Vec<Point> {
@@ -17,6 +18,7 @@ fn small_sweep() -> Vec<Point> {
         reps: 1,
         adaptive_budgets: Vec::new(),
         adaptive_px: None,
+        view: Viewpoint::Standard,
     })
     .unwrap()
 }
@@ -155,6 +157,7 @@ fn adaptive_rungs_meet_their_budgets_in_the_sweep() {
         reps: 1,
         adaptive_budgets: vec![4.0, 1.0],
         adaptive_px: None,
+        view: Viewpoint::Standard,
     })
     .unwrap();
     let adaptive: Vec<&Point> = points

@@ -84,7 +84,7 @@ pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
     let (w, h) = config.size;
     let mut points = Vec::new();
     for surface in &config.surfaces {
-        let reference_scene = reference_scene(surface)?;
+        let reference_scene = reference_scene(surface)?.seen_from(config.view);
         // The reference image is the exact surface's own timed render (its round comes first).
         let mut reference: Option<image::RgbImage> = None;
         let exact_mask = world_mask(&reference_scene.world, &reference_scene.camera, w, h);

@@ -1,6 +1,7 @@
 //! The report: `out/report.html`, a static page with every chapter's golden, current render,
 //! difference and FLIP map, metrics, and the figures, pictures and charts the tour left in
-//! `out/` (run the tour first for those). Open it in any browser; no server needed.
+//! `out/` (run the tour first for those); and the book in `out/book/`, each chapter's page with
+//! its comparisons and golden checks. Open either in any browser; no server needed.
 //!
 //! Run: `cargo run --release --bin report`
 //! `--check-screenshot PNG` instead checks that a browser's screenshot of the page is not
@@ -10,6 +11,7 @@ use clap::Parser;
 use smoothray::error::Error;
 use smoothray::io::cli;
 use smoothray::io::files::read_png;
+use smoothray::tools::book::{book_dir, write_book};
 use smoothray::tools::report::{distinct_colors, write_report};
 use std::path::PathBuf;
 
@@ -43,11 +45,11 @@ fn main() {
             return Ok(());
         }
         let report = write_report(&args.out)?;
+        let book = write_book(&book_dir(), &args.out, &report.goldens)?;
         if args.json {
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&report).unwrap_or_default()
-            );
+            let mut v = serde_json::to_value(&report).unwrap_or_default();
+            v["book_pages"] = book.iter().map(|p| p.display().to_string()).collect();
+            println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
         } else {
             let failing: Vec<_> = report.goldens.iter().filter(|g| !g.passes).collect();
             println!(
@@ -60,6 +62,13 @@ fn main() {
             for g in failing {
                 println!("  failing: {}", g.name);
             }
+            println!(
+                "book: {} pages, {}",
+                book.len(),
+                book.first()
+                    .map(|p| p.display().to_string())
+                    .unwrap_or_default()
+            );
         }
         Ok(())
     });

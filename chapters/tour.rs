@@ -51,7 +51,7 @@ fn main() {
             .unwrap_or_default();
         let report = write_report(&dir)?;
         // The book's pages, with this run's figures: out/book/index.html.
-        let book = write_book(&book_dir(), &dir)?;
+        let book = write_book(&book_dir(), &dir, &report.goldens)?;
         let book_page = book
             .first()
             .map(|p| p.display().to_string())

@@ -52,7 +52,7 @@ fn link(dir: &Path, path: &Path) -> String {
 }
 
 /// Every `.png` path among a chapter's figures (images, strips, charts), in order.
-fn pictures(figures: &Value) -> Vec<PathBuf> {
+pub fn pictures(figures: &Value) -> Vec<PathBuf> {
     let mut out = Vec::new();
     let mut visit = |v: &Value| {
         if let Some(s) = v.as_str().filter(|s| s.ends_with(".png")) {

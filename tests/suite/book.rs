@@ -125,7 +125,8 @@ fn every_chapter_has_a_page_and_every_link_resolves() {
 
 /// The book builds as HTML with nothing but the crate: every page SUMMARY.md lists, its code
 /// included from the source (the text of the anchored function is in the page, the include
-/// directive is not), a chapter's figures from its JSON; and a missing anchor stops the build
+/// directive is not), a chapter's figures from its JSON (every row's value is the JSON's),
+/// this run's images compared and its goldens' checks; and a missing anchor stops the build
 /// with an error that names it.
 #[test]
 fn the_book_builds_as_html_with_its_code_and_figures() {
@@ -134,10 +135,33 @@ fn the_book_builds_as_html_with_its_code_and_figures() {
     std::fs::create_dir_all(&out).unwrap();
     std::fs::write(
         out.join("ch09_stability.json"),
-        r#"{"chapter": "ch09_stability", "watertight_leaks": 0, "moller_trumbore_near_leaks": 10837}"#,
+        r#"{"chapter": "ch09_stability", "watertight_leaks": 0, "moller_trumbore_near_leaks": 10837,
+            "near_outside_percent": 4.8165, "watertight": true}"#,
     )
     .unwrap();
-    let pages = write_book(&book_dir(), &out).unwrap();
+    // Two of this run's images and one golden's pair: chapter 5's page compares them.
+    let tiny = image::RgbImage::from_pixel(4, 3, image::Rgb([200, 60, 40]));
+    std::fs::create_dir_all(out.join("report")).unwrap();
+    for file in [
+        "ch02_flat_shading.png",
+        "ch05_smooth_shading.png",
+        "report/ch05_smooth_shading_golden.png",
+        "report/ch05_smooth_shading_current.png",
+    ] {
+        tiny.save(out.join(file)).unwrap();
+    }
+    let checked = smoothray::tools::report::GoldenRow {
+        name: "ch05_smooth_shading".into(),
+        metrics: Some(smoothray::measure::image_diff::Metrics {
+            ssim: 0.98765,
+            rms: 0.0,
+            max_channel_diff: 0,
+            changed_fraction: 0.0,
+            flip_mean: 0.0,
+        }),
+        passes: true,
+    };
+    let pages = write_book(&book_dir(), &out, &[checked]).unwrap();
     assert_eq!(pages.len(), summary(&book_dir()).unwrap().len());
     let read = |name: &str| std::fs::read_to_string(out.join("book").join(name)).unwrap();
     let ch01 = read("ch01_cross_product.html");
@@ -150,9 +174,34 @@ fn the_book_builds_as_html_with_its_code_and_figures() {
         "{ch01}"
     );
     let ch09 = read("ch09_stability.html");
+    assert!(ch09.contains("This run's figures"), "{ch09}");
+    let shown = figure_rows(&ch09);
+    assert_eq!(
+        shown,
+        [
+            ("chapter", "ch09_stability"),
+            ("watertight_leaks", "0"),
+            ("moller_trumbore_near_leaks", "10837"),
+            ("near_outside_percent", "4.8165"),
+            ("watertight", "true"),
+        ]
+        .map(|(k, v)| (k.to_owned(), v.to_owned())),
+        "every figure of the JSON, in its order, with its value"
+    );
+    let ch05 = read("ch05_smooth_shading.html");
     assert!(
-        ch09.contains("This run's figures") && ch09.contains("10837"),
-        "{ch09}"
+        ch05.contains("class=\"slider\"") && ch05.contains("flat (chapter 2)"),
+        "flat against smooth, labelled: {ch05}"
+    );
+    assert!(
+        ch05.contains("Checked against its goldens")
+            && ch05.contains("0.98765")
+            && ch05.contains("data-labels=\"golden|this run\""),
+        "the golden's check, with its metrics: {ch05}"
+    );
+    assert!(
+        !read("ch04_uv_vs_barycentric.html").contains("class=\"flip\""),
+        "no flip where this run wrote no images"
     );
     assert!(read("index.html").contains("<nav>"));
     let page = book_dir().join("ch01_cross_product.md");
@@ -163,6 +212,28 @@ fn the_book_builds_as_html_with_its_code_and_figures() {
         err.contains("no anchor 'gone'") && err.contains("normals.rs"),
         "{err}"
     );
+}
+
+/// The (JSON key, value) of each row of a page's figures table.
+fn figure_rows(page: &str) -> Vec<(String, String)> {
+    let table = page
+        .split("<table class=\"figures\">")
+        .nth(1)
+        .and_then(|t| t.split("</table>").next())
+        .unwrap_or("");
+    table
+        .split("<tr><td>")
+        .skip(1)
+        .filter_map(|row| {
+            let cells: Vec<&str> = row.split("</td><td>").collect();
+            let key = cells
+                .get(2)?
+                .split("</code>")
+                .next()?
+                .trim_start_matches("<code>");
+            Some((key.to_owned(), cells.get(1)?.to_string()))
+        })
+        .collect()
 }
 
 /// Figures are shown by the names a person would say, with their units.

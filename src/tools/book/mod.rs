@@ -3,8 +3,11 @@
 //! between `// ANCHOR: anchor` and `// ANCHOR_END: anchor`, and each chapter page followed by
 //! this run's figures from `out/<chapter>.json`. A missing anchor is an error, not a gap.
 
+mod widgets;
+
 use crate::error::{Error, Result};
 use crate::io::files::write_atomic;
+use crate::tools::report::GoldenRow;
 use pulldown_cmark::{html, Options, Parser};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -163,8 +166,9 @@ fn escape(s: &str) -> String {
 }
 
 /// Writes the book's pages as HTML into `out/book/` (`out` being the tour's folder, where each
-/// chapter's `<name>.json` is read from), `index.html` first; returns the pages written.
-pub fn write_book(book: &Path, out: &Path) -> Result<Vec<PathBuf>> {
+/// chapter's `<name>.json` is read from), `index.html` first; returns the pages written. Each
+/// chapter page gains its comparisons and, from the report's `goldens`, its golden checks.
+pub fn write_book(book: &Path, out: &Path, goldens: &[GoldenRow]) -> Result<Vec<PathBuf>> {
     let pages = summary(book)?;
     let dir = out.join("book");
     let nav: String = pages
@@ -192,8 +196,17 @@ pub fn write_book(book: &Path, out: &Path) -> Result<Vec<PathBuf>> {
         if let Ok(json) = std::fs::read_to_string(out.join(format!("{stem}.json"))) {
             if let Ok(v) = serde_json::from_str::<Value>(&json) {
                 body.push_str(&figures_table(&v));
+                body.push_str(&widgets::pictures_html(&v, stem, out));
             }
         }
+        let compared: String = widgets::pairs(stem)
+            .iter()
+            .map(|p| widgets::pair_html(p, out))
+            .collect();
+        if !compared.is_empty() {
+            body.push_str(&format!("<h2>Compare</h2>\n{compared}"));
+        }
+        body.push_str(&widgets::golden_checks(stem, goldens, out));
         let name = if stem == "introduction" {
             "index"
         } else {
@@ -202,9 +215,11 @@ pub fn write_book(book: &Path, out: &Path) -> Result<Vec<PathBuf>> {
         let path = dir.join(format!("{name}.html"));
         let html = format!(
             "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
-             <title>{} — smoothray</title><style>{STYLE}</style></head>\n<body>\
-             <nav><ol>\n{nav}</ol></nav>\n<main>\n{body}</main></body></html>\n",
-            escape(title)
+             <title>{} — smoothray</title><style>{STYLE}{}</style></head>\n<body>\
+             <nav><ol>\n{nav}</ol></nav>\n<main>\n{body}</main><script>{}</script></body></html>\n",
+            escape(title),
+            widgets::STYLE,
+            widgets::SCRIPT
         );
         write_atomic(&path, html.as_bytes())?;
         written.push(path);

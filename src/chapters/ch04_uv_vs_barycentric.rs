@@ -75,7 +75,7 @@ pub fn difference_map(scene: &Scene, width: u32, height: u32) -> (Vec<Option<f32
 /// Chapter 4's picture of a smooth scene: the heatmap of the two normals' difference.
 pub fn heatmap_picture(scene: &Scene, width: u32, height: u32) -> RgbImage {
     let (map, _) = difference_map(scene, width, height);
-    heatmap(&map, width, height, HEATMAP_MAX_DEG)
+    heatmap(&map, width, height, HEATMAP_MAX_DEG, "°")
 }
 
 /// The teapot's heatmap at the golden size.
@@ -177,7 +177,7 @@ pub fn run(args: &CommonArgs) -> Result<Figures> {
     let path = args.out_path("ch04_uv_vs_barycentric");
     write_image(
         &path,
-        &heatmap(&map, args.width, args.height, HEATMAP_MAX_DEG),
+        &heatmap(&map, args.width, args.height, HEATMAP_MAX_DEG, "°"),
     )?;
     let right = smooth(shapes::right_angle_cylinder(
         args.tessellation_or(DEFAULT_MESH.1),

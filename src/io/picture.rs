@@ -1,14 +1,19 @@
 //! Pictures of figures: heatmaps with a legend, and labelled images side by side.
 
-use crate::io::label::labelled;
+use crate::io::label::{labelled, text_at};
 use image::{Rgb, RgbImage};
 
-/// Height of the legend strip under a heatmap, in pixels.
-pub const LEGEND_HEIGHT: u32 = 14;
+/// Height of the legend strip under a heatmap, in pixels: the colour ramp, then its ticks.
+pub const LEGEND_HEIGHT: u32 = RAMP_HEIGHT + 2 + LEGEND_TEXT_PX as u32 + 3;
+/// The colour ramp's height in the legend.
+const RAMP_HEIGHT: u32 = 6;
+/// The legend's text height, in pixels.
+const LEGEND_TEXT_PX: f32 = 11.0;
 
-/// A heatmap of per-pixel values from 0 to `max` (black = 0, then blue, yellow, red = `max`;
-/// `None` is a dark grey background), with a legend strip marked at 0, ¼, ½, ¾ and all of `max`.
-pub fn heatmap(values: &[Option<f32>], width: u32, height: u32, max: f32) -> RgbImage {
+/// A heatmap of per-pixel values from 0 to `max` in `unit` (black = 0, then blue, yellow,
+/// red = `max`; `None` is a dark grey background), with a legend strip marked at 0, ¼, ½, ¾
+/// and all of `max`, the last mark carrying the unit ("10°", "255 levels").
+pub fn heatmap(values: &[Option<f32>], width: u32, height: u32, max: f32, unit: &str) -> RgbImage {
     let mut out = RgbImage::from_pixel(width, height + LEGEND_HEIGHT, Rgb([0, 0, 0]));
     for (i, v) in values.iter().enumerate().take((width * height) as usize) {
         let (x, y) = (i as u32 % width, i as u32 / width);
@@ -17,23 +22,28 @@ pub fn heatmap(values: &[Option<f32>], width: u32, height: u32, max: f32) -> Rgb
     }
     for x in 0..width {
         let t = x as f32 / width.saturating_sub(1).max(1) as f32;
-        for y in height..height + 6 {
+        for y in height..height + RAMP_HEIGHT {
             out.put_pixel(x, y, heat(t));
         }
     }
     for quarter in 0..=4u32 {
         let x = quarter * width.saturating_sub(1) / 4;
         let value = max * quarter as f32 / 4.0;
-        let label = if value.fract() == 0.0 {
+        let mut label = if value.fract() == 0.0 {
             format!("{value}")
         } else {
             format!("{value:.1}")
         };
-        let label_width = label.len() as u32 * 4;
-        let left = x
-            .saturating_sub(label_width / 2)
-            .min(width.saturating_sub(label_width));
-        draw_text(&mut out, left, height + 8, &label);
+        if quarter == 4 {
+            label.push_str(unit);
+        }
+        text_at(
+            &mut out,
+            x,
+            height + RAMP_HEIGHT + 1,
+            &label,
+            LEGEND_TEXT_PX,
+        );
     }
     out
 }
@@ -53,42 +63,6 @@ pub fn heat(t: f32) -> Rgb<u8> {
     let ((t0, c0), (t1, c1)) = (stops[k], stops[k + 1]);
     let f = (t - t0) / (t1 - t0);
     Rgb(std::array::from_fn(|i| (c0[i] + (c1[i] - c0[i]) * f) as u8))
-}
-
-/// Draws digits and '.' in a 3×5 pixel font, white, at (x, y); other characters are skipped.
-pub fn draw_text(img: &mut RgbImage, x: u32, y: u32, text: &str) {
-    const DIGITS: [u16; 10] = [
-        0b111_101_101_101_111,
-        0b010_110_010_010_111,
-        0b111_001_111_100_111,
-        0b111_001_111_001_111,
-        0b101_101_111_001_001,
-        0b111_100_111_001_111,
-        0b111_100_111_101_111,
-        0b111_001_001_001_001,
-        0b111_101_111_101_111,
-        0b111_101_111_001_111,
-    ];
-    const DOT: u16 = 0b000_000_000_000_010;
-    for (k, ch) in text.chars().enumerate() {
-        let glyph = match ch {
-            '.' => DOT,
-            c => match c.to_digit(10) {
-                Some(d) => DIGITS[d as usize],
-                None => continue,
-            },
-        };
-        for row in 0..5 {
-            for col in 0..3 {
-                if glyph >> (14 - (row * 3 + col)) & 1 == 1 {
-                    let (px, py) = (x + k as u32 * 4 + col, y + row);
-                    if px < img.width() && py < img.height() {
-                        img.put_pixel(px, py, Rgb([255, 255, 255]));
-                    }
-                }
-            }
-        }
-    }
 }
 
 /// Panels placed left to right with a 4-pixel gap, top-aligned on black, each with its label
@@ -119,7 +93,7 @@ pub fn difference_heatmap(a: &RgbImage, b: &RgbImage) -> RgbImage {
             )
         })
         .collect();
-    heatmap(&values, a.width(), a.height(), 255.0)
+    heatmap(&values, a.width(), a.height(), 255.0, " levels")
 }
 
 /// FLIP's error map in its magma colours, as FLIP's own tool shows it.

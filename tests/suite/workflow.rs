@@ -204,3 +204,42 @@ fn the_report_links_only_images_that_exist() {
     assert!(report.goldens.iter().all(|g| g.passes));
     assert!(html.contains("data") && html.contains("imagesBroken"));
 }
+
+/// A heatmap's legend reads: under the colour ramp, its five ticks are drawn in the embedded
+/// DejaVu Sans (white glyphs in the tick rows, at both ends), and the last carries the unit.
+#[test]
+fn heatmap_legends_have_ticks_and_a_unit() {
+    use smoothray::io::picture::{heatmap, LEGEND_HEIGHT};
+    let (w, h) = (120, 10);
+    let values = vec![Some(1.0f32); (w * h) as usize];
+    let plain = heatmap(&values, w, h, 8.0, "");
+    let degrees = heatmap(&values, w, h, 8.0, "°");
+    assert_eq!(plain.height(), h + LEGEND_HEIGHT);
+    let lit = |img: &image::RgbImage, xs: std::ops::Range<u32>| {
+        xs.flat_map(|x| (h + 7..h + LEGEND_HEIGHT).map(move |y| (x, y)))
+            .filter(|&(x, y)| img.get_pixel(x, y).0.iter().all(|&c| c > 200))
+            .count()
+    };
+    assert!(lit(&plain, 0..10) > 3, "the tick '0' at the left end");
+    assert!(lit(&plain, w - 10..w) > 3, "the tick '8' at the right end");
+    let legend = |img: &image::RgbImage, xs: std::ops::Range<u32>| {
+        xs.flat_map(|x| (h..h + LEGEND_HEIGHT).map(move |y| img.get_pixel(x, y).0))
+            .collect::<Vec<_>>()
+    };
+    assert_ne!(
+        legend(&plain, w - 16..w),
+        legend(&degrees, w - 16..w),
+        "the unit after the last tick"
+    );
+    assert_eq!(
+        legend(&plain, 0..w - 30),
+        legend(&degrees, 0..w - 30),
+        "only the last tick carries the unit"
+    );
+    let first_rows = |img: &image::RgbImage| img.as_raw()[..(w * (h + 6) * 3) as usize].to_vec();
+    assert_eq!(
+        first_rows(&plain),
+        first_rows(&degrees),
+        "the unit changes only the ticks"
+    );
+}

@@ -30,7 +30,6 @@ use std::time::Instant;
 mod cost;
 mod picture;
 mod tables;
-use cost::ns_per_primary_ray;
 pub use cost::{exact_figures, ExactFigures};
 pub use picture::{marked_panel, strip};
 pub use tables::{table, table_text};
@@ -177,7 +176,8 @@ pub struct Row {
     pub terminator_percent: f64,
     /// Time to refine and build the hierarchy (or the patches' quadtrees), in milliseconds.
     pub build_ms: f64,
-    /// Time per primary ray (pixel centres, median of `TIMING_REPS` passes), in nanoseconds.
+    /// Time per primary ray (pixel centres), in nanoseconds: the median of `TIMING_ROUNDS`
+    /// rounds, each timing every row of its table once.
     pub ns_per_ray: f64,
     /// Bytes the tracer holds (BVH nodes or quadtrees; not the mesh).
     pub tracer_bytes: usize,
@@ -219,21 +219,22 @@ pub fn adaptive_rows(
     let mut planner = RatePlanner::new(view, ADAPTIVE_WEIGHTING);
     // The rates only: each rung builds its own mesh, timed, as the uniform rows do.
     let (rates, _) = adaptive_rates(&mut planner, budget_deg, px)?;
-    RUNGS
-        .into_iter()
-        .map(|rung| {
-            let start = Instant::now();
-            let mesh = teapot_adaptive(&rates)?;
-            let scene = rung_scene_on(reference, rung, mesh, ADAPTIVE_WEIGHTING, refine)?;
-            let build_ms = elapsed_ms(start);
-            Ok(Row {
-                build_ms,
-                tessellation: None,
-                adaptive_deg: Some(budget_deg),
-                ..measure(&scene, rung, 0, refine, &exact, size)
-            })
-        })
-        .collect()
+    let (mut rows, mut scenes) = (Vec::new(), Vec::new());
+    for rung in RUNGS {
+        let start = Instant::now();
+        let mesh = teapot_adaptive(&rates)?;
+        let scene = rung_scene_on(reference, rung, mesh, ADAPTIVE_WEIGHTING, refine)?;
+        let build_ms = elapsed_ms(start);
+        rows.push(Row {
+            build_ms,
+            tessellation: None,
+            adaptive_deg: Some(budget_deg),
+            ..measure(&scene, rung, 0, refine, &exact, size)
+        });
+        scenes.push(scene);
+    }
+    cost::time_interleaved(&mut rows, &scenes, size);
+    Ok(rows)
 }
 
 /// Measures `scene` (rung `rung` at tessellation `n`) against the exact surface.
@@ -267,7 +268,7 @@ fn measure(scene: &Scene, rung: Rung, n: u32, refine: u32, truth: &Truth, size: 
         max_deg: round(normals.max_deg, 4),
         terminator_percent: terminator.blocked_percent,
         build_ms: 0.0,
-        ns_per_ray: ns_per_primary_ray(scene, size),
+        ns_per_ray: 0.0, // Timed with its neighbours afterwards (`cost::time_interleaved`).
         tracer_bytes: scene.world.tracer_bytes(),
     }
 }

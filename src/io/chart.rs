@@ -98,7 +98,8 @@ pub fn write_chart(chart: &Chart, png: &Path) -> Result<()> {
     write_atomic(&png.with_extension("svg"), svg.as_bytes())
 }
 
-/// The smallest and largest positive finite values, widened to whole decades' edges.
+/// The smallest and largest positive finite values, widened to whole decades, so each axis
+/// runs from one power of ten to another.
 fn log_range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     let (lo, hi) = values
         .filter(|v| v.is_finite() && *v > 0.0)
@@ -108,12 +109,27 @@ fn log_range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     if !lo.is_finite() {
         return 0.1..10.0;
     }
-    let (lo, hi) = (lo / 1.5, hi * 1.5);
-    if hi / lo < 10.0 {
-        (lo / 2.0)..(hi * 2.0)
+    let lo = 10f64.powf((lo / 1.2).log10().floor());
+    let hi = 10f64.powf((hi * 1.2).log10().ceil());
+    lo..hi
+}
+
+/// The labelled ticks of a log axis over `range`: every power of ten in it, and 2 and 5 times
+/// each when the axis spans three decades or fewer (so a narrow axis still reads).
+pub fn log_ticks(range: &std::ops::Range<f64>) -> Vec<f64> {
+    let (first, last) = (
+        range.start.log10().floor() as i32,
+        range.end.log10().ceil() as i32,
+    );
+    let steps: &[f64] = if last - first <= 3 {
+        &[1.0, 2.0, 5.0]
     } else {
-        lo..hi
-    }
+        &[1.0]
+    };
+    (first..=last)
+        .flat_map(|d| steps.iter().map(move |m| m * 10f64.powi(d)))
+        .filter(|v| *v >= range.start * (1.0 - 1e-9) && *v <= range.end * (1.0 + 1e-9))
+        .collect()
 }
 
 fn draw<DB: DrawingBackend>(
@@ -136,7 +152,10 @@ fn draw<DB: DrawingBackend>(
         .margin(16)
         .x_label_area_size(48)
         .y_label_area_size(72)
-        .build_cartesian_2d(xs.log_scale(), ys.log_scale())
+        .build_cartesian_2d(
+            xs.clone().log_scale().with_key_points(log_ticks(&xs)),
+            ys.clone().log_scale().with_key_points(log_ticks(&ys)),
+        )
         .map_err(e)?;
     c.configure_mesh()
         .x_desc(&chart.x_label)

@@ -243,3 +243,24 @@ fn heatmap_legends_have_ticks_and_a_unit() {
         "the unit changes only the ticks"
     );
 }
+
+/// Log axes are labelled at every power of ten they span, and at 2 and 5 times each when they
+/// span three decades or fewer, so a narrow axis (chapter 10's 30–70 ns) still has ticks.
+#[test]
+fn log_axes_are_labelled_at_every_decade() {
+    use smoothray::io::chart::log_ticks;
+    assert_eq!(log_ticks(&(10.0..100.0)), vec![10.0, 20.0, 50.0, 100.0]);
+    let three_decades = log_ticks(&(0.1..100.0));
+    assert_eq!(three_decades.len(), 10, "{three_decades:?}");
+    assert!([0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0]
+        .iter()
+        .zip(&three_decades)
+        .all(|(a, b)| (a - b).abs() < 1e-12 * a));
+    assert_eq!(
+        log_ticks(&(0.1..1000.0)).len(),
+        5,
+        "four decades: powers of ten only"
+    );
+    let wide = log_ticks(&(1.0..1e6));
+    assert_eq!(wide, (0..=6).map(|d| 10f64.powi(d)).collect::<Vec<_>>());
+}

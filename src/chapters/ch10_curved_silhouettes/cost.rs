@@ -1,28 +1,54 @@
 //! What the exact surface costs beside the meshes (chapter 10): time per primary ray, timed
 //! alternately with the n = 8 mesh; memory; and the stability counts.
 
-use super::{round, rung_scene, RUNGS, STABILITY_OFFSETS, TIMING_REPS};
+use super::{round, rung_scene, Row, RUNGS, STABILITY_OFFSETS, TIMING_REPS};
 use crate::error::Result;
 use crate::geometry::teapot::teapot_patches;
-use crate::measure::cost::{median, median_time};
+use crate::measure::cost::median;
 use crate::measure::exact_stability::{aimed_ray_counts, StabilityCounts};
 use crate::render::scene::Scene;
 
-/// Nanoseconds per primary ray through the pixel centres, nearest hit only.
-pub(super) fn ns_per_primary_ray(scene: &Scene, (w, h): (u32, u32)) -> f64 {
+/// Nanoseconds per primary ray through the pixel centres, nearest hit only: the median of
+/// `TIMING_REPS` passes.
+pub(super) fn ns_per_primary_ray(scene: &Scene, size: (u32, u32)) -> f64 {
+    let mut passes: Vec<f64> = (0..TIMING_REPS).map(|_| ns_per_pass(scene, size)).collect();
+    round(median(&mut passes), 1)
+}
+
+/// Rounds of the table's timing: each round times every scene once, in order.
+pub const TIMING_ROUNDS: usize = 7;
+
+/// Sets each row's `ns_per_ray` to the median over `TIMING_ROUNDS` interleaved rounds of its
+/// scene's time per primary ray (one pass per scene per round): a shared machine's slow
+/// moments fall on every scene alike, so neighbouring points of the chart keep their order.
+pub(super) fn time_interleaved(rows: &mut [Row], scenes: &[Scene], size: (u32, u32)) {
+    let mut times = vec![Vec::with_capacity(TIMING_ROUNDS); scenes.len()];
+    for _ in 0..TIMING_ROUNDS {
+        for (scene, t) in scenes.iter().zip(&mut times) {
+            t.push(ns_per_pass(scene, size));
+        }
+    }
+    for (row, t) in rows.iter_mut().zip(&mut times) {
+        row.ns_per_ray = round(median(t), 1);
+    }
+}
+
+/// One pass of primary rays through the pixel centres, nearest hit only: nanoseconds per ray.
+fn ns_per_pass(scene: &Scene, (w, h): (u32, u32)) -> f64 {
     let rays: Vec<_> = (0..w * h)
         .map(|p| {
             let (x, y) = ((p % w) as f32 + 0.5, (p / w) as f32 + 0.5);
             scene.camera.ray(x, y, w, h)
         })
         .collect();
-    let (seconds, hits) = median_time(TIMING_REPS, || {
-        rays.iter()
-            .filter(|r| scene.world.intersect(r, 0.0, f32::INFINITY, None).is_some())
-            .count()
-    });
+    let start = std::time::Instant::now();
+    let hits = rays
+        .iter()
+        .filter(|r| scene.world.intersect(r, 0.0, f32::INFINITY, None).is_some())
+        .count();
+    let seconds = start.elapsed().as_secs_f64();
     std::hint::black_box(hits);
-    round(seconds * 1e9 / rays.len().max(1) as f64, 1)
+    seconds * 1e9 / rays.len().max(1) as f64
 }
 
 /// The exact intersector's figures: cost, memory and the stability counts.

@@ -1,6 +1,7 @@
 //! Chapter 10's table: every rung at every tessellation, then the exact surface, measured
 //! against the exact render; and its text form.
 
+use super::cost::time_interleaved;
 use super::{measure, rung_scene, Row, Rung, Truth, FRAMING_TESSELLATION, RUNGS};
 use crate::error::Result;
 use crate::measure::cost::elapsed_ms;
@@ -8,7 +9,8 @@ use crate::render::scene::Scene;
 use std::time::Instant;
 
 /// The table: every rung at every tessellation in `tessellations`, then the exact surface, all
-/// framed and measured against `reference` (`reference_scene`).
+/// framed and measured against `reference` (`reference_scene`), and timed in interleaved
+/// rounds.
 pub fn table(
     reference: &Scene,
     tessellations: &[u32],
@@ -16,7 +18,7 @@ pub fn table(
     size: (u32, u32),
 ) -> Result<Vec<Row>> {
     let exact = Truth::of(reference, size);
-    let mut rows = Vec::new();
+    let (mut rows, mut scenes) = (Vec::new(), Vec::new());
     for &n in tessellations {
         for rung in RUNGS {
             let start = Instant::now();
@@ -26,6 +28,7 @@ pub fn table(
                 build_ms,
                 ..measure(&scene, rung, n, refine, &exact, size)
             });
+            scenes.push(scene);
         }
     }
     let start = Instant::now();
@@ -42,6 +45,8 @@ pub fn table(
             size,
         )
     });
+    scenes.push(scene);
+    time_interleaved(&mut rows, &scenes, size);
     Ok(rows)
 }
 

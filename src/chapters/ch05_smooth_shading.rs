@@ -1,9 +1,9 @@
 //! Chapter 5 — smooth shading: interpolated vertex normals, compared with flat shading and
 //! measured against the exact surface normal at every hit.
 
-use super::common::{as_asked, load, note_color, note_geometry, DEFAULT_MESH};
+use super::common::{as_asked, load_shaded, note_color, note_geometry, DEFAULT_MESH};
 use super::goldens::{golden_render, golden_teapot, Golden, TOLERANCE};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::Weighting;
 use crate::io::cli::CommonArgs;
@@ -105,7 +105,14 @@ pub fn run(
     interpolation: Interpolation,
 ) -> Result<Figures> {
     let mut f = Figures::new("ch05_smooth_shading");
-    let mesh = load(args, DEFAULT_MESH)?;
+    if args.adaptive.is_some() && interpolation != Interpolation::Barycentric {
+        return Err(Error::new(
+            "--adaptive plans for barycentric interpolation; --uv article is the tutorial's \
+             method, measured beside it in every run (leave out --uv)",
+        ));
+    }
+    // The plan assumes this chapter's weighting, so the budget holds in its own figures.
+    let mesh = load_shaded(args, DEFAULT_MESH, weighting)?;
     let smooth = as_asked(scene(mesh, weighting, interpolation), args)?;
     // The flat scene is the same scene (and hierarchy) without the corner normals: chapter 2's.
     let flat = Scene {

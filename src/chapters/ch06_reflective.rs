@@ -57,8 +57,8 @@ pub fn scene(mesh: Mesh, smooth: bool, reflectance: f32, depth: u32) -> Scene {
         ..Phong::CHROME
     };
     scene.integrator.max_depth = depth;
-    scene.props.spheres = props(scene.mesh().bounds());
-    let mut framed = scene.mesh().bounds();
+    scene.props.spheres = props(scene.mesh().framing_bounds());
+    let mut framed = scene.mesh().framing_bounds();
     for s in &scene.props.spheres {
         framed.min = framed.min.min(s.center - s.radius);
         framed.max = framed.max.max(s.center + s.radius);
@@ -95,7 +95,7 @@ pub fn props(bounds: Bounds) -> Vec<Sphere> {
 /// shadow terminator runs down the middle of the body as the camera sees it.
 pub fn terminator_scene(mesh: Mesh, terminator: Terminator) -> Scene {
     let mut scene = Scene::smooth(mesh, Weighting::Area, None, Interpolation::Barycentric);
-    let bounds = scene.mesh().bounds();
+    let bounds = scene.mesh().framing_bounds();
     let radius = bounds.extent().length() * 0.5;
     scene.lights = vec![Light {
         position: bounds.center() + Vec3::new(-4.0, 1.5, 1.0) * radius,

@@ -4,7 +4,10 @@
 //! n that meets the same budget. Rates come from `measure::adaptive_rates`; the crack-free
 //! mesh from `geometry::adaptive`.
 
+mod baseline;
 pub mod picture;
+pub use baseline::{coarsest_uniform, folds, BestUniform, UniformSearch};
+pub use picture::wire_pair;
 mod tables;
 
 use tables::pixel_bound_rows;
@@ -13,14 +16,13 @@ pub use tables::{camera_table, pixel_bound_table, table};
 use super::goldens::{Golden, GOLDEN_SAMPLES, GOLDEN_SIZE, TOLERANCE};
 use crate::chapters::ch09_stability::{leak_row, TRANSFORMS};
 use crate::error::{Error, Result};
-use crate::geometry::adaptive::{teapot_adaptive, Rates, MAX_RATE};
+use crate::geometry::adaptive::{teapot_adaptive, Rates};
 use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::vertex_normals;
 use crate::geometry::teapot::{part_of_patch, teapot};
 use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
 use crate::io::files::write_image;
-use crate::io::picture::side_by_side;
 use crate::measure::adaptive_rates::{
     adaptive_rates, adaptive_teapot, patch_errors, shaded_scene, RatePlanner, View,
     ADAPTIVE_WEIGHTING, FRAMING_TESSELLATION,
@@ -44,7 +46,7 @@ pub const PICTURE_BUDGET: f64 = 4.0;
 
 /// The view from camera `direction` at `width × height`, framing the teapot as chapter 10 does.
 pub fn view_from(direction: Vec3, width: u32, height: u32) -> Result<View> {
-    let bounds = teapot(FRAMING_TESSELLATION)?.bounds();
+    let bounds = teapot(FRAMING_TESSELLATION)?.framing_bounds();
     Ok(View {
         camera: framing_camera_from(bounds, direction),
         width,
@@ -135,30 +137,22 @@ fn measure_mesh(
     Ok((figures, scene))
 }
 
-/// The coarsest uniform n from `from` up whose measured p95 meets `budget` at `view`.
-pub fn coarsest_uniform(budget: f64, view: &View, from: u32) -> Result<u32> {
-    (from.max(1)..=MAX_RATE)
-        .find(|&n| {
-            crate::measure::adaptive_rates::measure(
-                &vec![Rates { u: n, v: n }; 32],
-                view,
-                ADAPTIVE_WEIGHTING,
-            )
-            .is_ok_and(|m| m.p95_deg <= budget)
-        })
-        .ok_or_else(|| Error::new(format!("no uniform n up to {MAX_RATE} meets {budget}°")))
-}
-
 /// One budget's comparison.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct BudgetRow {
     /// The budget on the p95, in degrees.
     pub budget_deg: f64,
-    /// The coarsest uniform mesh meeting it.
+    /// The coarsest uniform mesh meeting it with the plan's weighting.
     pub uniform: MeshFigures,
+    /// The best uniform mesh meeting it under any weighting: the baseline.
+    pub best_uniform: BestUniform,
+    /// The best uniform mesh's triangles per adaptive triangle.
+    pub ratio_to_best_uniform: f64,
     /// The adaptive mesh for it.
     pub adaptive: AdaptiveFigures,
-    /// Uniform triangles per adaptive triangle.
+    /// Adaptive triangles whose face is turned more than 90° from the surface.
+    pub folds: usize,
+    /// Uniform triangles (the plan's weighting) per adaptive triangle.
     pub triangle_ratio: f64,
     /// The adaptive mesh with the screen-space bound as well (`--adaptive-px`).
     pub pixel_bound: PixelBoundFigures,
@@ -205,15 +199,17 @@ pub fn budget_table(view: &View, px: Option<f64>, samples: u32) -> Result<Vec<Bu
     let mut planner = RatePlanner::new(*view, ADAPTIVE_WEIGHTING);
     let mut plan_ms = elapsed_ms(start);
     let mut rows = Vec::new();
-    let mut n = 1;
+    let (mut n, mut search) = (1, UniformSearch::new());
     for &budget in &BUDGETS {
         eprintln!("chapter 11: {budget}° at {}×{}", view.width, view.height);
-        n = coarsest_uniform(budget, view, n)?;
+        n = coarsest_uniform(budget, view, n, ADAPTIVE_WEIGHTING)?.0;
+        let best_uniform = search.best(budget, view)?;
         let (uniform, _) = measure_mesh(|| teapot(n), Some(n), view, &exact, samples)?;
         let start = Instant::now();
         let (rates, step) = adaptive_rates(&mut planner, budget, px)?;
         plan_ms += elapsed_ms(start);
-        let (adaptive, _) = measure_mesh(|| teapot_adaptive(&rates), None, view, &exact, samples)?;
+        let (adaptive, adaptive_scene) =
+            measure_mesh(|| teapot_adaptive(&rates), None, view, &exact, samples)?;
         let bound = PIXEL_BOUND_PX.min(px.unwrap_or(f64::INFINITY));
         let (bounded, _) = adaptive_rates(&mut planner, budget, Some(bound))?;
         let (bounded, _) = measure_mesh(|| teapot_adaptive(&bounded), None, view, &exact, samples)?;
@@ -224,6 +220,9 @@ pub fn budget_table(view: &View, px: Option<f64>, samples: u32) -> Result<Vec<Bu
             },
             budget_deg: budget,
             triangle_ratio: uniform.triangles as f64 / adaptive.triangles.max(1) as f64,
+            ratio_to_best_uniform: best_uniform.triangles as f64 / adaptive.triangles.max(1) as f64,
+            best_uniform,
+            folds: folds(adaptive_scene.mesh()),
             uniform,
             adaptive: AdaptiveFigures {
                 mesh: adaptive,
@@ -237,12 +236,6 @@ pub fn budget_table(view: &View, px: Option<f64>, samples: u32) -> Result<Vec<Bu
     Ok(rows)
 }
 
-/// Two teapot scenes wireframed side by side, each panel `panel` pixels and labelled.
-pub fn wire_pair(scenes: [(&Scene, &str); 2], panel: (u32, u32), samples: u32) -> RgbImage {
-    let [a, b] = scenes.map(|(s, _)| picture::wireframe(s, panel.0, panel.1, samples));
-    side_by_side(&[(&a, scenes[0].1), (&b, scenes[1].1)])
-}
-
 /// The adaptive teapot for `budget` at `view`, shaded.
 pub fn adaptive_scene(view: &View, budget: f64) -> Result<Scene> {
     let mut planner = RatePlanner::new(*view, ADAPTIVE_WEIGHTING);
@@ -252,7 +245,7 @@ pub fn adaptive_scene(view: &View, budget: f64) -> Result<Scene> {
 
 /// The coarsest uniform teapot meeting `budget` at `view`, shaded.
 pub fn uniform_scene(view: &View, budget: f64) -> Result<Scene> {
-    let n = coarsest_uniform(budget, view, 1)?;
+    let n = coarsest_uniform(budget, view, 1, ADAPTIVE_WEIGHTING)?.0;
     Ok(shaded_scene(teapot(n)?, view, ADAPTIVE_WEIGHTING))
 }
 
@@ -287,13 +280,19 @@ pub struct CameraRow {
     pub camera: &'static str,
     /// The budget.
     pub budget_deg: f64,
-    /// The coarsest uniform n meeting it there, and its triangles.
+    /// The coarsest uniform n meeting it there with the plan's weighting.
     pub uniform_tessellation: u32,
     /// Its triangles.
     pub uniform_triangles: usize,
+    /// The best uniform mesh meeting it there under any weighting: the baseline.
+    pub best_uniform: BestUniform,
+    /// The best uniform mesh's triangles per adaptive triangle.
+    pub ratio_to_best_uniform: f64,
     /// The adaptive mesh's triangles.
     pub adaptive_triangles: usize,
-    /// Uniform triangles per adaptive triangle.
+    /// Adaptive triangles whose face is turned more than 90° from the surface.
+    pub folds: usize,
+    /// Uniform triangles (the plan's weighting) per adaptive triangle.
     pub triangle_ratio: f64,
     /// The adaptive mesh's measured error there.
     #[serde(flatten)]
@@ -313,10 +312,11 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
     for viewpoint in &Viewpoint::ALL[1..] {
         let (name, view) = (viewpoint.name(), view_from(viewpoint.direction(), w, h)?);
         let mut planner = RatePlanner::new(view, ADAPTIVE_WEIGHTING);
-        let mut n = 1;
+        let (mut n, mut search) = (1, UniformSearch::new());
         for &budget in &BUDGETS {
             eprintln!("chapter 11: {budget}° from {name}");
-            n = coarsest_uniform(budget, &view, n)?;
+            n = coarsest_uniform(budget, &view, n, ADAPTIVE_WEIGHTING)?.0;
+            let best_uniform = search.best(budget, &view)?;
             let (mesh, _, _) = adaptive_teapot(&mut planner, budget, args.adaptive_px)?;
             let scene = shaded_scene(mesh, &view, ADAPTIVE_WEIGHTING);
             let (error, max_part) = error_and_worst_part(&scene, &view);
@@ -327,7 +327,11 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
                 budget_deg: budget,
                 uniform_tessellation: n,
                 uniform_triangles,
+                ratio_to_best_uniform: best_uniform.triangles as f64
+                    / adaptive_triangles.max(1) as f64,
+                best_uniform,
                 adaptive_triangles,
+                folds: folds(scene.mesh()),
                 triangle_ratio: uniform_triangles as f64 / adaptive_triangles.max(1) as f64,
                 error,
                 max_part,
@@ -369,6 +373,7 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
         .iter()
         .map(|r| r.triangle_ratio)
         .fold(f64::INFINITY, f64::min);
+    let (min_best, folds_total) = tables::baseline_summary(&rows, &cameras);
     let met = rows
         .iter()
         .all(|r| r.adaptive.mesh.error.p95_deg <= r.budget_deg)
@@ -383,6 +388,8 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
         .set_with_table("pixel_bound", pixel_bound_rows(&rows), pixel_bound_table(&rows))
         .set_with_table("cameras", &cameras, camera_table(&cameras))
         .set("every_budget_met", met)
-        .set("min_triangle_ratio", (min_ratio * 100.0).round() / 100.0);
+        .set("min_triangle_ratio", (min_ratio * 100.0).round() / 100.0)
+        .set("min_ratio_to_best_uniform", (min_best * 100.0).round() / 100.0)
+        .set("folds", folds_total);
     Ok(f)
 }

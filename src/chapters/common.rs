@@ -5,13 +5,12 @@ use crate::error::{Error, Result};
 use crate::geometry::adaptive::Rates;
 use crate::geometry::curved;
 use crate::geometry::mesh::Mesh;
+use crate::geometry::normals::Weighting;
 use crate::geometry::registry::{self, MeshName};
 use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
 use crate::io::files::write_image;
-use crate::measure::adaptive_rates::{
-    adaptive_teapot, standard_view, RatePlanner, View, ADAPTIVE_WEIGHTING,
-};
+use crate::measure::adaptive_rates::{adaptive_teapot, standard_view, RatePlanner, View};
 use crate::measure::cost::elapsed_ms;
 use crate::render::film::render;
 use crate::render::scene::Scene;
@@ -103,18 +102,35 @@ pub fn tessellation_figure(args: &CommonArgs, default: u32) -> Option<u32> {
 /// The teapot at tessellation 8: the mesh most chapters use unless told otherwise.
 pub const DEFAULT_MESH: (&str, u32) = ("teapot", 8);
 
+/// The vertex weighting chapters smooth-shade with unless told otherwise (`Scene::smooth`'s
+/// callers): what `--adaptive` plans for in them.
+pub const CHAPTER_WEIGHTING: Weighting = Weighting::Area;
+
 /// Loads the mesh `args` name (or `default`) through the registry, printing the loader's
-/// warnings to stderr; with `--adaptive`, the adaptive teapot for that budget.
+/// warnings to stderr; with `--adaptive`, the adaptive teapot for that budget, planned for
+/// the chapters' smooth shading (`CHAPTER_WEIGHTING`).
 pub fn load(args: &CommonArgs, default: (&str, u32)) -> Result<Mesh> {
+    load_shaded(args, default, CHAPTER_WEIGHTING)
+}
+
+/// `load` for a chapter that smooth-shades with `weighting`: `--adaptive` plans for it, so
+/// the budget holds as the chapter measures it.
+pub fn load_shaded(args: &CommonArgs, default: (&str, u32), weighting: Weighting) -> Result<Mesh> {
     match args.adaptive {
-        Some(deg) => Ok(adaptive_mesh(args, default.0, deg)?.0),
+        Some(deg) => Ok(adaptive_mesh(args, default.0, deg, weighting)?.0),
         None => load_named(args.mesh_or(default.0), args.tessellation_or(default.1)),
     }
 }
 
 /// The adaptive teapot `--adaptive DEG` (and `--adaptive-px`) ask for, planned at the
-/// chapter's camera (`--view`) and image size, and its rates per patch.
-pub fn adaptive_mesh(args: &CommonArgs, default: &str, deg: f64) -> Result<(Mesh, Vec<Rates>)> {
+/// chapter's camera (`--view`) and image size for smooth shading with `weighting`, and its
+/// rates per patch.
+pub fn adaptive_mesh(
+    args: &CommonArgs,
+    default: &str,
+    deg: f64,
+    weighting: Weighting,
+) -> Result<(Mesh, Vec<Rates>)> {
     let name = args.mesh_or(default);
     if MeshName::parse(name)? != MeshName::Teapot {
         return Err(Error::new(format!(
@@ -126,11 +142,12 @@ pub fn adaptive_mesh(args: &CommonArgs, default: &str, deg: f64) -> Result<(Mesh
         camera: standard.camera.orbit(args.view.direction()),
         ..standard
     };
-    let mut planner = RatePlanner::new(view, ADAPTIVE_WEIGHTING);
+    let mut planner = RatePlanner::new(view, weighting);
     let (mesh, rates, step) = adaptive_teapot(&mut planner, deg, args.adaptive_px)?;
     eprintln!(
-        "adaptive: {} triangles for {deg}° (measured p95 {:.3}° at {}×{})",
+        "adaptive: {} triangles for {deg}° with {} weights (measured p95 {:.3}° at {}×{})",
         mesh.triangles.len(),
+        weighting.name(),
         step.measured.p95_deg,
         args.width,
         args.height

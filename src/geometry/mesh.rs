@@ -114,6 +114,13 @@ impl Mesh {
             .sum()
     }
 
+    /// The bounds a camera frames: the exact surface's when it is known, so the view does not
+    /// move with the tessellation (a mesh's vertices lie on its surface, inside those bounds);
+    /// otherwise the mesh's own.
+    pub fn framing_bounds(&self) -> Bounds {
+        self.surface.exact_bounds().unwrap_or_else(|| self.bounds())
+    }
+
     /// Axis-aligned bounds of the vertices that triangles use.
     pub fn bounds(&self) -> Bounds {
         let mut min = Vec3::splat(f32::INFINITY);

@@ -114,10 +114,30 @@ impl Surface {
         }
     }
 
-    /// The bounds of the exact patches (each sampled 64 × 64); `None` for other surfaces.
+    /// The exact surface's bounds: a sphere's and a torus's (about the y axis) in closed form,
+    /// the patches' sampled 64 × 64 each; `None` when the surface is unknown.
     pub fn exact_bounds(&self) -> Option<Bounds> {
-        let Surface::Patches { patches, .. } = self else {
-            return None;
+        let patches = match self {
+            Surface::Unknown => return None,
+            Surface::Sphere { center, radius } => {
+                let r = Vec3::splat(*radius);
+                return Some(Bounds {
+                    min: *center - r,
+                    max: *center + r,
+                });
+            }
+            Surface::Torus {
+                center,
+                major,
+                minor,
+            } => {
+                let r = Vec3::new(major + minor, *minor, major + minor);
+                return Some(Bounds {
+                    min: *center - r,
+                    max: *center + r,
+                });
+            }
+            Surface::Patches { patches, .. } => patches,
         };
         let (mut min, mut max) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
         for patch in patches.iter() {

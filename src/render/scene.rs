@@ -65,7 +65,7 @@ impl Scene {
     /// glazed red unless its file gave one), on a checkered ground, framed by a camera in
     /// front, slightly right and above, a key light up-left and a dimmer fill light right.
     pub fn standard(mesh: Mesh) -> Scene {
-        let bounds = mesh.bounds();
+        let bounds = mesh.framing_bounds();
         let (center, radius) = (bounds.center(), (bounds.extent().length() * 0.5).max(1e-6));
         let material = Phong {
             color: mesh.color.unwrap_or(Phong::GLAZED.color),

@@ -179,7 +179,9 @@ fn planned_meshes_need_fewer_triangles_than_uniform_n() {
     for budget in [4.0, 2.0, 1.0, 0.5] {
         let rates = planner.plan(budget).unwrap().rates.clone();
         let adaptive = teapot_adaptive(&rates).unwrap().triangles.len();
-        let n = coarsest_uniform(budget, &view, from).unwrap();
+        let n = coarsest_uniform(budget, &view, from, ADAPTIVE_WEIGHTING)
+            .unwrap()
+            .0;
         from = n;
         let uniform = teapot(n).unwrap().triangles.len();
         assert!(
@@ -505,4 +507,33 @@ fn every_view_is_chapter_11s_camera() {
             "{a:?} against {b:?}"
         );
     }
+}
+
+/// Chapter 11's baseline is the best uniform mesh: no weighting meets the budget with a
+/// coarser uniform n, and the one found does meet it.
+#[test]
+fn the_best_uniform_mesh_is_the_coarsest_under_any_weighting() {
+    use smoothray::chapters::ch11_adaptive::UniformSearch;
+    use smoothray::geometry::normals::Weighting;
+    let view = standard_view(64, 48).unwrap();
+    let mut search = UniformSearch::new();
+    for budget in [4.0, 2.0] {
+        let best = search.best(budget, &view).unwrap();
+        assert!(best.p95_deg <= budget, "{best:?}");
+        for w in Weighting::ALL {
+            let (n, _) = coarsest_uniform(budget, &view, 1, w).unwrap();
+            assert!(best.tessellation <= n, "{}: n = {n} beats {best:?}", w.name());
+        }
+    }
+}
+
+/// A fold is a triangle turned more than 90° from the surface: none in a uniform teapot, and
+/// exactly one when one triangle's winding is reversed.
+#[test]
+fn folds_count_triangles_turned_from_the_surface() {
+    use smoothray::chapters::ch11_adaptive::folds;
+    let mut mesh = teapot(4).unwrap();
+    assert_eq!(folds(&mesh), 0);
+    mesh.triangles[100].swap(1, 2);
+    assert_eq!(folds(&mesh), 1);
 }

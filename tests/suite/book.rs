@@ -93,8 +93,9 @@ fn a_missing_anchor_is_caught() {
     assert!(p.contains("41 lines"), "{p}");
 }
 
-/// Every chapter has its page, listed in SUMMARY.md, and the page includes code; every page
-/// SUMMARY.md lists exists, and every relative link or picture a page names is there.
+/// Every chapter has its page, listed in SUMMARY.md, and the page includes code, says how to
+/// try it (a command that runs its own binary) and where it fails; every page SUMMARY.md lists
+/// exists, and every relative link or picture a page names is there.
 #[test]
 fn every_chapter_has_a_page_and_every_link_resolves() {
     let summary = std::fs::read_to_string(book().join("SUMMARY.md")).unwrap();
@@ -106,6 +107,16 @@ fn every_chapter_has_a_page_and_every_link_resolves() {
         );
         let text = std::fs::read_to_string(book().join(&page)).unwrap();
         assert!(!includes(&text).is_empty(), "{page} shows none of its code");
+        let try_it = text.split("## Try it").nth(1).unwrap_or("");
+        assert!(
+            try_it.contains(&format!("cargo run --release --bin {} --", c.name)),
+            "{page}: no '## Try it' with a command running {}",
+            c.name
+        );
+        assert!(
+            text.contains("## Where it fails"),
+            "{page}: no '## Where it fails'"
+        );
     }
     let mut missing = Vec::new();
     for (page, text) in pages() {

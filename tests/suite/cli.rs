@@ -862,3 +862,41 @@ fn view_moves_the_camera_and_the_measurement_follows() {
     }
     assert_one_line_error(&run(CH05, &["--view", "above"]), "high_back");
 }
+
+/// `--adaptive DEG` plans for the weighting the chapter shades with, so chapter 5's own
+/// figure (smooth, barycentric p95 at its camera) meets DEG under every weighting it accepts;
+/// the tutorial's u/v, which the planner does not model, is refused in one line.
+#[test]
+fn chapter_5_meets_its_adaptive_budget_under_every_weighting() {
+    let out = tmp("adaptive_weighting.png");
+    for weighting in ["area", "uniform", "angle", "max"] {
+        let v = run_json(
+            CH05,
+            &[
+                "--json", "--adaptive", "2", "--weighting", weighting, "--width", "128",
+                "--height", "96", "--out", out.to_str().unwrap(),
+            ],
+        );
+        let smooth = &v["accuracy"][2];
+        assert_eq!(smooth["method"], "smooth_barycentric");
+        let p95 = smooth["p95_deg"].as_f64().unwrap();
+        assert!(p95 <= 2.0, "{weighting}: p95 {p95}° over the 2° budget");
+    }
+    assert_one_line_error(&run(CH05, &["--adaptive", "2", "--uv", "article"]), "--uv");
+}
+
+/// The exact surface frames its own camera by its exact bounds, so `--geometry exact` renders
+/// the same image whatever `--tessellation` the mesh behind it had.
+#[test]
+fn the_exact_surface_does_not_move_with_the_tessellation() {
+    let images: Vec<Vec<u8>> = ["2", "16"]
+        .iter()
+        .map(|n| {
+            let out = tmp(&format!("exact_n{n}.png"));
+            let args = ["--geometry", "exact", "--tessellation", n, "--width", "64", "--height", "48"];
+            run_ok(CH01, &[&args[..], &["--out", out.to_str().unwrap()]].concat());
+            std::fs::read(&out).unwrap()
+        })
+        .collect();
+    assert_eq!(images[0], images[1], "the exact render moved with the tessellation");
+}

@@ -1,6 +1,7 @@
 //! Chapter 11's picture: the smooth render with the mesh's wireframe drawn over it, so that a
 //! reader sees where the triangles went.
 
+use crate::io::picture::side_by_side;
 use crate::render::film::{par_pixels, render};
 use crate::render::scene::Scene;
 use crate::trace::world::WorldHit;
@@ -69,4 +70,10 @@ pub fn wireframe(scene: &Scene, width: u32, height: u32, samples: u32) -> RgbIma
         }
     }
     image
+}
+
+/// Two teapot scenes wireframed side by side, each panel `panel` pixels and labelled.
+pub fn wire_pair(scenes: [(&Scene, &str); 2], panel: (u32, u32), samples: u32) -> RgbImage {
+    let [a, b] = scenes.map(|(s, _)| wireframe(s, panel.0, panel.1, samples));
+    side_by_side(&[(&a, scenes[0].1), (&b, scenes[1].1)])
 }

@@ -5,20 +5,31 @@ use super::{BudgetRow, CameraRow};
 /// The human table of the budgets.
 pub fn table(rows: &[BudgetRow]) -> String {
     let mut out = format!(
-        "  {:>6} {:>4} {:>8} {:>8} {:>7} {:>8} {:>7} {:>7} {:>6} {:>6}\n",
-        "budget", "n", "uniform", "p95", "adapt", "p95", "max", "ratio", "silh", "leaks"
+        "  {:>6} {:>14} {:>8} {:>7} {:>7} {:>8} {:>7} {:>6} {:>9} {:>6} {:>6}\n",
+        "budget",
+        "best uniform",
+        "p95",
+        "adapt",
+        "ratio",
+        "p95",
+        "max",
+        "folds",
+        "same-wgt",
+        "silh",
+        "leaks"
     );
     for r in rows {
-        let (u, a) = (&r.uniform, &r.adaptive.mesh);
+        let (b, a) = (&r.best_uniform, &r.adaptive.mesh);
         out.push_str(&format!(
-            "  {:>5}° {:>4} {:>8} {:>7.3}° {:>7} {:>7.3}° {:>6.1}° {:>6.2}× {:>6} {:>6}\n",
+            "  {:>5}° {:>14} {:>7.3}° {:>7} {:>6.2}× {:>7.3}° {:>6.1}° {:>6} {:>8.2}× {:>6} {:>6}\n",
             r.budget_deg,
-            u.tessellation.unwrap_or(0),
-            u.triangles,
-            u.error.p95_deg,
+            format!("{} n={} {}", b.weighting, b.tessellation, b.triangles),
+            b.p95_deg,
             a.triangles,
+            r.ratio_to_best_uniform,
             a.error.p95_deg,
             a.error.max_deg,
+            r.folds,
             r.triangle_ratio,
             a.silhouette_pixels,
             a.leaks
@@ -74,22 +85,36 @@ pub fn pixel_bound_table(rows: &[BudgetRow]) -> String {
 /// The human table of the other cameras.
 pub fn camera_table(rows: &[CameraRow]) -> String {
     let mut out = format!(
-        "  {:<10} {:>6} {:>4} {:>8} {:>7} {:>7} {:>8} {:>7}  {}\n",
-        "camera", "budget", "n", "uniform", "adapt", "ratio", "p95", "max", "where"
+        "  {:<10} {:>6} {:>14} {:>7} {:>7} {:>8} {:>7} {:>6}  {}\n",
+        "camera", "budget", "best uniform", "adapt", "ratio", "p95", "max", "folds", "where"
     );
     for c in rows {
+        let b = &c.best_uniform;
         out.push_str(&format!(
-            "  {:<10} {:>5}° {:>4} {:>8} {:>7} {:>6.2}× {:>7.3}° {:>6.1}°  {}\n",
+            "  {:<10} {:>5}° {:>14} {:>7} {:>6.2}× {:>7.3}° {:>6.1}° {:>6}  {}\n",
             c.camera,
             c.budget_deg,
-            c.uniform_tessellation,
-            c.uniform_triangles,
+            format!("{} n={} {}", b.weighting, b.tessellation, b.triangles),
             c.adaptive_triangles,
-            c.triangle_ratio,
+            c.ratio_to_best_uniform,
             c.error.p95_deg,
             c.error.max_deg,
+            c.folds,
             c.max_part
         ));
     }
     out
+}
+
+/// The smallest ratio to the best uniform mesh over every budget and camera, and the folds
+/// of all their adaptive meshes together.
+pub(super) fn baseline_summary(rows: &[BudgetRow], cameras: &[CameraRow]) -> (f64, usize) {
+    let min = rows
+        .iter()
+        .map(|r| r.ratio_to_best_uniform)
+        .chain(cameras.iter().map(|c| c.ratio_to_best_uniform))
+        .fold(f64::INFINITY, f64::min);
+    let folds = rows.iter().map(|r| r.folds).sum::<usize>()
+        + cameras.iter().map(|c| c.folds).sum::<usize>();
+    (min, folds)
 }

@@ -42,10 +42,12 @@ use crate::render::scene::framing_camera;
 use crate::trace::patches::ExactPatches;
 use predict::{predict, PatchPixels, Prediction};
 
-/// The vertex normals chapter 11 shades with and plans for: angle weights. Area weights tilt
-/// the normals on a seam between cells of different widths toward the wider side (measured:
-/// adaptive meshes lost their advantage over uniform n); angles give each side its share.
-pub const ADAPTIVE_WEIGHTING: Weighting = Weighting::Angle;
+/// The vertex normals chapter 11 shades with and plans for: Max's weights, chosen by
+/// measurement. Planned for each weighting and measured through chapter 5 at 320 × 240, the
+/// adaptive teapot needs 1274 / 2398 / 4648 / 10082 triangles at 4° / 2° / 1° / 0.5° with
+/// Max's weights, against 1837 / 3580 / 5931 / 18799 with area weights and 10470 at 1° with
+/// angle weights (the earlier choice).
+pub const ADAPTIVE_WEIGHTING: Weighting = Weighting::Max;
 
 /// The smallest budget the rungs reach, in degrees.
 pub const MIN_BUDGET_DEG: f64 = 0.25;
@@ -303,7 +305,7 @@ pub fn rates_alone(
 /// The standard view of the teapot (chapter 10's camera) at an image size.
 pub fn standard_view(width: u32, height: u32) -> Result<View> {
     Ok(View {
-        camera: framing_camera(teapot(FRAMING_TESSELLATION)?.bounds()),
+        camera: framing_camera(teapot(FRAMING_TESSELLATION)?.framing_bounds()),
         width,
         height,
     })

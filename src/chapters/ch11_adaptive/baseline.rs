@@ -1,0 +1,112 @@
+//! Chapter 11's baseline: the best uniform mesh for a budget (the coarsest n under any
+//! vertex weighting the chapters offer), and the folds no p95 budget forbids.
+
+use crate::error::{Error, Result};
+use crate::geometry::adaptive::{Rates, MAX_RATE};
+use crate::geometry::mesh::Mesh;
+use crate::geometry::normals::Weighting;
+use crate::geometry::teapot::teapot;
+use crate::measure::adaptive_rates::View;
+
+/// The coarsest uniform n from `from` up whose measured p95, shaded with `weighting`, meets
+/// `budget` at `view`, and that p95.
+pub fn coarsest_uniform(
+    budget: f64,
+    view: &View,
+    from: u32,
+    weighting: Weighting,
+) -> Result<(u32, f64)> {
+    coarsest_up_to(budget, view, from, MAX_RATE, weighting)
+        .ok_or_else(|| Error::new(format!("no uniform n up to {MAX_RATE} meets {budget}°")))
+}
+
+/// `coarsest_uniform` searching n from `from` to `last` only.
+fn coarsest_up_to(
+    budget: f64,
+    view: &View,
+    from: u32,
+    last: u32,
+    weighting: Weighting,
+) -> Option<(u32, f64)> {
+    (from.max(1)..=last).find_map(|n| {
+        let rates = vec![Rates { u: n, v: n }; 32];
+        let m = crate::measure::adaptive_rates::measure(&rates, view, weighting).ok()?;
+        (m.p95_deg <= budget).then_some((n, m.p95_deg))
+    })
+}
+
+/// The best uniform mesh for a budget: the coarsest uniform n that meets it under any of the
+/// vertex weightings the chapters offer, with the weighting that got there.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct BestUniform {
+    /// The weighting (area, uniform, angle or max).
+    pub weighting: &'static str,
+    /// Its n.
+    pub tessellation: u32,
+    /// Its triangles.
+    pub triangles: usize,
+    /// Its measured p95, in degrees.
+    pub p95_deg: f64,
+}
+
+/// Searches the best uniform mesh budget after budget (largest first): each weighting's n
+/// only grows as the budget shrinks, so each search starts where the last one stopped.
+pub struct UniformSearch {
+    from: [u32; 4],
+}
+
+impl UniformSearch {
+    /// A search from n = 1 for every weighting.
+    pub fn new() -> Self {
+        UniformSearch { from: [1; 4] }
+    }
+
+    /// The best uniform mesh for `budget` at `view` (ties go to the smaller p95). A weighting
+    /// is searched only up to the best n found so far: beyond it, it cannot win.
+    pub fn best(&mut self, budget: f64, view: &View) -> Result<BestUniform> {
+        let mut best: Option<BestUniform> = None;
+        for (from, weighting) in self.from.iter_mut().zip(Weighting::ALL) {
+            let last = best.as_ref().map_or(MAX_RATE, |b| b.tessellation);
+            let Some((n, p95_deg)) = coarsest_up_to(budget, view, *from, last, weighting) else {
+                *from = (last + 1).max(*from); // It needs more than `last` here, so later too.
+                continue;
+            };
+            *from = n;
+            let better = best.as_ref().is_none_or(|b| {
+                (n, p95_deg).partial_cmp(&(b.tessellation, b.p95_deg))
+                    == Some(std::cmp::Ordering::Less)
+            });
+            if better {
+                best = Some(BestUniform {
+                    weighting: weighting.name(),
+                    tessellation: n,
+                    triangles: teapot(n)?.triangles.len(),
+                    p95_deg,
+                });
+            }
+        }
+        best.ok_or_else(|| Error::new("no weighting to search"))
+    }
+}
+
+impl Default for UniformSearch {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Triangles whose face normal is more than 90° from the exact normal at their centroid:
+/// folds, which no budget on the p95 forbids and a reader sees at once.
+pub fn folds(mesh: &Mesh) -> usize {
+    mesh.triangles
+        .iter()
+        .enumerate()
+        .filter(|(t, tri)| {
+            let [a, b, c] = tri.map(|v| mesh.positions[v as usize]);
+            let centroid = (a + b + c) / 3.0;
+            let exact = mesh.surface.normal_at(*t, [1.0 / 3.0; 3], centroid);
+            let face = (b - a).cross(c - a);
+            exact.is_some_and(|e| face.dot(e) < 0.0)
+        })
+        .count()
+}

@@ -522,7 +522,11 @@ fn the_best_uniform_mesh_is_the_coarsest_under_any_weighting() {
         assert!(best.p95_deg <= budget, "{best:?}");
         for w in Weighting::ALL {
             let (n, _) = coarsest_uniform(budget, &view, 1, w).unwrap();
-            assert!(best.tessellation <= n, "{}: n = {n} beats {best:?}", w.name());
+            assert!(
+                best.tessellation <= n,
+                "{}: n = {n} beats {best:?}",
+                w.name()
+            );
         }
     }
 }

@@ -873,8 +873,17 @@ fn chapter_5_meets_its_adaptive_budget_under_every_weighting() {
         let v = run_json(
             CH05,
             &[
-                "--json", "--adaptive", "2", "--weighting", weighting, "--width", "128",
-                "--height", "96", "--out", out.to_str().unwrap(),
+                "--json",
+                "--adaptive",
+                "2",
+                "--weighting",
+                weighting,
+                "--width",
+                "128",
+                "--height",
+                "96",
+                "--out",
+                out.to_str().unwrap(),
             ],
         );
         let smooth = &v["accuracy"][2];
@@ -893,10 +902,25 @@ fn the_exact_surface_does_not_move_with_the_tessellation() {
         .iter()
         .map(|n| {
             let out = tmp(&format!("exact_n{n}.png"));
-            let args = ["--geometry", "exact", "--tessellation", n, "--width", "64", "--height", "48"];
-            run_ok(CH01, &[&args[..], &["--out", out.to_str().unwrap()]].concat());
+            let args = [
+                "--geometry",
+                "exact",
+                "--tessellation",
+                n,
+                "--width",
+                "64",
+                "--height",
+                "48",
+            ];
+            run_ok(
+                CH01,
+                &[&args[..], &["--out", out.to_str().unwrap()]].concat(),
+            );
             std::fs::read(&out).unwrap()
         })
         .collect();
-    assert_eq!(images[0], images[1], "the exact render moved with the tessellation");
+    assert_eq!(
+        images[0], images[1],
+        "the exact render moved with the tessellation"
+    );
 }

@@ -49,6 +49,16 @@ pub struct BestUniform {
     pub p95_deg: f64,
 }
 
+impl BestUniform {
+    /// As the tables show it: "area n=7 3080".
+    pub fn label(&self) -> String {
+        format!(
+            "{} n={} {}",
+            self.weighting, self.tessellation, self.triangles
+        )
+    }
+}
+
 /// Searches the best uniform mesh budget after budget (largest first): each weighting's n
 /// only grows as the budget shrinks, so each search starts where the last one stopped.
 pub struct UniformSearch {

@@ -23,7 +23,7 @@ pub fn table(rows: &[BudgetRow]) -> String {
         out.push_str(&format!(
             "  {:>5}° {:>14} {:>7.3}° {:>7} {:>6.2}× {:>7.3}° {:>6.1}° {:>6} {:>8.2}× {:>6} {:>6}\n",
             r.budget_deg,
-            format!("{} n={} {}", b.weighting, b.tessellation, b.triangles),
+            b.label(),
             b.p95_deg,
             a.triangles,
             r.ratio_to_best_uniform,
@@ -94,7 +94,7 @@ pub fn camera_table(rows: &[CameraRow]) -> String {
             "  {:<10} {:>5}° {:>14} {:>7} {:>6.2}× {:>7.3}° {:>6.1}° {:>6}  {}\n",
             c.camera,
             c.budget_deg,
-            format!("{} n={} {}", b.weighting, b.tessellation, b.triangles),
+            b.label(),
             c.adaptive_triangles,
             c.ratio_to_best_uniform,
             c.error.p95_deg,

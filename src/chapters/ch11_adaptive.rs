@@ -6,9 +6,11 @@
 
 mod baseline;
 pub mod picture;
-pub use baseline::{coarsest_uniform, folds, BestUniform, UniformSearch};
+pub use baseline::{best_uniform_both, coarsest_uniform, folds, BestUniform, UniformSearch};
 pub use picture::wire_pair;
+mod cameras;
 mod tables;
+pub use cameras::{camera_rows, CameraRow};
 
 use tables::pixel_bound_rows;
 pub use tables::{camera_table, pixel_bound_table, table};
@@ -18,7 +20,7 @@ use crate::chapters::ch09_stability::{leak_row, TRANSFORMS};
 use crate::error::{Error, Result};
 use crate::geometry::adaptive::{teapot_adaptive, Rates};
 use crate::geometry::mesh::Mesh;
-use crate::geometry::normals::vertex_normals;
+use crate::geometry::normals::{vertex_normals, Weighting};
 use crate::geometry::teapot::{part_of_patch, teapot};
 use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
@@ -31,7 +33,7 @@ use crate::measure::cost::elapsed_ms;
 use crate::measure::silhouette::{exact_mask, mesh_mask, silhouette_error};
 use crate::measure::stats::{angle_deg, AngleStats};
 use crate::render::film::render;
-use crate::render::scene::{framing_camera_from, Scene, Viewpoint, STANDARD_DIRECTION};
+use crate::render::scene::{framing_camera_from, Scene, STANDARD_DIRECTION};
 use crate::trace::patches::ExactPatches;
 use crate::trace::triangle::TriangleTest;
 use glam::Vec3;
@@ -98,18 +100,19 @@ fn measure_mesh(
     build: impl FnOnce() -> Result<Mesh>,
     tessellation: Option<u32>,
     view: &View,
+    weighting: Weighting,
     exact: &[bool],
     samples: u32,
 ) -> Result<(MeshFigures, Scene)> {
     let start = Instant::now();
-    let scene = shaded_scene(build()?, view, ADAPTIVE_WEIGHTING);
+    let scene = shaded_scene(build()?, view, weighting);
     let build_ms = elapsed_ms(start);
     let start = Instant::now();
     render(&scene, view.width, view.height, samples);
     let render_ms = elapsed_ms(start);
     let mesh = scene.mesh();
     let (error, max_part) = error_and_worst_part(&scene, view);
-    let (normals, _) = vertex_normals(mesh, ADAPTIVE_WEIGHTING);
+    let (normals, _) = vertex_normals(mesh, weighting);
     let vertex_max_deg = mesh
         .true_normals
         .iter()
@@ -142,18 +145,16 @@ fn measure_mesh(
 pub struct BudgetRow {
     /// The budget on the p95, in degrees.
     pub budget_deg: f64,
-    /// The coarsest uniform mesh meeting it with the plan's weighting.
-    pub uniform: MeshFigures,
     /// The best uniform mesh meeting it under any weighting: the baseline.
     pub best_uniform: BestUniform,
+    /// What the best uniform mesh measured, shaded with its weighting.
+    pub uniform: MeshFigures,
     /// The best uniform mesh's triangles per adaptive triangle.
     pub ratio_to_best_uniform: f64,
     /// The adaptive mesh for it.
     pub adaptive: AdaptiveFigures,
     /// Adaptive triangles whose face is turned more than 90° from the surface.
     pub folds: usize,
-    /// Uniform triangles (the plan's weighting) per adaptive triangle.
-    pub triangle_ratio: f64,
     /// The adaptive mesh with the screen-space bound as well (`--adaptive-px`).
     pub pixel_bound: PixelBoundFigures,
 }
@@ -170,6 +171,12 @@ pub struct PixelBoundFigures {
     /// What it measured.
     #[serde(flatten)]
     pub mesh: MeshFigures,
+    /// The best uniform mesh meeting both the p95 and this mesh's outline error.
+    pub best_uniform: BestUniform,
+    /// That uniform mesh's silhouette pixels.
+    pub best_uniform_silhouette_pixels: usize,
+    /// Its triangles per triangle of this mesh.
+    pub ratio_to_best_uniform: f64,
 }
 
 /// The adaptive mesh's figures, with its rates and what planning took.
@@ -199,27 +206,58 @@ pub fn budget_table(view: &View, px: Option<f64>, samples: u32) -> Result<Vec<Bu
     let mut planner = RatePlanner::new(*view, ADAPTIVE_WEIGHTING);
     let mut plan_ms = elapsed_ms(start);
     let mut rows = Vec::new();
-    let (mut n, mut search) = (1, UniformSearch::new());
+    let mut search = UniformSearch::new();
     for &budget in &BUDGETS {
         eprintln!("chapter 11: {budget}° at {}×{}", view.width, view.height);
-        n = coarsest_uniform(budget, view, n, ADAPTIVE_WEIGHTING)?.0;
         let best_uniform = search.best(budget, view)?;
-        let (uniform, _) = measure_mesh(|| teapot(n), Some(n), view, &exact, samples)?;
+        let n = best_uniform.tessellation;
+        let (uniform, _) = measure_mesh(
+            || teapot(n),
+            Some(n),
+            view,
+            best_uniform.weighting,
+            &exact,
+            samples,
+        )?;
         let start = Instant::now();
         let (rates, step) = adaptive_rates(&mut planner, budget, px)?;
         plan_ms += elapsed_ms(start);
-        let (adaptive, adaptive_scene) =
-            measure_mesh(|| teapot_adaptive(&rates), None, view, &exact, samples)?;
+        let adaptive_mesh = || teapot_adaptive(&rates);
+        let (adaptive, adaptive_scene) = measure_mesh(
+            adaptive_mesh,
+            None,
+            view,
+            ADAPTIVE_WEIGHTING,
+            &exact,
+            samples,
+        )?;
         let bound = PIXEL_BOUND_PX.min(px.unwrap_or(f64::INFINITY));
         let (bounded, _) = adaptive_rates(&mut planner, budget, Some(bound))?;
-        let (bounded, _) = measure_mesh(|| teapot_adaptive(&bounded), None, view, &exact, samples)?;
+        let bounded_mesh = || teapot_adaptive(&bounded);
+        let (bounded, _) = measure_mesh(
+            bounded_mesh,
+            None,
+            view,
+            ADAPTIVE_WEIGHTING,
+            &exact,
+            samples,
+        )?;
+        let (both, both_outline) = best_uniform_both(
+            budget,
+            &best_uniform,
+            bounded.silhouette_pixels,
+            view,
+            &exact,
+        )?;
         rows.push(BudgetRow {
             pixel_bound: PixelBoundFigures {
                 px: bound,
+                ratio_to_best_uniform: both.triangles as f64 / bounded.triangles.max(1) as f64,
+                best_uniform: both,
+                best_uniform_silhouette_pixels: both_outline,
                 mesh: bounded,
             },
             budget_deg: budget,
-            triangle_ratio: uniform.triangles as f64 / adaptive.triangles.max(1) as f64,
             ratio_to_best_uniform: best_uniform.triangles as f64 / adaptive.triangles.max(1) as f64,
             best_uniform,
             folds: folds(adaptive_scene.mesh()),
@@ -243,10 +281,14 @@ pub fn adaptive_scene(view: &View, budget: f64) -> Result<Scene> {
     Ok(shaded_scene(mesh, view, ADAPTIVE_WEIGHTING))
 }
 
-/// The coarsest uniform teapot meeting `budget` at `view`, shaded.
+/// The best uniform teapot for `budget` at `view`, shaded with the weighting that got there.
 pub fn uniform_scene(view: &View, budget: f64) -> Result<Scene> {
-    let n = coarsest_uniform(budget, view, 1, ADAPTIVE_WEIGHTING)?.0;
-    Ok(shaded_scene(teapot(n)?, view, ADAPTIVE_WEIGHTING))
+    let best = UniformSearch::new().best(budget, view)?;
+    Ok(shaded_scene(
+        teapot(best.tessellation)?,
+        view,
+        best.weighting,
+    ))
 }
 
 fn golden_view() -> Result<View> {
@@ -273,34 +315,6 @@ pub const UNIFORM_WIRE: Golden = Golden {
     tolerance: TOLERANCE,
 };
 
-/// One camera's check: the adaptive mesh planned there, measured there.
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct CameraRow {
-    /// The camera's name.
-    pub camera: &'static str,
-    /// The budget.
-    pub budget_deg: f64,
-    /// The coarsest uniform n meeting it there with the plan's weighting.
-    pub uniform_tessellation: u32,
-    /// Its triangles.
-    pub uniform_triangles: usize,
-    /// The best uniform mesh meeting it there under any weighting: the baseline.
-    pub best_uniform: BestUniform,
-    /// The best uniform mesh's triangles per adaptive triangle.
-    pub ratio_to_best_uniform: f64,
-    /// The adaptive mesh's triangles.
-    pub adaptive_triangles: usize,
-    /// Adaptive triangles whose face is turned more than 90° from the surface.
-    pub folds: usize,
-    /// Uniform triangles (the plan's weighting) per adaptive triangle.
-    pub triangle_ratio: f64,
-    /// The adaptive mesh's measured error there.
-    #[serde(flatten)]
-    pub error: AngleStats,
-    /// Where its largest error is.
-    pub max_part: &'static str,
-}
-
 /// Runs chapter 11 at `args`' size (or `measured_size`): the budget table at the standard
 /// camera, the check at the two other cameras, and the wireframe picture.
 pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figures> {
@@ -308,36 +322,7 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
     let (w, h) = measured_size.unwrap_or((args.width, args.height));
     let standard = view_from(STANDARD_DIRECTION, w, h)?;
     let rows = budget_table(&standard, args.adaptive_px, args.samples)?;
-    let mut cameras = Vec::new();
-    for viewpoint in &Viewpoint::ALL[1..] {
-        let (name, view) = (viewpoint.name(), view_from(viewpoint.direction(), w, h)?);
-        let mut planner = RatePlanner::new(view, ADAPTIVE_WEIGHTING);
-        let (mut n, mut search) = (1, UniformSearch::new());
-        for &budget in &BUDGETS {
-            eprintln!("chapter 11: {budget}° from {name}");
-            n = coarsest_uniform(budget, &view, n, ADAPTIVE_WEIGHTING)?.0;
-            let best_uniform = search.best(budget, &view)?;
-            let (mesh, _, _) = adaptive_teapot(&mut planner, budget, args.adaptive_px)?;
-            let scene = shaded_scene(mesh, &view, ADAPTIVE_WEIGHTING);
-            let (error, max_part) = error_and_worst_part(&scene, &view);
-            let (uniform_triangles, adaptive_triangles) =
-                (teapot(n)?.triangles.len(), scene.mesh().triangles.len());
-            cameras.push(CameraRow {
-                camera: name,
-                budget_deg: budget,
-                uniform_tessellation: n,
-                uniform_triangles,
-                ratio_to_best_uniform: best_uniform.triangles as f64
-                    / adaptive_triangles.max(1) as f64,
-                best_uniform,
-                adaptive_triangles,
-                folds: folds(scene.mesh()),
-                triangle_ratio: uniform_triangles as f64 / adaptive_triangles.max(1) as f64,
-                error,
-                max_part,
-            });
-        }
-    }
+    let cameras = camera_rows((w, h), args.adaptive_px)?;
     let panel = ((args.width / 2).max(1), (args.height / 2).max(1));
     // The picture's two meshes are the table's at its budget, built again from its figures.
     let shown = rows
@@ -350,15 +335,17 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
         ADAPTIVE_WEIGHTING,
     );
     super::common::export_obj(&mut f, args, &adaptive)?;
-    let uniform_n = shown.uniform.tessellation.unwrap_or(1);
-    let uniform = shaded_scene(teapot(uniform_n)?, &standard, ADAPTIVE_WEIGHTING);
+    let best = &shown.best_uniform;
+    let uniform = shaded_scene(teapot(best.tessellation)?, &standard, best.weighting);
     let labels = [
         format!(
             "adaptive {PICTURE_BUDGET}°, {} triangles",
             adaptive.mesh().triangles.len()
         ),
         format!(
-            "uniform n = {uniform_n}, {} triangles",
+            "best uniform: {} n = {}, {} triangles",
+            best.weighting.name(),
+            best.tessellation,
             uniform.mesh().triangles.len()
         ),
     ];
@@ -369,17 +356,13 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
     );
     let path = args.out_path("ch11_adaptive");
     write_image(&path, &image)?;
-    let min_ratio = rows
-        .iter()
-        .map(|r| r.triangle_ratio)
-        .fold(f64::INFINITY, f64::min);
     let (min_best, folds_total) = tables::baseline_summary(&rows, &cameras);
     let met = rows
         .iter()
         .all(|r| r.adaptive.mesh.error.p95_deg <= r.budget_deg)
         && cameras.iter().all(|c| c.error.p95_deg <= c.budget_deg);
     f.set("image", path.display().to_string())
-        .set("picture", format!("left: adaptive at {PICTURE_BUDGET}°, right: the coarsest uniform n meeting it; both with their wireframe"))
+        .set("picture", format!("left: adaptive at {PICTURE_BUDGET}°, right: the best uniform mesh meeting it (the coarsest n under any weighting); both with their wireframe"))
         .set("width", w)
         .set("height", h)
         .set("weighting", ADAPTIVE_WEIGHTING.name())
@@ -388,7 +371,6 @@ pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figur
         .set_with_table("pixel_bound", pixel_bound_rows(&rows), pixel_bound_table(&rows))
         .set_with_table("cameras", &cameras, camera_table(&cameras))
         .set("every_budget_met", met)
-        .set("min_triangle_ratio", (min_ratio * 100.0).round() / 100.0)
         .set("min_ratio_to_best_uniform", (min_best * 100.0).round() / 100.0)
         .set("folds", folds_total);
     Ok(f)

@@ -158,7 +158,7 @@ pub const CHAPTERS: &[Chapter] = &[
         // The tour measures at 320 × 240 so that it stays quick; the chapter alone measures at
         // its image size.
         run: |a| ch11_adaptive::run(a, Some((320, 240))),
-        key_figure: "min_triangle_ratio",
+        key_figure: "min_ratio_to_best_uniform",
         idea: "Each patch at its own rates, chosen to meet a measured normal-error budget with fewer triangles than any uniform n.",
         goldens: &[&ch11_adaptive::ADAPTIVE_WIRE, &ch11_adaptive::UNIFORM_WIRE],
     },

@@ -121,6 +121,19 @@ impl Mesh {
         self.surface.exact_bounds().unwrap_or_else(|| self.bounds())
     }
 
+    /// The triangles whose face normal is more than 90° from the exact normal at their
+    /// centroid: folds, which a budget on the p95 allows and a reader sees at once. None when
+    /// the surface is unknown.
+    pub fn folded_triangles(&self) -> Vec<usize> {
+        (0..self.triangles.len())
+            .filter(|&t| {
+                let [a, b, c] = self.triangles[t].map(|v| self.positions[v as usize]);
+                let exact = self.surface.normal_at(t, [1.0 / 3.0; 3], (a + b + c) / 3.0);
+                exact.is_some_and(|e| (b - a).cross(c - a).dot(e) < 0.0)
+            })
+            .collect()
+    }
+
     /// Axis-aligned bounds of the vertices that triangles use.
     pub fn bounds(&self) -> Bounds {
         let mut min = Vec3::splat(f32::INFINITY);

@@ -541,3 +541,26 @@ fn folds_count_triangles_turned_from_the_surface() {
     mesh.triangles[100].swap(1, 2);
     assert_eq!(folds(&mesh), 1);
 }
+
+/// No planned mesh turns a triangle or a vertex normal over: at every chapter 11 budget the
+/// planned teapot has no fold (a face more than 90° from the surface at its centroid) and no
+/// vertex normal more than 90° from the exact normal there. The p95 budget alone allows both:
+/// a patch cut once across the spout's half circle folds.
+#[test]
+fn planned_meshes_have_no_folds_and_no_turned_normals() {
+    use smoothray::geometry::normals::vertex_normals;
+    let mut planner = planner();
+    for budget in [4.0, 2.0, 1.0, 0.5] {
+        let rates = planner.plan(budget).unwrap().rates.clone();
+        let mesh = teapot_adaptive(&rates).unwrap();
+        assert_eq!(mesh.folded_triangles(), Vec::<usize>::new(), "{budget}°");
+        let (normals, _) = vertex_normals(&mesh, ADAPTIVE_WEIGHTING);
+        let exact = mesh.true_normals.as_ref().unwrap();
+        let turned = normals
+            .iter()
+            .zip(exact)
+            .filter(|(n, e)| n.dot(**e) < 0.0)
+            .count();
+        assert_eq!(turned, 0, "{budget}°: vertex normals turned over");
+    }
+}

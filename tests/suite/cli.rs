@@ -770,7 +770,37 @@ fn ch11_json_compares_uniform_and_adaptive() {
         assert_eq!(bound["leaks"], 0);
     }
     assert_eq!(v["pixel_bound"].as_array().unwrap().len(), 4);
-    assert_eq!(v["cameras"].as_array().unwrap().len(), 8);
+    for row in v["pixel_bound"].as_array().unwrap() {
+        // Against the best uniform mesh that meets both: the p95 and the same outline.
+        let both = &row["best_uniform"];
+        assert!(both["p95_deg"].as_f64().unwrap() <= row["budget_deg"].as_f64().unwrap());
+        assert!(
+            row["best_uniform_silhouette_pixels"].as_u64() <= row["silhouette_pixels"].as_u64()
+        );
+        assert!(row["ratio_to_best_uniform"].as_f64().unwrap() > 0.0);
+    }
+    let cameras = v["cameras"].as_array().unwrap();
+    assert_eq!(cameras.len(), 8);
+    // Every row, at every camera: the baseline is named, and nothing is turned over.
+    for row in budgets.iter().chain(cameras) {
+        let best = &row["best_uniform"];
+        for key in ["weighting", "tessellation", "triangles", "p95_deg"] {
+            assert!(!best[key].is_null(), "best_uniform.{key}: {row}");
+        }
+        let ratio = row["ratio_to_best_uniform"].as_f64().unwrap();
+        let adaptive = row["adaptive"]["triangles"]
+            .as_u64()
+            .or(row["adaptive_triangles"].as_u64())
+            .unwrap();
+        assert!((ratio - best["triangles"].as_f64().unwrap() / adaptive as f64).abs() < 1e-9);
+        assert_eq!(row["folds"], 0, "{row}");
+        let max = row["adaptive"]["max_deg"]
+            .as_f64()
+            .or(row["max_deg"].as_f64())
+            .unwrap();
+        assert!(max < 90.0, "largest error {max}°: {row}");
+    }
+    assert_eq!(v["folds"], 0);
     assert_eq!(v["every_budget_met"], true);
     assert!(out.exists());
 }

@@ -7,6 +7,8 @@ use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::Weighting;
 use crate::geometry::teapot::teapot;
 use crate::measure::adaptive_rates::View;
+use crate::measure::silhouette::{mesh_mask, silhouette_error};
+use crate::trace::world::World;
 
 /// The coarsest uniform n from `from` up whose measured p95, shaded with `weighting`, meets
 /// `budget` at `view`, and that p95.
@@ -40,7 +42,7 @@ fn coarsest_up_to(
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct BestUniform {
     /// The weighting (area, uniform, angle or max).
-    pub weighting: &'static str,
+    pub weighting: Weighting,
     /// Its n.
     pub tessellation: u32,
     /// Its triangles.
@@ -54,7 +56,9 @@ impl BestUniform {
     pub fn label(&self) -> String {
         format!(
             "{} n={} {}",
-            self.weighting, self.tessellation, self.triangles
+            self.weighting.name(),
+            self.tessellation,
+            self.triangles
         )
     }
 }
@@ -88,7 +92,7 @@ impl UniformSearch {
             });
             if better {
                 best = Some(BestUniform {
-                    weighting: weighting.name(),
+                    weighting,
                     tessellation: n,
                     triangles: teapot(n)?.triangles.len(),
                     p95_deg,
@@ -105,18 +109,59 @@ impl Default for UniformSearch {
     }
 }
 
-/// Triangles whose face normal is more than 90° from the exact normal at their centroid:
-/// folds, which no budget on the p95 forbids and a reader sees at once.
+/// Triangles whose face is turned more than 90° from the surface at their centroid
+/// (`Mesh::folded_triangles`).
 pub fn folds(mesh: &Mesh) -> usize {
-    mesh.triangles
-        .iter()
-        .enumerate()
-        .filter(|(t, tri)| {
-            let [a, b, c] = tri.map(|v| mesh.positions[v as usize]);
-            let centroid = (a + b + c) / 3.0;
-            let exact = mesh.surface.normal_at(*t, [1.0 / 3.0; 3], centroid);
-            let face = (b - a).cross(c - a);
-            exact.is_some_and(|e| face.dot(e) < 0.0)
-        })
-        .count()
+    mesh.folded_triangles().len()
+}
+
+/// The uniform teapot's silhouette pixels against the exact surface's `exact` mask at `view`.
+pub fn uniform_silhouette_pixels(n: u32, view: &View, exact: &[bool]) -> Result<usize> {
+    let world = World::new(teapot(n)?);
+    let bvh = world
+        .bvh()
+        .ok_or_else(|| Error::new("a uniform teapot is a mesh"))?;
+    let mask = mesh_mask(bvh, &view.camera, view.width, view.height);
+    Ok(silhouette_error(exact, &mask).silhouette_pixels)
+}
+
+/// The best uniform mesh meeting two budgets at once: the p95 (`p95_best`, the best uniform
+/// mesh for it alone, searched already) and at most `silhouette_pixels` of outline error. No
+/// n below `p95_best`'s meets the p95 under any weighting, so the search starts there; at
+/// the first n whose outline is within the bound, the weighting with the smallest p95 that
+/// meets the budget is taken (n goes on when none does). Returns it and its outline pixels.
+pub fn best_uniform_both(
+    budget: f64,
+    p95_best: &BestUniform,
+    silhouette_pixels: usize,
+    view: &View,
+    exact: &[bool],
+) -> Result<(BestUniform, usize)> {
+    for n in p95_best.tessellation..=MAX_RATE {
+        let outline = uniform_silhouette_pixels(n, view, exact)?;
+        if outline > silhouette_pixels {
+            continue;
+        }
+        let rates = vec![Rates { u: n, v: n }; 32];
+        let mut met = Vec::new();
+        for weighting in Weighting::ALL {
+            let m = crate::measure::adaptive_rates::measure(&rates, view, weighting)?;
+            if m.p95_deg <= budget {
+                met.push((m.p95_deg, weighting));
+            }
+        }
+        if let Some(&(p95_deg, weighting)) = met.iter().min_by(|a, b| a.0.total_cmp(&b.0)) {
+            let triangles = teapot(n)?.triangles.len();
+            let best = BestUniform {
+                weighting,
+                tessellation: n,
+                triangles,
+                p95_deg,
+            };
+            return Ok((best, outline));
+        }
+    }
+    Err(Error::new(format!(
+        "no uniform n up to {MAX_RATE} meets {budget}° and {silhouette_pixels} silhouette pixels"
+    )))
 }

@@ -5,7 +5,7 @@ use super::{BudgetRow, CameraRow};
 /// The human table of the budgets.
 pub fn table(rows: &[BudgetRow]) -> String {
     let mut out = format!(
-        "  {:>6} {:>14} {:>8} {:>7} {:>7} {:>8} {:>7} {:>6} {:>9} {:>6} {:>6}\n",
+        "  {:>6} {:>16} {:>8} {:>7} {:>7} {:>8} {:>7} {:>6} {:>6} {:>6} {:>6}\n",
         "budget",
         "best uniform",
         "p95",
@@ -14,14 +14,14 @@ pub fn table(rows: &[BudgetRow]) -> String {
         "p95",
         "max",
         "folds",
-        "same-wgt",
         "silh",
+        "u-silh",
         "leaks"
     );
     for r in rows {
         let (b, a) = (&r.best_uniform, &r.adaptive.mesh);
         out.push_str(&format!(
-            "  {:>5}° {:>14} {:>7.3}° {:>7} {:>6.2}× {:>7.3}° {:>6.1}° {:>6} {:>8.2}× {:>6} {:>6}\n",
+            "  {:>5}° {:>16} {:>7.3}° {:>7} {:>6.2}× {:>7.3}° {:>6.1}° {:>6} {:>6} {:>6} {:>6}\n",
             r.budget_deg,
             b.label(),
             b.p95_deg,
@@ -30,8 +30,8 @@ pub fn table(rows: &[BudgetRow]) -> String {
             a.error.p95_deg,
             a.error.max_deg,
             r.folds,
-            r.triangle_ratio,
             a.silhouette_pixels,
+            r.uniform.silhouette_pixels,
             a.leaks
         ));
     }
@@ -52,30 +52,44 @@ pub(super) fn pixel_bound_rows(rows: &[BudgetRow]) -> Vec<serde_json::Value> {
                 "silhouette_pixels": b.mesh.silhouette_pixels,
                 "adaptive_silhouette_pixels": r.adaptive.mesh.silhouette_pixels,
                 "uniform_silhouette_pixels": r.uniform.silhouette_pixels,
+                "best_uniform": b.best_uniform,
+                "best_uniform_silhouette_pixels": b.best_uniform_silhouette_pixels,
+                "ratio_to_best_uniform": b.ratio_to_best_uniform,
                 "leaks": b.mesh.leaks,
             })
         })
         .collect()
 }
 
-/// The human table of the pixel bound.
+/// The human table of the pixel bound: the bounded mesh against the best uniform mesh that
+/// meets the same p95 and outline error.
 pub fn pixel_bound_table(rows: &[BudgetRow]) -> String {
     let mut out = format!(
-        "  {:>6} {:>5} {:>8} {:>8} {:>7} {:>7} {:>7} {:>6}
-",
-        "budget", "px", "bounded", "p95", "silh", "adapt", "uniform", "leaks"
+        "  {:>6} {:>5} {:>8} {:>8} {:>7} {:>7} {:>16} {:>7} {:>7} {:>6}\n",
+        "budget",
+        "px",
+        "bounded",
+        "p95",
+        "silh",
+        "adapt",
+        "best uniform",
+        "u-silh",
+        "ratio",
+        "leaks"
     );
     for r in rows {
         let b = &r.pixel_bound;
         out.push_str(&format!(
-            "  {:>5}° {:>5} {:>8} {:>7.3}° {:>7} {:>7} {:>7} {:>6}\n",
+            "  {:>5}° {:>5} {:>8} {:>7.3}° {:>7} {:>7} {:>16} {:>7} {:>6.2}× {:>6}\n",
             r.budget_deg,
             b.px,
             b.mesh.triangles,
             b.mesh.error.p95_deg,
             b.mesh.silhouette_pixels,
             r.adaptive.mesh.silhouette_pixels,
-            r.uniform.silhouette_pixels,
+            b.best_uniform.label(),
+            b.best_uniform_silhouette_pixels,
+            b.ratio_to_best_uniform,
             b.mesh.leaks
         ));
     }
@@ -85,13 +99,13 @@ pub fn pixel_bound_table(rows: &[BudgetRow]) -> String {
 /// The human table of the other cameras.
 pub fn camera_table(rows: &[CameraRow]) -> String {
     let mut out = format!(
-        "  {:<10} {:>6} {:>14} {:>7} {:>7} {:>8} {:>7} {:>6}  {}\n",
+        "  {:<10} {:>6} {:>16} {:>7} {:>7} {:>8} {:>7} {:>6}  {}\n",
         "camera", "budget", "best uniform", "adapt", "ratio", "p95", "max", "folds", "where"
     );
     for c in rows {
         let b = &c.best_uniform;
         out.push_str(&format!(
-            "  {:<10} {:>5}° {:>14} {:>7} {:>6.2}× {:>7.3}° {:>6.1}° {:>6}  {}\n",
+            "  {:<10} {:>5}° {:>16} {:>7} {:>6.2}× {:>7.3}° {:>6.1}° {:>6}  {}\n",
             c.camera,
             c.budget_deg,
             b.label(),

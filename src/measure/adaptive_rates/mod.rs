@@ -32,7 +32,8 @@ use crate::error::{Error, Result};
 use crate::geometry::adaptive::{teapot_adaptive, Rates};
 use crate::geometry::bezier::BicubicPatch;
 use crate::geometry::mesh::Mesh;
-use crate::geometry::normals::Weighting;
+use crate::geometry::normals::{vertex_normals, Weighting};
+use crate::geometry::surface::Surface;
 use crate::geometry::teapot::teapot;
 use crate::geometry::teapot::teapot_patches;
 use crate::measure::stats::AngleStats;
@@ -159,7 +160,8 @@ impl RatePlanner {
                     FIRST_ALLOWANCE * self.prediction.pixels,
                 ),
             };
-            let step = self.reach(self.chain.len(), &floor, allowance)?;
+            let j = self.chain.len();
+            let step = self.unfold(self.reach(j, &floor, allowance)?, j)?;
             self.chain.push(step);
         }
         Ok(&self.chain[target])
@@ -182,7 +184,40 @@ impl RatePlanner {
         if floor == step.classes {
             return Ok(step);
         }
-        self.reach(Self::rung_of(budget_deg)?, &floor, step.allowance)
+        let j = Self::rung_of(budget_deg)?;
+        self.unfold(self.reach(j, &floor, step.allowance)?, j)
+    }
+
+    /// `step` with no folded triangle and no vertex normal turned more than 90° from the
+    /// surface: while the mesh has one, the rate class of that patch's coarser direction (the
+    /// one cut too few times across a curve) goes one rate finer, for the whole class so seams
+    /// stay matched, and rung `j` is reached again from there.
+    fn unfold(&self, mut step: Step, j: usize) -> Result<Step> {
+        let top = RATE_LADDER.len() - 1;
+        loop {
+            let mesh = teapot_adaptive(&step.rates)?;
+            let (Surface::Patches { triangle_patch, .. }, Some(exact)) =
+                (&mesh.surface, &mesh.true_normals)
+            else {
+                return Ok(step);
+            };
+            let (normals, _) = vertex_normals(&mesh, self.weighting);
+            let turned = |v: u32| normals[v as usize].dot(exact[v as usize]) < 0.0;
+            let mut floor = step.classes.clone();
+            let folded = mesh.folded_triangles();
+            let bent =
+                (0..mesh.triangles.len()).filter(|&t| mesh.triangles[t].iter().any(|&v| turned(v)));
+            for t in folded.into_iter().chain(bent) {
+                let k = triangle_patch[t] as usize;
+                let ([cu, cv], r) = (self.classes.of_patch[k], step.rates[k]);
+                let class = if r.u <= r.v { cu } else { cv };
+                floor[class] = (step.classes[class] + 1).min(top);
+            }
+            if floor == step.classes {
+                return Ok(step); // Nothing turned over, or nothing finer to try.
+            }
+            step = self.reach(j, &floor, step.allowance)?;
+        }
     }
 
     /// Rung `j`'s rates, no coarser than `floor` (a ladder index per class), measured until

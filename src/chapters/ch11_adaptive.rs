@@ -319,6 +319,13 @@ pub const UNIFORM_WIRE: Golden = Golden {
 /// camera, the check at the two other cameras, and the wireframe picture.
 pub fn run(args: &CommonArgs, measured_size: Option<(u32, u32)>) -> Result<Figures> {
     let mut f = Figures::new("ch11_adaptive");
+    if args.view != crate::render::scene::Viewpoint::Standard {
+        return Err(Error::new(format!(
+            "--view {}: chapter 11 plans and measures at every view itself (its cameras \
+             table); its picture is the standard view",
+            args.view.name()
+        )));
+    }
     let (w, h) = measured_size.unwrap_or((args.width, args.height));
     let standard = view_from(STANDARD_DIRECTION, w, h)?;
     let rows = budget_table(&standard, args.adaptive_px, args.samples)?;

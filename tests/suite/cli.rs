@@ -891,6 +891,8 @@ fn view_moves_the_camera_and_the_measurement_follows() {
         }
     }
     assert_one_line_error(&run(CH05, &["--view", "above"]), "high_back");
+    let ch11 = env!("CARGO_BIN_EXE_ch11_adaptive");
+    assert_one_line_error(&run(ch11, &["--view", "left_low"]), "every view itself");
 }
 
 /// `--adaptive DEG` plans for the weighting the chapter shades with, so chapter 5's own

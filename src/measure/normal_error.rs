@@ -86,10 +86,7 @@ pub fn exact_surface_error(scene: &Scene, width: u32, height: u32) -> (f64, Angl
             .ray(x as f32 + 0.5, y as f32 + 0.5, width, height);
         let (hit, sp) = scene.first_hit(&ray)?;
         let (point, truth) = match hit {
-            WorldHit::Patch(h) => {
-                let patch = &scene.world.patches()?.patches()[h.patch as usize];
-                (patch.evaluate(h.u, h.v).0, patch.normal(h.u, h.v))
-            }
+            WorldHit::Patch(h) => (h.point, h.normal),
             WorldHit::Shape(h) => (h.point, h.normal),
             WorldHit::Triangle(_) => return None,
         };

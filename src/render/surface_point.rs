@@ -6,7 +6,7 @@ use crate::geometry::barycentric::{article_blend, article_uv};
 use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::{corner_normals, Weighting};
 use crate::trace::float::gamma;
-use crate::trace::patches::{ExactPatches, PatchHit};
+use crate::trace::patches::PatchHit;
 use crate::trace::ray::Ray;
 use crate::trace::triangle::Hit;
 use crate::trace::world::{World, WorldHit};
@@ -240,26 +240,18 @@ pub fn world_point(
 ) -> SurfacePoint {
     match hit {
         WorldHit::Triangle(h) => surface_point(world.mesh(), h, ray, normals),
-        WorldHit::Patch(h) => {
-            let patches = world
-                .patches()
-                .expect("a patch hit comes from the world's patches");
-            patch_point(patches, h, ray)
-        }
+        WorldHit::Patch(h) => patch_point(h, ray),
         WorldHit::Shape(h) => exact_point(h.point, h.normal, Prim::Shape, ray),
     }
 }
 
-/// The surface point of a patch hit: the patch evaluated at the hit's (u, v), with the exact
-/// normal from its partial derivatives (the limit normal at a collapsed edge).
-pub fn patch_point(patches: &ExactPatches, hit: &PatchHit, ray: &Ray) -> SurfacePoint {
-    let patch = &patches.patches()[hit.patch as usize];
-    let (p, _, _) = patch.evaluate(hit.u, hit.v);
+/// The surface point of a patch hit: the point and exact normal the hit carries.
+pub fn patch_point(hit: &PatchHit, ray: &Ray) -> SurfacePoint {
     let prim = Prim::Patch {
         index: hit.patch,
         uv: [hit.u, hit.v],
     };
-    exact_point(p, patch.normal(hit.u, hit.v), prim, ray)
+    exact_point(hit.point, hit.normal, prim, ray)
 }
 
 /// The surface point at `p` (in f64, on the surface to its precision) with outward unit normal

@@ -52,7 +52,8 @@ const RAY_ROUNDING: f64 = 4.0 * f32::EPSILON as f64;
 /// through a seam between sub-patches (or patches) are claimed by both, never by neither.
 const DOMAIN_MARGIN: f64 = 1e-7;
 
-/// Where a ray meets a patch: which patch, its parameters, and the distance along the ray.
+/// Where a ray meets a patch: which patch, its parameters, the distance along the ray, and
+/// the point and exact normal there, so no later stage evaluates the patch again.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PatchHit {
     /// The patch's index.
@@ -63,6 +64,19 @@ pub struct PatchHit {
     pub v: f64,
     /// Ray parameter of the hit.
     pub t: f64,
+    /// The point on the patch at (u, v).
+    pub point: DVec3,
+    /// The outward unit normal there (the limit normal at a collapsed edge).
+    pub normal: DVec3,
+}
+
+/// The nearest root the search has found so far: a hit before the patch is evaluated there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Root {
+    patch: u32,
+    u: f64,
+    v: f64,
+    t: f64,
 }
 
 /// The exact patches and the quadtrees of their sub-patch bounds.
@@ -250,6 +264,26 @@ impl ExactPatches {
         t_max: f64,
         own: Option<(u32, f64)>,
     ) -> Option<PatchHit> {
+        let Root { patch, u, v, t } = self.nearest_root(ray, t_min, t_max, own)?;
+        let surface = &self.patches[patch as usize];
+        Some(PatchHit {
+            patch,
+            u,
+            v,
+            t,
+            point: surface.evaluate(u, v).0,
+            normal: surface.normal(u, v),
+        })
+    }
+
+    /// The nearest root of `intersect_excluding`, the patch not yet evaluated there.
+    fn nearest_root(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        own: Option<(u32, f64)>,
+    ) -> Option<Root> {
         let ray = Ray64::new(ray);
         self.patches.first()?;
         ray.enters32(&self.all, t_min, t_max)?;
@@ -279,7 +313,7 @@ impl ExactPatches {
             &mut on_heap
         };
         order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
-        let mut best: Option<PatchHit> = None;
+        let mut best: Option<Root> = None;
         for &(entry, p) in order.iter() {
             if best.is_some_and(|b| b.t < entry) {
                 break;
@@ -299,7 +333,7 @@ impl ExactPatches {
 
     /// Whether any patch blocks the ray between `t_min` and `t_max`.
     pub fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
-        self.intersect(ray, t_min, t_max).is_some()
+        self.nearest_root(ray, t_min, t_max, None).is_some()
     }
 
     /// Visits quadtree node `(level, ij)` of patch `p`, children nearest first.
@@ -312,7 +346,7 @@ impl ExactPatches {
         (i, j): (usize, usize),
         domain: Domain,
         t_min: f64,
-        best: &mut Option<PatchHit>,
+        best: &mut Option<Root>,
         t_max: f64,
     ) {
         if level == LEVELS {

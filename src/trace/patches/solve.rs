@@ -3,7 +3,7 @@
 //! found, not just a root.
 
 use super::{
-    nearest_first, newton, padded_hull, Cone, Domain, ExactPatches, PatchHit, Ray64, EXTRA_LEVELS,
+    nearest_first, newton, padded_hull, Cone, Domain, ExactPatches, Ray64, Root, EXTRA_LEVELS,
     TOLERANCE,
 };
 use crate::geometry::bezier::BicubicPatch;
@@ -22,15 +22,15 @@ impl ExactPatches {
         (cone, guess): (&Cone, Option<(f64, f64, f64)>),
         extra: u32,
         t_min: f64,
-        best: &mut Option<PatchHit>,
+        best: &mut Option<Root>,
         t_max: f64,
     ) {
         let patch = &self.patches[p];
         let limit = best.map_or(t_max, |b| b.t);
-        let accept = |(u, v, t): (f64, f64, f64), best: &mut Option<PatchHit>| {
+        let accept = |(u, v, t): (f64, f64, f64), best: &mut Option<Root>| {
             if t > t_min && t < best.map_or(t_max, |b| b.t) {
                 let patch = p as u32;
-                *best = Some(PatchHit { patch, u, v, t });
+                *best = Some(Root { patch, u, v, t });
             }
         };
         // A collapsed edge has no normal to judge by; the pole is one point.

@@ -105,14 +105,19 @@ impl Scene {
         nearest: Option<Nearest>,
         log: &mut PathLog,
     ) -> Vec3 {
-        match self.surface(ray, nearest) {
-            Seen::Shown(colour) => colour,
-            Seen::Lit(sp, material) => {
-                let d = ray.direction.normalize();
-                let local = self.shade(&sp, d, &material, log);
-                self.mirrored(d, depth, &sp, &material, local, log)
-            }
-        }
+        let seen = self.surface(ray, nearest);
+        let origin = match &seen {
+            Seen::Lit(sp, _) => self.shadow_origin(sp),
+            Seen::Shown(_) => Vec3::ZERO,
+        };
+        self.radiance_of(
+            ray,
+            depth,
+            &seen,
+            log,
+            |sp, light| self.shadow_ray(sp, origin, &self.lights[light]),
+            |sp, _, shadow| self.occluded(&shadow.ray, shadow.distance, sp.prim),
+        )
     }
 
     /// The lit colour `local` at `sp`, seen along the unit direction `d`, blended with what

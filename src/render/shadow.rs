@@ -1,7 +1,7 @@
 //! Shadow rays and direct light: where a shadow ray starts (just off the geometric surface, or
 //! at Hanika's lifted point), whether anything blocks it, and Phong's sum over the lights.
 
-use crate::render::integrator::PathLog;
+use crate::render::integrator::{PathLog, Seen};
 use crate::render::leave::{terminator_point, Terminator};
 use crate::render::material::Phong;
 use crate::render::scene::{Light, Scene};
@@ -12,22 +12,39 @@ use crate::trace::triangle::{intersect_watertight, WatertightRay};
 use glam::Vec3;
 
 impl Scene {
-    /// Phong lighting at a surface point seen along the unit direction `d`: ambient plus each
-    /// light it can see.
+    /// What `seen` shows along `ray` at `depth`: its colour, or its lit colour (each light's
+    /// shadow ray from `shadow(sp, light)`, blocked where `occluded(sp, light, shadow ray)`)
+    /// blended with what its mirror sees. The one step after the hit for ray-by-ray tracing
+    /// and for tiles, which give it the shadow rays their packets traced.
     #[inline]
-    pub(super) fn shade(&self, sp: &SurfacePoint, d: Vec3, m: &Phong, log: &mut PathLog) -> Vec3 {
-        let origin = self.shadow_origin(sp);
-        self.shade_given(
-            sp,
-            d,
-            m,
-            log,
-            |light| self.shadow_ray(sp, origin, &self.lights[light]),
-            |_, shadow| self.occluded(&shadow.ray, shadow.distance, sp.prim),
-        )
+    pub(super) fn radiance_of(
+        &self,
+        ray: &Ray,
+        depth: u32,
+        seen: &Seen,
+        log: &mut PathLog,
+        shadow: impl Fn(&SurfacePoint, usize) -> Option<ShadowRay>,
+        occluded: impl Fn(&SurfacePoint, usize, &ShadowRay) -> bool,
+    ) -> Vec3 {
+        match seen {
+            Seen::Shown(colour) => *colour,
+            Seen::Lit(sp, material) => {
+                let d = ray.direction.normalize();
+                let local = self.shade_given(
+                    sp,
+                    d,
+                    material,
+                    log,
+                    |light| shadow(sp, light),
+                    |light, s| occluded(sp, light, s),
+                );
+                self.mirrored(d, depth, sp, material, local, log)
+            }
+        }
     }
 
-    /// `shade`, given `shadow(light)`, the shadow ray toward light number `light`
+    /// Phong lighting at a surface point seen along the unit direction `d`: ambient plus each
+    /// light it can see, given `shadow(light)`, the shadow ray toward light number `light`
     /// (`shadow_ray`), and `occluded(light, shadow ray)`, whether it is blocked.
     pub(super) fn shade_given(
         &self,

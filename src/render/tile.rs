@@ -5,7 +5,7 @@
 use crate::render::integrator::{PathLog, Seen};
 use crate::render::scene::Scene;
 use crate::render::shadow::ShadowRay;
-use crate::render::surface_point::Prim;
+use crate::render::surface_point::{Prim, SurfacePoint};
 use crate::trace::bvh::Bvh;
 use crate::trace::ray::Ray;
 use crate::trace::world::WorldHit;
@@ -74,25 +74,18 @@ impl Scene {
         for g in 0..G {
             for r in 0..4 {
                 let (ray, (colour, log)) = (&rows[g][r], &mut out[g][r]);
-                *colour = match &surfaces[g][r] {
-                    Seen::Shown(colour) => *colour,
-                    Seen::Lit(sp, m) => {
-                        let shadow = |light: usize| match packed {
-                            true => shadows[g][r][light],
-                            false => self.shadow_ray(sp, origins[g][r], &self.lights[light]),
-                        };
-                        let occluded = |light: usize, s: &ShadowRay| match &blocked {
-                            Some(blocked) => {
-                                self.props_block(&s.ray, s.distance, sp.prim)
-                                    || blocked[light][g] & (1 << r) != 0
-                            }
-                            None => self.occluded(&s.ray, s.distance, sp.prim),
-                        };
-                        let d = ray.direction.normalize();
-                        let local = self.shade_given(sp, d, m, log, shadow, occluded);
-                        self.mirrored(d, 0, sp, m, local, log)
-                    }
+                let shadow = |sp: &SurfacePoint, light: usize| match packed {
+                    true => shadows[g][r][light],
+                    false => self.shadow_ray(sp, origins[g][r], &self.lights[light]),
                 };
+                let occluded = |sp: &SurfacePoint, light: usize, s: &ShadowRay| match &blocked {
+                    Some(blocked) => {
+                        self.props_block(&s.ray, s.distance, sp.prim)
+                            || blocked[light][g] & (1 << r) != 0
+                    }
+                    None => self.occluded(&s.ray, s.distance, sp.prim),
+                };
+                *colour = self.radiance_of(ray, 0, &surfaces[g][r], log, shadow, occluded);
             }
         }
         out

@@ -1,7 +1,9 @@
 //! Traversal: a ray walks the four-wide tree in the binary tree's order with a small stack, and every query
 //! (nearest hit, any hit, hits counted) is one walk with a different answer to each hit.
 
-use super::walk::{in_order, pop_in_front, Entry, Slabs, Visit, DEEPEST, SHALLOW};
+use super::walk::{
+    in_order, pop_in_front, AnyHit, Entry, NearestHit, Query, Slabs, Visit, DEEPEST, SHALLOW,
+};
 use super::wide::{Wide, BLOCK, WIDTH};
 use super::{Block, Bvh};
 use crate::trace::ray::Ray;
@@ -64,16 +66,9 @@ impl Bvh {
             return self.nearest8(v3, [ox, oy, oz, dx, dy, dz], t_max, test, skip);
         }
         let ray = &Ray::new(Vec3::new(ox, oy, oz), Vec3::new(dx, dy, dz));
-        let mut best: Option<Hit> = None;
-        let mut t_max = t_max;
-        self.traverse(ray, &mut t_max, test, |hit| {
-            if hit.triangle == skip {
-                return Visit::Continue;
-            }
-            best = Some(hit);
-            Visit::Shrink
-        });
-        best
+        let mut query = NearestHit { skip, best: None };
+        self.traverse(ray, &mut { t_max }, test, |hit| query.visit(hit));
+        query.answer()
     }
 
     #[inline(always)]
@@ -101,16 +96,10 @@ impl Bvh {
             return self.any_hit8(v3, [ox, oy, oz, dx, dy, dz], t_max, skip);
         }
         let ray = &Ray::new(Vec3::new(ox, oy, oz), Vec3::new(dx, dy, dz));
-        let mut found = false;
-        let mut t_max = t_max;
-        self.traverse(ray, &mut t_max, TriangleTest::Watertight, |hit| {
-            if hit.triangle == skip {
-                return Visit::Continue;
-            }
-            found = true;
-            Visit::Stop
-        });
-        found
+        let mut query = AnyHit { skip, found: false };
+        let test = TriangleTest::Watertight;
+        self.traverse(ray, &mut { t_max }, test, |hit| query.visit(hit));
+        query.answer()
     }
 
     /// How many triangles the ray crosses (all of them, not just the nearest): for

@@ -12,7 +12,7 @@
 //! 512 bytes (→ 9.0); and one copy of the walk per octant of ray direction, whose slab planes
 //! are then constants (→ 10.0).
 
-use super::walk::{octant, octant_planes, pop_in_front, Visit};
+use super::walk::{octant, octant_planes, pop_in_front, AnyHit, NearestHit, Query, Visit};
 use super::wide::{Wide8, DEEPEST8, INDEX_BITS, WIDTH8};
 use super::Bvh;
 use crate::trace::float::FAR_WIDENING;
@@ -160,15 +160,10 @@ impl pulp::NullaryFnOnce for Nearest8<'_> {
     #[inline(always)]
     fn call(self) -> Option<Hit> {
         let (ray, mut t_max, skip) = self.walk.unpack();
-        let mut best = None;
-        self.walk.run(&ray, &mut t_max, self.test, &mut 0, |hit| {
-            if hit.triangle == skip {
-                return Visit::Continue;
-            }
-            best = Some(hit);
-            Visit::Shrink
-        });
-        best
+        let mut query = NearestHit { skip, best: None };
+        self.walk
+            .run(&ray, &mut t_max, self.test, &mut 0, |hit| query.visit(hit));
+        query.answer()
     }
 }
 
@@ -179,16 +174,11 @@ impl pulp::NullaryFnOnce for AnyHit8<'_> {
     #[inline(always)]
     fn call(self) -> bool {
         let (ray, mut t_max, skip) = self.0.unpack();
-        let mut found = false;
+        let mut query = AnyHit { skip, found: false };
+        let test = TriangleTest::Watertight;
         self.0
-            .run(&ray, &mut t_max, TriangleTest::Watertight, &mut 0, |hit| {
-                if hit.triangle == skip {
-                    return Visit::Continue;
-                }
-                found = true;
-                Visit::Stop
-            });
-        found
+            .run(&ray, &mut t_max, test, &mut 0, |hit| query.visit(hit));
+        query.answer()
     }
 }
 

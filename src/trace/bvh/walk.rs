@@ -5,6 +5,7 @@
 use super::wide::{Wide, WIDTH};
 use crate::trace::float::FAR_WIDENING;
 use crate::trace::ray::Ray;
+use crate::trace::triangle::Hit;
 use glam::{Vec3, Vec4};
 
 /// A wide node pushes at most three children, so a walk's stack holds at most three entries
@@ -233,4 +234,57 @@ pub(super) enum Visit {
     Stop,
     Shrink,
     Continue,
+}
+
+/// What a walk looks for, the same in the four- and eight-wide walks: each hit it is told of
+/// (`visit`) says how the walk goes on, and `answer` is what it found. Both queries pass over
+/// the triangle `skip` (a ray's own, for the acne oracle; `u32::MAX` skips none).
+pub(super) trait Query {
+    type Answer;
+    fn visit(&mut self, hit: Hit) -> Visit;
+    fn answer(self) -> Self::Answer;
+}
+
+/// The nearest hit: every hit shrinks the ray.
+pub(super) struct NearestHit {
+    pub skip: u32,
+    pub best: Option<Hit>,
+}
+
+impl Query for NearestHit {
+    type Answer = Option<Hit>;
+    #[inline(always)]
+    fn visit(&mut self, hit: Hit) -> Visit {
+        if hit.triangle == self.skip {
+            return Visit::Continue;
+        }
+        self.best = Some(hit);
+        Visit::Shrink
+    }
+    #[inline(always)]
+    fn answer(self) -> Option<Hit> {
+        self.best
+    }
+}
+
+/// Any hit at all: the first one stops the walk.
+pub(super) struct AnyHit {
+    pub skip: u32,
+    pub found: bool,
+}
+
+impl Query for AnyHit {
+    type Answer = bool;
+    #[inline(always)]
+    fn visit(&mut self, hit: Hit) -> Visit {
+        if hit.triangle == self.skip {
+            return Visit::Continue;
+        }
+        self.found = true;
+        Visit::Stop
+    }
+    #[inline(always)]
+    fn answer(self) -> bool {
+        self.found
+    }
 }

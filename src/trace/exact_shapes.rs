@@ -24,90 +24,56 @@ pub struct ShapeHit {
     pub normal: DVec3,
 }
 
-/// An exact shape.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum ExactShape {
-    /// A sphere.
-    Sphere {
-        /// Its centre.
-        center: DVec3,
-        /// Its radius.
-        radius: f64,
-    },
-    /// A torus around the y axis through `center`.
-    Torus {
-        /// Its centre.
-        center: DVec3,
-        /// Distance from the centre to the tube's centre line.
-        major: f64,
-        /// The tube's radius.
-        minor: f64,
-    },
-}
-
 /// Sample steps per tube radius along the ray.
 const STEPS_PER_RADIUS: f64 = 4.0;
 /// Bisection and Newton steps closing in on a bracketed root.
 const REFINE_STEPS: usize = 60;
 
-impl ExactShape {
-    /// The exact shape behind a mesh's surface, when it is a sphere or a torus.
-    pub fn of(surface: &Surface) -> Option<ExactShape> {
-        match *surface {
-            Surface::Sphere { center, radius } => Some(ExactShape::Sphere {
-                center: center.as_dvec3(),
-                radius: radius as f64,
-            }),
-            Surface::Torus {
-                center,
-                major,
-                minor,
-            } => Some(ExactShape::Torus {
-                center: center.as_dvec3(),
-                major: major as f64,
-                minor: minor as f64,
-            }),
-            _ => None,
-        }
-    }
-
-    /// The nearest hit with `t_min < t < t_max`.
-    pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<ShapeHit> {
-        let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3());
-        match *self {
-            ExactShape::Sphere { center, radius } => {
-                let length = d.length();
-                let dn = d / length;
-                let f = o - center;
-                let b = -f.dot(dn);
-                let disc = radius * radius - (f + b * dn).length_squared();
-                // A NaN discriminant (a degenerate ray) is no hit either.
-                if disc.is_nan() || disc < 0.0 {
-                    return None;
-                }
-                let q = b + b.signum() * disc.sqrt();
-                let (t0, t1) = ((f.length_squared() - radius * radius) / q, q);
-                let (near, far) = (t0.min(t1) / length, t0.max(t1) / length);
-                let t = [near, far].into_iter().find(|&t| t > t_min && t < t_max)?;
-                let point = o + t * d;
-                let normal = (point - center).normalize();
-                // Back onto the sphere: the point is off it by the rounding of t.
-                Some(ShapeHit {
-                    t,
-                    point: center + normal * radius,
-                    normal,
-                })
+/// The nearest hit with `t_min < t < t_max` on the exact sphere or torus `surface` (its
+/// numbers taken to f64, where the formulas are solved); `None` for any other surface, which
+/// this tracer does not trace (the patches have their own, `trace::patches`).
+pub fn intersect(surface: &Surface, ray: &Ray, t_min: f64, t_max: f64) -> Option<ShapeHit> {
+    let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3());
+    match *surface {
+        Surface::Sphere { center, radius } => {
+            let (center, radius) = (center.as_dvec3(), radius as f64);
+            let length = d.length();
+            let dn = d / length;
+            let f = o - center;
+            let b = -f.dot(dn);
+            let disc = radius * radius - (f + b * dn).length_squared();
+            // A NaN discriminant (a degenerate ray) is no hit either.
+            if disc.is_nan() || disc < 0.0 {
+                return None;
             }
-            ExactShape::Torus {
-                center,
-                major,
-                minor,
-            } => torus_hit(o - center, d, major, minor, t_min, t_max).map(|(t, p, n)| ShapeHit {
+            let q = b + b.signum() * disc.sqrt();
+            let (t0, t1) = ((f.length_squared() - radius * radius) / q, q);
+            let (near, far) = (t0.min(t1) / length, t0.max(t1) / length);
+            let t = [near, far].into_iter().find(|&t| t > t_min && t < t_max)?;
+            let point = o + t * d;
+            let normal = (point - center).normalize();
+            // Back onto the sphere: the point is off it by the rounding of t.
+            Some(ShapeHit {
                 t,
-                point: p + center,
-                normal: n,
-            }),
+                point: center + normal * radius,
+                normal,
+            })
         }
+        Surface::Torus {
+            center,
+            major,
+            minor,
+        } => {
+            let center = center.as_dvec3();
+            torus_hit(o - center, d, major as f64, minor as f64, t_min, t_max).map(|(t, p, n)| {
+                ShapeHit {
+                    t,
+                    point: p + center,
+                    normal: n,
+                }
+            })
+        }
+        Surface::Unknown | Surface::Patches { .. } => None,
     }
 }
 

@@ -10,7 +10,7 @@ use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::face_normals;
 use crate::geometry::surface::Surface;
 use crate::trace::bvh::Bvh;
-use crate::trace::exact_shapes::{ExactShape, ShapeHit};
+use crate::trace::exact_shapes::{self, ShapeHit};
 use crate::trace::patches::{ExactPatches, PatchHit};
 use crate::trace::ray::{offset_ray_origin, Ray};
 use crate::trace::triangle::Hit;
@@ -52,8 +52,8 @@ enum Tracer {
     Triangles(Bvh),
     /// The teapot's Bézier patches.
     Patches(ExactPatches),
-    /// A sphere or torus, as a formula.
-    Shape(ExactShape),
+    /// A sphere or torus, as a formula: the numbers are the mesh's surface.
+    Shape,
 }
 
 /// Where a ray meets the world.
@@ -105,16 +105,14 @@ impl World {
     pub fn exact(mesh: Mesh) -> Result<World> {
         let tracer = match &mesh.surface {
             Surface::Patches { patches, .. } => Tracer::Patches(ExactPatches::new(patches.clone())),
-            surface => match ExactShape::of(surface) {
-                Some(shape) => Tracer::Shape(shape),
-                None => {
-                    return Err(Error::new(format!(
-                        "--geometry exact: mesh '{}' has no exact surface (only teapot, sphere, \
-                         icosphere and torus do)",
-                        mesh.name
-                    )))
-                }
-            },
+            Surface::Sphere { .. } | Surface::Torus { .. } => Tracer::Shape,
+            Surface::Unknown => {
+                return Err(Error::new(format!(
+                    "--geometry exact: mesh '{}' has no exact surface (only teapot, sphere, \
+                     icosphere and torus do)",
+                    mesh.name
+                )))
+            }
         };
         Ok(World::with(mesh, tracer))
     }
@@ -179,9 +177,10 @@ impl World {
                 None => p.intersect(ray, t_min as f64, t_max as f64),
             }
             .map(WorldHit::Patch),
-            Tracer::Shape(s) => s
-                .intersect(ray, t_min as f64, t_max as f64)
-                .map(WorldHit::Shape),
+            Tracer::Shape => {
+                exact_shapes::intersect(&self.mesh.surface, ray, t_min as f64, t_max as f64)
+                    .map(WorldHit::Shape)
+            }
         }
     }
 
@@ -198,7 +197,10 @@ impl World {
                     .is_some(),
                 None => p.occluded(ray, t_min as f64, t_max as f64),
             },
-            Tracer::Shape(s) => s.intersect(ray, t_min as f64, t_max as f64).is_some(),
+            Tracer::Shape => {
+                exact_shapes::intersect(&self.mesh.surface, ray, t_min as f64, t_max as f64)
+                    .is_some()
+            }
         }
     }
 
@@ -207,7 +209,8 @@ impl World {
         match &self.tracer {
             Tracer::Triangles(bvh) => bvh.memory_bytes(),
             Tracer::Patches(p) => p.memory_bytes(),
-            Tracer::Shape(_) => std::mem::size_of::<ExactShape>(),
+            // The formula's numbers are the mesh's surface: nothing beyond it.
+            Tracer::Shape => 0,
         }
     }
 }

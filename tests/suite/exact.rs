@@ -206,7 +206,7 @@ fn aimed_and_grazing_rays_find_the_nearest_root() {
 #[test]
 fn the_exact_sphere_and_torus_are_traced_as_formulas() {
     use smoothray::geometry::shapes::{torus, uv_sphere};
-    use smoothray::trace::exact_shapes::ExactShape;
+    use smoothray::trace::exact_shapes;
     let (w, h) = (320, 240);
     for (name, build) in [
         (
@@ -216,12 +216,12 @@ fn the_exact_sphere_and_torus_are_traced_as_formulas() {
         ("torus", torus),
     ] {
         let fine = build(8).unwrap();
-        let shape = ExactShape::of(&fine.surface).unwrap();
+        let shape = &fine.surface;
         let camera = framing_camera(fine.bounds());
         let mut exact = Vec::new();
         for p in 0..w * h {
             let ray = camera.ray((p % w) as f32 + 0.5, (p / w) as f32 + 0.5, w, h);
-            let hit = shape.intersect(&ray, 0.0, f64::INFINITY);
+            let hit = exact_shapes::intersect(shape, &ray, 0.0, f64::INFINITY);
             if let Some(hit) = hit {
                 let on_ray = ray.origin.as_dvec3() + hit.t * ray.direction.as_dvec3();
                 assert!((hit.point - on_ray).length() < 1e-6, "{name}: {hit:?}");
@@ -340,9 +340,10 @@ fn the_exact_mirror_has_no_acne() {
 #[test]
 fn the_exact_sphere_root_keeps_its_digits_near_the_surface() {
     use glam::{DVec3, Vec3};
-    use smoothray::trace::exact_shapes::ExactShape;
-    let sphere = ExactShape::Sphere {
-        center: DVec3::new(0.25, -0.5, 0.125),
+    use smoothray::geometry::surface::Surface;
+    use smoothray::trace::exact_shapes;
+    let sphere = Surface::Sphere {
+        center: Vec3::new(0.25, -0.5, 0.125),
         radius: 1.5,
     };
     let mut worst = 0.0f64;
@@ -354,7 +355,7 @@ fn the_exact_sphere_root_keeps_its_digits_near_the_surface() {
             // Toward the far side, tilted off the radius.
             let tilt = radial.any_orthonormal_vector() * 0.6;
             let ray = Ray::new(origin, -radial + tilt);
-            let Some(hit) = sphere.intersect(&ray, 0.0, f64::INFINITY) else {
+            let Some(hit) = exact_shapes::intersect(&sphere, &ray, 0.0, f64::INFINITY) else {
                 panic!("{ray:?} misses");
             };
             let on_ray = ray.origin.as_dvec3() + hit.t * ray.direction.as_dvec3();
@@ -372,10 +373,11 @@ fn the_exact_sphere_root_keeps_its_digits_near_the_surface() {
 /// finds the same root, bit for bit.
 #[test]
 fn the_exact_torus_root_does_not_depend_on_t_min() {
-    use glam::{DVec3, Vec3};
-    use smoothray::trace::exact_shapes::ExactShape;
-    let torus = ExactShape::Torus {
-        center: DVec3::ZERO,
+    use glam::Vec3;
+    use smoothray::geometry::surface::Surface;
+    use smoothray::trace::exact_shapes;
+    let torus = Surface::Torus {
+        center: Vec3::ZERO,
         major: 1.0,
         minor: 0.4,
     };
@@ -385,13 +387,12 @@ fn the_exact_torus_root_does_not_depend_on_t_min() {
         let origin = Vec3::new(3.0 * a.cos(), 1.2 * (a * 0.7).sin(), 3.0 * a.sin());
         let aim = Vec3::new(0.9 * (a * 1.3).cos(), 0.2 * a.cos(), 0.9 * (a * 1.9).sin());
         let ray = Ray::new(origin, aim - origin);
-        let Some(hit) = torus.intersect(&ray, 0.0, f64::INFINITY) else {
+        let Some(hit) = exact_shapes::intersect(&torus, &ray, 0.0, f64::INFINITY) else {
             continue;
         };
         for fraction in [1e-3, 0.37, 0.999] {
-            let later = torus
-                .intersect(&ray, hit.t * fraction, f64::INFINITY)
-                .unwrap();
+            let later =
+                exact_shapes::intersect(&torus, &ray, hit.t * fraction, f64::INFINITY).unwrap();
             assert_eq!(later.t, hit.t, "{ray:?} from {}", hit.t * fraction);
         }
         compared += 1;

@@ -564,3 +564,16 @@ fn planned_meshes_have_no_folds_and_no_turned_normals() {
         assert_eq!(turned, 0, "{budget}°: vertex normals turned over");
     }
 }
+
+/// Measuring every weighting in one pass gives exactly what four separate measurements give.
+#[test]
+fn one_pass_measures_every_weighting_as_four_would() {
+    use smoothray::geometry::normals::Weighting;
+    use smoothray::measure::adaptive_rates::measure_every_weighting;
+    let view = standard_view(64, 48).unwrap();
+    let rates = vec![Rates { u: 3, v: 5 }; 32];
+    let together = measure_every_weighting(&rates, &view).unwrap();
+    for (w, stats) in Weighting::ALL.into_iter().zip(together) {
+        assert_eq!(stats, measure(&rates, &view, w).unwrap(), "{}", w.name());
+    }
+}

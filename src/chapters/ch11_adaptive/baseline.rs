@@ -6,7 +6,7 @@ use crate::geometry::adaptive::{Rates, MAX_RATE};
 use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::Weighting;
 use crate::geometry::teapot::teapot;
-use crate::measure::adaptive_rates::View;
+use crate::measure::adaptive_rates::{measure_every_weighting, View};
 use crate::measure::silhouette::{mesh_mask, silhouette_error};
 use crate::trace::world::World;
 
@@ -63,43 +63,43 @@ impl BestUniform {
     }
 }
 
-/// Searches the best uniform mesh budget after budget (largest first): each weighting's n
-/// only grows as the budget shrinks, so each search starts where the last one stopped.
+/// Searches the best uniform mesh budget after budget (largest first): the coarsest n that
+/// meets a budget only grows as the budget shrinks, so each search starts where the last one
+/// stopped, and each n is measured under every weighting in one pass.
 pub struct UniformSearch {
-    from: [u32; 4],
+    from: u32,
 }
 
 impl UniformSearch {
-    /// A search from n = 1 for every weighting.
+    /// A search from n = 1.
     pub fn new() -> Self {
-        UniformSearch { from: [1; 4] }
+        UniformSearch { from: 1 }
     }
 
-    /// The best uniform mesh for `budget` at `view` (ties go to the smaller p95). A weighting
-    /// is searched only up to the best n found so far: beyond it, it cannot win.
+    /// The best uniform mesh for `budget` at `view`: the first n at which any weighting meets
+    /// it, with the weighting of the smallest p95 there.
     pub fn best(&mut self, budget: f64, view: &View) -> Result<BestUniform> {
-        let mut best: Option<BestUniform> = None;
-        for (from, weighting) in self.from.iter_mut().zip(Weighting::ALL) {
-            let last = best.as_ref().map_or(MAX_RATE, |b| b.tessellation);
-            let Some((n, p95_deg)) = coarsest_up_to(budget, view, *from, last, weighting) else {
-                *from = (last + 1).max(*from); // It needs more than `last` here, so later too.
-                continue;
-            };
-            *from = n;
-            let better = best.as_ref().is_none_or(|b| {
-                (n, p95_deg).partial_cmp(&(b.tessellation, b.p95_deg))
-                    == Some(std::cmp::Ordering::Less)
-            });
-            if better {
-                best = Some(BestUniform {
+        for n in self.from..=MAX_RATE {
+            let rates = vec![Rates { u: n, v: n }; 32];
+            let stats = measure_every_weighting(&rates, view)?;
+            let met = Weighting::ALL
+                .into_iter()
+                .zip(stats)
+                .filter(|(_, s)| s.p95_deg <= budget)
+                .min_by(|a, b| a.1.p95_deg.total_cmp(&b.1.p95_deg));
+            if let Some((weighting, s)) = met {
+                self.from = n;
+                return Ok(BestUniform {
                     weighting,
                     tessellation: n,
                     triangles: teapot(n)?.triangles.len(),
-                    p95_deg,
+                    p95_deg: s.p95_deg,
                 });
             }
         }
-        best.ok_or_else(|| Error::new("no weighting to search"))
+        Err(Error::new(format!(
+            "no uniform n up to {MAX_RATE} meets {budget}° under any weighting"
+        )))
     }
 }
 
@@ -143,14 +143,14 @@ pub fn best_uniform_both(
             continue;
         }
         let rates = vec![Rates { u: n, v: n }; 32];
-        let mut met = Vec::new();
-        for weighting in Weighting::ALL {
-            let m = crate::measure::adaptive_rates::measure(&rates, view, weighting)?;
-            if m.p95_deg <= budget {
-                met.push((m.p95_deg, weighting));
-            }
-        }
-        if let Some(&(p95_deg, weighting)) = met.iter().min_by(|a, b| a.0.total_cmp(&b.0)) {
+        let stats = measure_every_weighting(&rates, view)?;
+        let met = Weighting::ALL
+            .into_iter()
+            .zip(stats)
+            .filter(|(_, s)| s.p95_deg <= budget)
+            .map(|(w, s)| (s.p95_deg, w))
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some((p95_deg, weighting)) = met {
             let triangles = teapot(n)?.triangles.len();
             let best = BestUniform {
                 weighting,

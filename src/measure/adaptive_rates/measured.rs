@@ -10,7 +10,7 @@ use crate::geometry::surface::Surface;
 use crate::measure::normal_error::{per_hit_pixel, shading_normal_at};
 use crate::measure::stats::{angle_deg, AngleStats};
 use crate::render::scene::Scene;
-use crate::render::surface_point::Interpolation;
+use crate::render::surface_point::{Interpolation, ShadingNormals};
 
 /// Like `measure`, and per patch the pixels over `budget_deg`.
 pub fn measure_by_patch(
@@ -68,6 +68,38 @@ pub fn measure(rates: &[Rates], view: &View, weighting: Weighting) -> Result<Ang
         .map(|(_, e)| e)
         .collect();
     Ok(AngleStats::of(&errors))
+}
+
+/// `measure` under every weighting at once, in `Weighting::ALL`'s order: one mesh, one
+/// hierarchy and one pass of camera rays (the hits do not depend on the normals), and each
+/// weighting's shading normal at every hit. The same figures as four calls of `measure`.
+pub fn measure_every_weighting(rates: &[Rates], view: &View) -> Result<[AngleStats; 4]> {
+    let scene = shaded_scene(teapot_adaptive(rates)?, view, Weighting::Area);
+    let mesh = scene.mesh();
+    let normals =
+        Weighting::ALL.map(|w| ShadingNormals::smooth(mesh, w, None, Interpolation::Barycentric));
+    let errors: Vec<[f64; 4]> = per_hit_pixel(
+        &scene,
+        view.width,
+        view.height,
+        "uniform: measuring",
+        |hit, p| {
+            let truth = mesh
+                .surface
+                .normal_at(hit.triangle as usize, hit.barycentric, p)?;
+            Some(
+                normals
+                    .each_ref()
+                    .map(|n| angle_deg(shading_normal_at(&scene, hit, p, n), truth)),
+            )
+        },
+    )
+    .into_iter()
+    .flatten()
+    .collect();
+    Ok(std::array::from_fn(|k| {
+        AngleStats::of(&errors.iter().map(|e| e[k]).collect::<Vec<f64>>())
+    }))
 }
 
 /// `mesh` smooth-shaded as chapter 5 shades it (vertex normals by `weighting`), seen from

@@ -24,7 +24,9 @@ pub mod predict;
 
 pub use classes::RateClasses;
 use classes::{choose, triangles};
-pub use measured::{measure, measure_by_patch, patch_errors, shaded_scene};
+pub use measured::{
+    measure, measure_by_patch, measure_every_weighting, patch_errors, shaded_scene,
+};
 pub use pixels::rates_for_pixels;
 pub use predict::{rung_deg, RATE_LADDER, RUNGS};
 

@@ -18,23 +18,16 @@ pub fn coarsest_uniform(
     from: u32,
     weighting: Weighting,
 ) -> Result<(u32, f64)> {
-    coarsest_up_to(budget, view, from, MAX_RATE, weighting)
-        .ok_or_else(|| Error::new(format!("no uniform n up to {MAX_RATE} meets {budget}°")))
-}
-
-/// `coarsest_uniform` searching n from `from` to `last` only.
-fn coarsest_up_to(
-    budget: f64,
-    view: &View,
-    from: u32,
-    last: u32,
-    weighting: Weighting,
-) -> Option<(u32, f64)> {
-    (from.max(1)..=last).find_map(|n| {
+    for n in from.max(1)..=MAX_RATE {
         let rates = vec![Rates { u: n, v: n }; 32];
-        let m = crate::measure::adaptive_rates::measure(&rates, view, weighting).ok()?;
-        (m.p95_deg <= budget).then_some((n, m.p95_deg))
-    })
+        let m = crate::measure::adaptive_rates::measure(&rates, view, weighting)?;
+        if m.p95_deg <= budget {
+            return Ok((n, m.p95_deg));
+        }
+    }
+    Err(Error::new(format!(
+        "no uniform n up to {MAX_RATE} meets {budget}°"
+    )))
 }
 
 /// The best uniform mesh for a budget: the coarsest uniform n that meets it under any of the

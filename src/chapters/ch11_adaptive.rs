@@ -222,26 +222,14 @@ pub fn budget_table(view: &View, px: Option<f64>, samples: u32) -> Result<Vec<Bu
         let start = Instant::now();
         let (rates, step) = adaptive_rates(&mut planner, budget, px)?;
         plan_ms += elapsed_ms(start);
-        let adaptive_mesh = || teapot_adaptive(&rates);
-        let (adaptive, adaptive_scene) = measure_mesh(
-            adaptive_mesh,
-            None,
-            view,
-            ADAPTIVE_WEIGHTING,
-            &exact,
-            samples,
-        )?;
+        let measure_adaptive = |rates: &[Rates]| {
+            let build = || teapot_adaptive(rates);
+            measure_mesh(build, None, view, ADAPTIVE_WEIGHTING, &exact, samples)
+        };
+        let (adaptive, adaptive_scene) = measure_adaptive(&rates)?;
         let bound = PIXEL_BOUND_PX.min(px.unwrap_or(f64::INFINITY));
         let (bounded, _) = adaptive_rates(&mut planner, budget, Some(bound))?;
-        let bounded_mesh = || teapot_adaptive(&bounded);
-        let (bounded, _) = measure_mesh(
-            bounded_mesh,
-            None,
-            view,
-            ADAPTIVE_WEIGHTING,
-            &exact,
-            samples,
-        )?;
+        let (bounded, _) = measure_adaptive(&bounded)?;
         let (both, both_outline) = best_uniform_both(
             budget,
             &best_uniform,

@@ -73,27 +73,36 @@ impl UniformSearch {
     /// it, with the weighting of the smallest p95 there.
     pub fn best(&mut self, budget: f64, view: &View) -> Result<BestUniform> {
         for n in self.from..=MAX_RATE {
-            let rates = vec![Rates { u: n, v: n }; 32];
-            let stats = measure_every_weighting(&rates, view)?;
-            let met = Weighting::ALL
-                .into_iter()
-                .zip(stats)
-                .filter(|(_, s)| s.p95_deg <= budget)
-                .min_by(|a, b| a.1.p95_deg.total_cmp(&b.1.p95_deg));
-            if let Some((weighting, s)) = met {
+            if let Some(best) = best_at(n, budget, view)? {
                 self.from = n;
-                return Ok(BestUniform {
-                    weighting,
-                    tessellation: n,
-                    triangles: teapot(n)?.triangles.len(),
-                    p95_deg: s.p95_deg,
-                });
+                return Ok(best);
             }
         }
         Err(Error::new(format!(
             "no uniform n up to {MAX_RATE} meets {budget}° under any weighting"
         )))
     }
+}
+
+/// The uniform teapot at `n` with the weighting of the smallest p95 that meets `budget` at
+/// `view`, if any does.
+fn best_at(n: u32, budget: f64, view: &View) -> Result<Option<BestUniform>> {
+    let rates = vec![Rates { u: n, v: n }; 32];
+    let stats = measure_every_weighting(&rates, view)?;
+    let met = Weighting::ALL
+        .into_iter()
+        .zip(stats)
+        .filter(|(_, s)| s.p95_deg <= budget)
+        .min_by(|a, b| a.1.p95_deg.total_cmp(&b.1.p95_deg));
+    let Some((weighting, s)) = met else {
+        return Ok(None);
+    };
+    Ok(Some(BestUniform {
+        weighting,
+        tessellation: n,
+        triangles: teapot(n)?.triangles.len(),
+        p95_deg: s.p95_deg,
+    }))
 }
 
 impl Default for UniformSearch {
@@ -135,22 +144,7 @@ pub fn best_uniform_both(
         if outline > silhouette_pixels {
             continue;
         }
-        let rates = vec![Rates { u: n, v: n }; 32];
-        let stats = measure_every_weighting(&rates, view)?;
-        let met = Weighting::ALL
-            .into_iter()
-            .zip(stats)
-            .filter(|(_, s)| s.p95_deg <= budget)
-            .map(|(w, s)| (s.p95_deg, w))
-            .min_by(|a, b| a.0.total_cmp(&b.0));
-        if let Some((p95_deg, weighting)) = met {
-            let triangles = teapot(n)?.triangles.len();
-            let best = BestUniform {
-                weighting,
-                tessellation: n,
-                triangles,
-                p95_deg,
-            };
+        if let Some(best) = best_at(n, budget, view)? {
             return Ok((best, outline));
         }
     }

@@ -200,7 +200,7 @@ impl Truth {
 }
 
 /// Every rung on chapter 11's adaptive teapot for `budget_deg` (and `px`), planned at the
-/// reference's camera and `size`, smooth rungs shaded as chapter 11 shades (angle weights,
+/// reference's camera and `size`, smooth rungs shaded as chapter 11 shades (`ADAPTIVE_WEIGHTING`,
 /// so the smooth row meets the budget): what do curved meshes do for an outline the plan
 /// did not pay for?
 pub fn adaptive_rows(

@@ -6,7 +6,7 @@
 
 mod baseline;
 pub mod picture;
-pub use baseline::{best_uniform_both, coarsest_uniform, folds, BestUniform, UniformSearch};
+pub use baseline::{best_uniform_both, coarsest_uniform, BestUniform, UniformSearch};
 pub use picture::wire_pair;
 mod cameras;
 mod tables;
@@ -248,7 +248,7 @@ pub fn budget_table(view: &View, px: Option<f64>, samples: u32) -> Result<Vec<Bu
             budget_deg: budget,
             ratio_to_best_uniform: best_uniform.triangles as f64 / adaptive.triangles.max(1) as f64,
             best_uniform,
-            folds: folds(adaptive_scene.mesh()),
+            folds: adaptive_scene.mesh().folded_triangles().len(),
             uniform,
             adaptive: AdaptiveFigures {
                 mesh: adaptive,

@@ -535,11 +535,10 @@ fn the_best_uniform_mesh_is_the_coarsest_under_any_weighting() {
 /// exactly one when one triangle's winding is reversed.
 #[test]
 fn folds_count_triangles_turned_from_the_surface() {
-    use smoothray::chapters::ch11_adaptive::folds;
     let mut mesh = teapot(4).unwrap();
-    assert_eq!(folds(&mesh), 0);
+    assert_eq!(mesh.folded_triangles().len(), 0);
     mesh.triangles[100].swap(1, 2);
-    assert_eq!(folds(&mesh), 1);
+    assert_eq!(mesh.folded_triangles(), vec![100]);
 }
 
 /// No planned mesh turns a triangle or a vertex normal over: at every chapter 11 budget the

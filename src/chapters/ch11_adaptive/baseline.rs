@@ -1,9 +1,8 @@
 //! Chapter 11's baseline: the best uniform mesh for a budget (the coarsest n under any
-//! vertex weighting the chapters offer), and the folds no p95 budget forbids.
+//! vertex weighting the chapters offer), alone and with an outline bound as well.
 
 use crate::error::{Error, Result};
 use crate::geometry::adaptive::{Rates, MAX_RATE};
-use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::Weighting;
 use crate::geometry::teapot::teapot;
 use crate::measure::adaptive_rates::{measure_every_weighting, View};
@@ -109,12 +108,6 @@ impl Default for UniformSearch {
     fn default() -> Self {
         Self::new()
     }
-}
-
-/// Triangles whose face is turned more than 90° from the surface at their centroid
-/// (`Mesh::folded_triangles`).
-pub fn folds(mesh: &Mesh) -> usize {
-    mesh.folded_triangles().len()
 }
 
 /// The uniform teapot's silhouette pixels against the exact surface's `exact` mask at `view`.

@@ -1,7 +1,7 @@
 //! Chapter 11's check from the two other cameras: the adaptive mesh planned there, measured
 //! there, against the best uniform mesh there.
 
-use super::{error_and_worst_part, folds, view_from, BestUniform, UniformSearch, BUDGETS};
+use super::{error_and_worst_part, view_from, BestUniform, UniformSearch, BUDGETS};
 use crate::error::Result;
 use crate::measure::adaptive_rates::{
     adaptive_teapot, shaded_scene, RatePlanner, ADAPTIVE_WEIGHTING,
@@ -54,7 +54,7 @@ pub fn camera_rows(size: (u32, u32), px: Option<f64>) -> Result<Vec<CameraRow>> 
                     / adaptive_triangles.max(1) as f64,
                 best_uniform,
                 adaptive_triangles,
-                folds: folds(scene.mesh()),
+                folds: scene.mesh().folded_triangles().len(),
                 error,
                 max_part,
             });

@@ -74,7 +74,11 @@ pub fn measure(rates: &[Rates], view: &View, weighting: Weighting) -> Result<Ang
 /// hierarchy and one pass of camera rays (the hits do not depend on the normals), and each
 /// weighting's shading normal at every hit. The same figures as four calls of `measure`.
 pub fn measure_every_weighting(rates: &[Rates], view: &View) -> Result<[AngleStats; 4]> {
-    let scene = shaded_scene(teapot_adaptive(rates)?, view, Weighting::Area);
+    // The scene's own normals are not used: each weighting's are made below.
+    let scene = Scene {
+        camera: view.camera,
+        ..Scene::standard(teapot_adaptive(rates)?)
+    };
     let mesh = scene.mesh();
     let normals =
         Weighting::ALL.map(|w| ShadingNormals::smooth(mesh, w, None, Interpolation::Barycentric));

@@ -5,6 +5,7 @@
 //!
 //! - [`error`]: errors as values, one line that names the input; every layer returns them.
 //! - [`progress`]: progress bars on stderr for long work, from the pixel loop up.
+//! - [`ray_path`]: which files a ray runs through, recorded for the suite (`ray-path` feature).
 //! - [`geometry`]: what the surfaces are: meshes, the teapot's patches, shapes, OBJ files,
 //!   face and vertex normals, and the exact surface behind each mesh.
 //! - [`trace`]: rays meeting geometry: the triangle tests, the hierarchy, the exact patches and
@@ -25,6 +26,7 @@ pub mod geometry;
 pub mod io;
 pub mod measure;
 pub mod progress;
+pub mod ray_path;
 pub mod render;
 pub mod tools;
 pub mod trace;

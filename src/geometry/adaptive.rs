@@ -50,6 +50,7 @@ impl Edge {
 /// along it of the patches that share it (found by position: an edge shared by two patches
 /// passes through the same points, in one direction or the other).
 pub fn edge_rates(patches: &[BicubicPatch], rates: &[Rates]) -> Vec<[u32; 4]> {
+    crate::ray_path!();
     shared_edges(patches)
         .iter()
         .enumerate()
@@ -67,6 +68,7 @@ pub fn edge_rates(patches: &[BicubicPatch], rates: &[Rates]) -> Vec<[u32; 4]> {
 /// The teapot with each patch at its own `rates` (one per patch, each 1 to `MAX_RATE`),
 /// crack-free. With every patch at (n, n) it is `teapot(n)`, vertex for vertex.
 pub fn teapot_adaptive(rates: &[Rates]) -> Result<Mesh> {
+    crate::ray_path!();
     let patches = teapot_patches();
     if rates.len() != patches.len() {
         return Err(Error::new(format!(
@@ -93,6 +95,7 @@ pub fn teapot_adaptive(rates: &[Rates]) -> Result<Mesh> {
 /// own) and, along each side, a zipper between the side's edge samples and the inner grid's
 /// outermost row.
 pub fn patch_samples(r: Rates, edges: [u32; 4]) -> PatchSamples {
+    crate::ray_path!();
     let (nu, nv) = (r.u as usize, r.v as usize);
     if edges == [r.v, r.v, r.u, r.u] {
         return uniform_grid(nu, nv);

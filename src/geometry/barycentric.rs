@@ -10,6 +10,7 @@ use glam::Vec3;
 /// True barycentric coordinates of `p` (projected onto the triangle's plane) by signed areas:
 /// weights of `a`, `b`, `c` that sum to 1 and rebuild the point. `None` for a zero-area triangle.
 pub fn barycentric(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Option<[f32; 3]> {
+    crate::ray_path!();
     let n = (b - a).cross(c - a);
     let nn = n.length_squared();
     if nn == 0.0 || !nn.is_finite() {
@@ -46,6 +47,7 @@ pub struct ArticleUv {
 /// It treats U and V as perpendicular axes: u is the projection of N on U, v the distance of P
 /// from U's line. That is exact only when the angle at vb is 90°.
 pub fn article_uv(p: Vec3, va: Vec3, vb: Vec3, vc: Vec3) -> ArticleUv {
+    crate::ray_path!();
     let (u_axis, v_axis, n) = (va - vb, vc - vb, p - vb);
     let (len_u, len_v, len_n) = (u_axis.length(), v_axis.length(), n.length());
     if len_u == 0.0 || len_v == 0.0 {
@@ -77,5 +79,6 @@ pub fn article_uv(p: Vec3, va: Vec3, vb: Vec3, vc: Vec3) -> ArticleUv {
 
 /// The tutorial's interpolated normal: (1 − u − v)·n_b + u·n_a + v·n_c, unnormalised.
 pub fn article_blend(uv: &ArticleUv, na: Vec3, nb: Vec3, nc: Vec3) -> Vec3 {
+    crate::ray_path!();
     (1.0 - uv.u - uv.v) * nb + uv.u * na + uv.v * nc
 }

@@ -47,6 +47,7 @@ fn bernstein(t: f64) -> ([f64; 4], [f64; 4]) {
 impl BicubicPatch {
     /// Position and the two partial derivatives (∂S/∂u, ∂S/∂v) at `(u, v)`.
     pub fn evaluate(&self, u: f64, v: f64) -> (DVec3, DVec3, DVec3) {
+        crate::ray_path!();
         let (bu, du) = bernstein(u);
         let (bv, dv) = bernstein(v);
         // Each row (fixed i) as a curve in v and its v-derivative, then those along u: 44
@@ -75,6 +76,7 @@ impl BicubicPatch {
     /// lid top and bottom centre) one derivative vanishes and the cross product is zero; the
     /// normal there is the limit from inside the patch, taken a tiny step towards its centre.
     pub fn normal(&self, u: f64, v: f64) -> DVec3 {
+        crate::ray_path!();
         /// Relative size below which the cross product counts as vanished.
         const DEGENERATE: f64 = 1e-10;
         /// Parameter step towards the centre for the limit normal: error about 1e-6 rad.
@@ -92,6 +94,7 @@ impl BicubicPatch {
     /// The patch restricted to `[u0, u1] × [v0, v1]`, as a Bézier patch of its own: its control
     /// hull bounds that piece of the surface (the convex hull property).
     pub fn sub_patch(&self, [u0, u1]: [f64; 2], [v0, v1]: [f64; 2]) -> BicubicPatch {
+        crate::ray_path!();
         let mut rows = self.points;
         // Restrict each row (along v), then each column (along u).
         for row in rows.iter_mut() {
@@ -107,6 +110,7 @@ impl BicubicPatch {
     /// The patch's four quarters, `[0, ½]²`, `[0, ½] × [½, 1]`, `[½, 1] × [0, ½]` and `[½, 1]²`
     /// (u first), each a patch of its own: one de Casteljau split at ½ per row and column.
     pub fn quarters(&self) -> [BicubicPatch; 4] {
+        crate::ray_path!();
         // Along v, row by row; then along u, column by column.
         let mut halves = [[[DVec3::ZERO; 4]; 4]; 2];
         for (i, row) in self.points.iter().enumerate() {
@@ -128,6 +132,7 @@ impl BicubicPatch {
 
     /// The bounds of the control points: a box around the patch.
     pub fn hull_bounds(&self) -> (DVec3, DVec3) {
+        crate::ray_path!();
         let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
         for row in &self.points {
             for &p in row {
@@ -140,12 +145,14 @@ impl BicubicPatch {
 
     /// The size of the control hull (largest extent), for relative tolerances.
     pub fn scale(&self) -> f64 {
+        crate::ray_path!();
         let (lo, hi) = self.hull_bounds();
         (hi - lo).max_element().max(f64::MIN_POSITIVE)
     }
 
     /// Exact area, ∫∫ |∂S/∂u × ∂S/∂v| du dv, by 8-point Gauss–Legendre on a `cells`² grid.
     pub fn area(&self, cells: usize) -> f64 {
+        crate::ray_path!();
         const X: [f64; 4] = [
             0.183_434_642_495_649_8,
             0.525_532_409_916_329,
@@ -181,6 +188,7 @@ impl BicubicPatch {
 
 /// The point at `x` along edge `e` of a patch, edges in the order u = 0, u = 1, v = 0, v = 1.
 pub fn edge_point(patch: &BicubicPatch, e: usize, x: f64) -> DVec3 {
+    crate::ray_path!();
     let (u, v) = [(0.0, x), (1.0, x), (x, 0.0), (x, 1.0)][e];
     patch.evaluate(u, v).0
 }
@@ -189,6 +197,7 @@ pub fn edge_point(patch: &BicubicPatch, e: usize, x: f64) -> DVec3 {
 /// `(patch, edge)` that run through the same points, in either direction: the seams. Found by
 /// position, at a quarter, half and three quarters along.
 pub fn shared_edges(patches: &[BicubicPatch]) -> Vec<[Vec<(usize, usize)>; 4]> {
+    crate::ray_path!();
     let probes: Vec<[[DVec3; 3]; 4]> = patches
         .iter()
         .map(|p| std::array::from_fn(|e| [0.25, 0.5, 0.75].map(|x| edge_point(p, e, x))))

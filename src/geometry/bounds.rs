@@ -15,10 +15,12 @@ pub struct Bounds {
 impl Bounds {
     /// `max - min`.
     pub fn extent(&self) -> Vec3 {
+        crate::ray_path!();
         self.max - self.min
     }
     /// The centre.
     pub fn center(&self) -> Vec3 {
+        crate::ray_path!();
         (self.min + self.max) * 0.5
     }
 }

@@ -180,6 +180,7 @@ const SAME_NORMAL_COS: f32 = 0.999_999;
 /// `refine` from the mesh's own angle-weighted vertex normals, with no crease: for meshes that
 /// come without corner normals (flat-shaded scenes, the chapters that measure triangles).
 pub fn refine_by_vertex_normals(mesh: &Mesh, curving: Curving, k: u32) -> Result<Curved> {
+    crate::ray_path!();
     let corners = corner_normals(mesh, Weighting::Angle, None).normals;
     refine(mesh, &corners, curving, k)
 }
@@ -189,6 +190,7 @@ pub fn refine_by_vertex_normals(mesh: &Mesh, curving: Curving, k: u32) -> Result
 /// crease angle there keeps creased edges straight). The exact surface of the teapot's
 /// patches is kept (each sub-triangle maps into its parent's patch); a sphere's or torus's too.
 pub fn refine(mesh: &Mesh, corners: &[[Vec3; 3]], curving: Curving, k: u32) -> Result<Curved> {
+    crate::ray_path!();
     if corners.len() != mesh.triangles.len() {
         return Err(Error::new(format!(
             "{}: {} corner normals for {} triangles",

@@ -29,6 +29,7 @@ impl Mesh {
     /// A mesh from raw parts, checked: indices in range and coordinates finite.
     /// Zero-area triangles are dropped and counted.
     pub fn new(name: &str, positions: Vec<Vec3>, triangles: Vec<[u32; 3]>) -> Result<Mesh> {
+        crate::ray_path!();
         if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
             return Err(Error::new(format!(
                 "{name}: vertex {} has a non-finite coordinate {:?}",
@@ -63,6 +64,7 @@ impl Mesh {
     /// in step, and counts them in `dropped_degenerate`. Returns which triangles were kept
     /// (by their old index), for callers with per-triangle data of their own.
     pub fn drop_degenerate(&mut self) -> Vec<bool> {
+        crate::ray_path!();
         let keep: Vec<bool> = self
             .triangles
             .iter()
@@ -90,6 +92,7 @@ impl Mesh {
     /// The mesh scaled by `scale` about the origin, then moved by `offset` (positions in f32,
     /// as a file far from the origin would store them). The exact surface moves with it.
     pub fn transformed(&self, scale: f32, offset: Vec3) -> Mesh {
+        crate::ray_path!();
         Mesh {
             name: self.name.clone(),
             positions: self.positions.iter().map(|p| *p * scale + offset).collect(),
@@ -103,11 +106,13 @@ impl Mesh {
 
     /// The three corners of triangle `i`.
     pub fn corners(&self, i: usize) -> [Vec3; 3] {
+        crate::ray_path!();
         self.triangles[i].map(|v| self.positions[v as usize])
     }
 
     /// Total area of the triangles (f64 sum).
     pub fn surface_area(&self) -> f64 {
+        crate::ray_path!();
         self.triangles
             .iter()
             .map(|t| 0.5 * self.double_area(t))
@@ -118,6 +123,7 @@ impl Mesh {
     /// move with the tessellation (a mesh's vertices lie on its surface, inside those bounds);
     /// otherwise the mesh's own.
     pub fn framing_bounds(&self) -> Bounds {
+        crate::ray_path!();
         self.surface.exact_bounds().unwrap_or_else(|| self.bounds())
     }
 
@@ -125,6 +131,7 @@ impl Mesh {
     /// centroid: folds, which a budget on the p95 allows and a reader sees at once. None when
     /// the surface is unknown.
     pub fn folded_triangles(&self) -> Vec<usize> {
+        crate::ray_path!();
         (0..self.triangles.len())
             .filter(|&t| {
                 let [a, b, c] = self.triangles[t].map(|v| self.positions[v as usize]);
@@ -136,6 +143,7 @@ impl Mesh {
 
     /// Axis-aligned bounds of the vertices that triangles use.
     pub fn bounds(&self) -> Bounds {
+        crate::ray_path!();
         let mut min = Vec3::splat(f32::INFINITY);
         let mut max = Vec3::splat(f32::NEG_INFINITY);
         for t in &self.triangles {
@@ -167,6 +175,7 @@ pub struct Welder {
 impl Welder {
     /// A welder merging points that round to the same multiple of `tolerance`.
     pub fn new(tolerance: f64) -> Self {
+        crate::ray_path!();
         Welder {
             tolerance,
             ..Default::default()
@@ -175,12 +184,14 @@ impl Welder {
 
     /// The index of `p` (with true normal `n`), adding it if no welded vertex is there yet.
     pub fn vertex(&mut self, p: DVec3, n: Vec3) -> u32 {
+        crate::ray_path!();
         self.vertex_in(0, p, n)
     }
 
     /// Like [`Welder::vertex`], but only merges with vertices of the same `part`: separate
     /// surfaces that merely touch (the teapot's handle and body) keep separate vertices.
     pub fn vertex_in(&mut self, part: u8, p: DVec3, n: Vec3) -> u32 {
+        crate::ray_path!();
         let key = (part, (p / self.tolerance).round().as_i64vec3().to_array());
         *self.index.entry(key).or_insert_with(|| {
             self.positions.push(p.as_vec3());

@@ -9,12 +9,14 @@ use glam::Vec3;
 /// Its length is twice the triangle's area; it points towards a viewer who sees a, b, c
 /// counter-clockwise.
 pub fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
+    crate::ray_path!();
     (b - a).cross(c - a)
 }
 // ANCHOR_END: face_normal
 
 /// The same cross product written out component by component, as the tutorial does.
 pub fn face_normal_written_out(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
+    crate::ray_path!();
     let (ux, uy, uz) = (b.x - a.x, b.y - a.y, b.z - a.z);
     let (vx, vy, vz) = (c.x - a.x, c.y - a.y, c.z - a.z);
     Vec3::new(uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx)
@@ -23,6 +25,7 @@ pub fn face_normal_written_out(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
 /// Unit face normals of every triangle. Meshes hold no zero-area triangles, so each exists;
 /// a triangle too small for f32 still gets +y rather than NaN.
 pub fn face_normals(mesh: &Mesh) -> Vec<Vec3> {
+    crate::ray_path!();
     (0..mesh.triangles.len())
         .map(|i| {
             let [a, b, c] = mesh.corners(i);
@@ -56,6 +59,7 @@ impl Weighting {
 
     /// The name used in tables and JSON.
     pub fn name(self) -> &'static str {
+        crate::ray_path!();
         match self {
             Weighting::Area => "area",
             Weighting::Uniform => "uniform",
@@ -67,6 +71,7 @@ impl Weighting {
     // ANCHOR: contribution
     /// This face's contribution to the normal at corner `k` of triangle `[p0, p1, p2]`.
     pub fn contribution(self, corners: [Vec3; 3], k: usize) -> Vec3 {
+        crate::ray_path!();
         let p = corners[k];
         let (e1, e2) = (corners[(k + 1) % 3] - p, corners[(k + 2) % 3] - p);
         let cross = e1.cross(e2);
@@ -89,6 +94,7 @@ impl Weighting {
 
 /// The angle between two vectors in radians, accurate near 0 and π (atan2, not acos).
 pub fn angle_between(a: Vec3, b: Vec3) -> f32 {
+    crate::ray_path!();
     a.cross(b).length().atan2(a.dot(b))
 }
 
@@ -107,6 +113,7 @@ pub struct CornerNormals {
 /// vanishes (faces that cancel) takes its largest face's normal, and one used by no triangle
 /// takes +y; both are counted in the second value.
 pub fn vertex_normals(mesh: &Mesh, weighting: Weighting) -> (Vec<Vec3>, usize) {
+    crate::ray_path!();
     let mut sums = vec![Vec3::ZERO; mesh.positions.len()];
     let mut largest = vec![(0.0f32, Vec3::ZERO); mesh.positions.len()];
     for (i, t) in mesh.triangles.iter().enumerate() {
@@ -142,6 +149,7 @@ pub fn vertex_normals(mesh: &Mesh, weighting: Weighting) -> (Vec<Vec3>, usize) {
 /// a corner sums only the faces around its vertex whose normal is within `crease_deg` of its own
 /// face's, so a cube's 90° edges stay sharp.
 pub fn corner_normals(mesh: &Mesh, weighting: Weighting, crease_deg: Option<f32>) -> CornerNormals {
+    crate::ray_path!();
     let Some(crease) = crease_deg else {
         let (per_vertex, fallbacks) = vertex_normals(mesh, weighting);
         let normals = mesh

@@ -19,6 +19,7 @@ pub struct ObjFile {
 /// Reads and triangulates an OBJ file. Every error names the file and, where there is one,
 /// the line.
 pub fn load_obj(path: &Path) -> Result<ObjFile> {
+    crate::ray_path!();
     let name = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|e| Error::new(format!("{name}: cannot read: {e}")))?;
     if let Some(at) = bytes.iter().position(|&b| b == 0) {
@@ -57,6 +58,7 @@ pub fn load_obj(path: &Path) -> Result<ObjFile> {
 /// Parses OBJ text: `v` and `f` records (any `v/vt/vn` form, negative indices, polygons),
 /// ignoring the rest. Returns the mesh and the material libraries it names.
 pub fn parse_obj(name: &str, text: &str) -> Result<(Mesh, Vec<String>)> {
+    crate::ray_path!();
     let mut positions: Vec<Vec3> = Vec::new();
     let mut triangles: Vec<[u32; 3]> = Vec::new();
     let mut libraries = Vec::new();
@@ -171,6 +173,7 @@ pub fn parse_obj(name: &str, text: &str) -> Result<(Mesh, Vec<String>)> {
 /// Splits a polygon into triangles by ear clipping in its own plane, so concave polygons come
 /// out right. Indices that are not yet defined (forward references) fall back to a fan.
 pub fn triangulate(polygon: &[u32], positions: &[Vec3]) -> Vec<[u32; 3]> {
+    crate::ray_path!();
     let n = polygon.len();
     let fan = || {
         (1..n - 1)
@@ -241,6 +244,7 @@ pub fn triangulate(polygon: &[u32], positions: &[Vec3]) -> Vec<[u32; 3]> {
 /// shading normals; the unit face normal where `None`, as flat shading has them), and its
 /// triangles as `f v//vn`, counting from 1. `parse_obj` reads it back to the same triangles.
 pub fn to_obj_text(mesh: &Mesh, corners: Option<&[[Vec3; 3]]>) -> String {
+    crate::ray_path!();
     use std::fmt::Write as _;
     let mut out = format!(
         "# {}: {} vertices, {} triangles, written by smoothray\n",

@@ -35,6 +35,7 @@ impl MeshName {
     /// Parses `--mesh`: a name from `MESH_NAMES`, or the path of an `.obj` file (or any file
     /// that exists).
     pub fn parse(name: &str) -> Result<MeshName> {
+        crate::ray_path!();
         Ok(match name {
             "teapot" => MeshName::Teapot,
             "sphere" => MeshName::Sphere,
@@ -56,6 +57,7 @@ impl MeshName {
 
     /// The name as `--mesh` spells it (a path as given).
     pub fn label(&self) -> String {
+        crate::ray_path!();
         match self {
             MeshName::Teapot => "teapot".into(),
             MeshName::Sphere => "sphere".into(),
@@ -70,6 +72,7 @@ impl MeshName {
 
     /// Whether this is one of the Embree benchmark's meshes, traced with its own camera.
     pub fn is_bench(&self) -> bool {
+        crate::ray_path!();
         matches!(self, MeshName::BenchTorus | MeshName::BenchSphere)
     }
 }
@@ -95,6 +98,7 @@ pub struct LoadedMesh {
 
 /// Builds or loads `name` at `resolution`.
 pub fn load(name: &MeshName, resolution: Resolution) -> Result<LoadedMesh> {
+    crate::ray_path!();
     let mesh = match (name, resolution) {
         (MeshName::Obj(path), _) => {
             let file = obj::load_obj(path)?;
@@ -138,11 +142,13 @@ pub fn load(name: &MeshName, resolution: Resolution) -> Result<LoadedMesh> {
 
 /// Parses and loads `name` at tessellation `n`: what most chapters call.
 pub fn load_named(name: &str, n: u32) -> Result<LoadedMesh> {
+    crate::ray_path!();
     load(&MeshName::parse(name)?, Resolution::Tessellation(n))
 }
 
 /// The icosphere subdivision level whose equator has about as many edges as the UV sphere's
 /// `4n` slices (the icosahedron's equator has 5 · 2^level).
 pub fn icosphere_level(n: u32) -> u32 {
+    crate::ray_path!();
     ((4.0 * n as f64 / 5.0).log2().round().max(0.0) as u32).min(8)
 }

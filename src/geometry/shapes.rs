@@ -65,6 +65,7 @@ fn check(name: &str, n: u32, max: u32) -> Result<()> {
 
 /// A unit UV sphere: `4n` slices around, `2n` stacks from pole to pole.
 pub fn uv_sphere(n: u32) -> Result<Mesh> {
+    crate::ray_path!();
     check("sphere", n, 1024)?;
     let (slices, stacks) = (4 * n as usize, 2 * n as usize);
     let mut w = Welder::new(WELD_TOLERANCE);
@@ -93,6 +94,7 @@ pub fn uv_sphere(n: u32) -> Result<Mesh> {
 
 /// A unit icosphere: the icosahedron with each triangle split in four `level` times.
 pub fn icosphere(level: u32) -> Result<Mesh> {
+    crate::ray_path!();
     check("icosphere", level.max(1), 8)?;
     let t = (1.0 + 5f64.sqrt()) / 2.0;
     let mut points: Vec<DVec3> = [
@@ -167,6 +169,7 @@ pub fn icosphere(level: u32) -> Result<Mesh> {
 /// A torus around the y axis, major radius 1, minor radius 0.4: `4n` segments around the ring,
 /// `2n` around the tube.
 pub fn torus(n: u32) -> Result<Mesh> {
+    crate::ray_path!();
     check("torus", n, 1024)?;
     let (major, minor) = (1.0f64, 0.4f64);
     let (nu, nv) = (4 * n as usize, 2 * n as usize);
@@ -195,6 +198,7 @@ pub fn torus(n: u32) -> Result<Mesh> {
 /// A cube from −1 to 1, each face an `n × n` grid. Its edges are creases: no exact vertex
 /// normal exists there, so none is recorded.
 pub fn cube(n: u32) -> Result<Mesh> {
+    crate::ray_path!();
     check("cube", n, 1024)?;
     let n = n as usize;
     let mut w = Welder::new(WELD_TOLERANCE);
@@ -233,6 +237,7 @@ pub fn cube(n: u32) -> Result<Mesh> {
 /// their right angle at corner 1 (the tutorial's vb): the mesh on which the tutorial's u/v
 /// method is exact. `4n` segments around, `2n` up; the exact normals are radial.
 pub fn right_angle_cylinder(n: u32) -> Result<Mesh> {
+    crate::ray_path!();
     check("right-angle cylinder", n, 1024)?;
     let (around, up) = (4 * n as usize, 2 * n as usize);
     let mut w = Welder::new(WELD_TOLERANCE);
@@ -258,6 +263,7 @@ pub fn right_angle_cylinder(n: u32) -> Result<Mesh> {
 /// coordinate in f64, stored as f32) so that chapter 8 and Embree trace the same triangles: R = 1, r = 0.4 around z, tilted 30°
 /// about x, `nv = round(sqrt(N / 4))` (at least 3), `nu = 2 nv`, triangles in its order.
 pub fn bench_torus(target_triangles: usize) -> Result<Mesh> {
+    crate::ray_path!();
     let nv = ((target_triangles as f64 / 4.0).sqrt().round() as usize).max(3);
     check("bench-torus", nv as u32, 8192)?;
     let nu = 2 * nv;
@@ -292,6 +298,7 @@ pub fn bench_torus(target_triangles: usize) -> Result<Mesh> {
 /// The Embree benchmark's UV sphere: radius 1.2, `stacks = round(sqrt(N / 4))` (at least 3),
 /// `slices = 2 stacks`, pole fans and quads in its order (2 · slices · (stacks − 1) triangles).
 pub fn bench_sphere(target_triangles: usize) -> Result<Mesh> {
+    crate::ray_path!();
     let st = ((target_triangles as f64 / 4.0).sqrt().round() as usize).max(3);
     check("bench-sphere", st as u32, 8192)?;
     let sl = 2 * st;

@@ -43,6 +43,7 @@ impl Surface {
     /// The exact unit normal at a hit on `triangle` with barycentrics `b` at point `p`, or `None`
     /// when the surface is unknown. Patches use the barycentric blend of the corners' (u, v).
     pub fn normal_at(&self, triangle: usize, b: [f32; 3], p: Vec3) -> Option<Vec3> {
+        crate::ray_path!();
         match self {
             Surface::Unknown => None,
             Surface::Sphere { center, .. } => (p - *center).try_normalize(),
@@ -66,6 +67,7 @@ impl Surface {
 
     /// The surface scaled by `scale` about the origin, then moved by `offset` (`scale` > 0).
     pub fn transformed(&self, scale: f32, offset: Vec3) -> Surface {
+        crate::ray_path!();
         match self {
             Surface::Unknown => Surface::Unknown,
             Surface::Sphere { center, radius } => Surface::Sphere {
@@ -104,6 +106,7 @@ impl Surface {
 
     /// The exact area of the surface, when it is known (the limit the meshes' areas approach).
     pub fn exact_area(&self) -> Option<f64> {
+        crate::ray_path!();
         match self {
             Surface::Unknown => None,
             Surface::Sphere { radius, .. } => Some(4.0 * PI * (*radius as f64).powi(2)),
@@ -117,6 +120,7 @@ impl Surface {
     /// The exact surface's bounds: a sphere's and a torus's (about the y axis) in closed form,
     /// the patches' sampled 64 × 64 each; `None` when the surface is unknown.
     pub fn exact_bounds(&self) -> Option<Bounds> {
+        crate::ray_path!();
         let patches = match self {
             Surface::Unknown => return None,
             Surface::Sphere { center, radius } => {
@@ -153,6 +157,7 @@ impl Surface {
 
     /// Keeps the per-triangle data of the triangles marked `true`.
     pub fn retain_triangles(&mut self, keep: &[bool]) {
+        crate::ray_path!();
         if let Surface::Patches {
             triangle_patch,
             corner_uv,

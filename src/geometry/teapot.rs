@@ -20,6 +20,7 @@ const WELD_TOLERANCE: f64 = 1e-6;
 /// smooth); handle, spout and lid are others. The handle touches the body at one control point
 /// (its normals there differ by 114°), so vertices are welded only within a part.
 pub fn part_of_patch(patch: usize) -> u8 {
+    crate::ray_path!();
     match patch {
         0..=11 | 28..=31 => 0,
         12..=15 => 1,
@@ -30,6 +31,7 @@ pub fn part_of_patch(patch: usize) -> u8 {
 
 /// The 32 patches in world coordinates, parsed once.
 pub fn teapot_patches() -> Arc<Vec<BicubicPatch>> {
+    crate::ray_path!();
     static PATCHES: OnceLock<Arc<Vec<BicubicPatch>>> = OnceLock::new();
     PATCHES
         .get_or_init(|| Arc::new(parse_bpt(TEAPOT_BPT).expect("teapot.bpt ships with the crate")))
@@ -39,6 +41,7 @@ pub fn teapot_patches() -> Arc<Vec<BicubicPatch>> {
 /// Parses Newell's text format: a patch count, one line of 16 one-based indices per patch,
 /// a point count, one `x,y,z` per point. Lines starting with `#` are comments.
 pub fn parse_bpt(text: &str) -> Result<Vec<BicubicPatch>> {
+    crate::ray_path!();
     let mut lines = text
         .lines()
         .enumerate()
@@ -106,6 +109,7 @@ pub fn parse_bpt(text: &str) -> Result<Vec<BicubicPatch>> {
 /// dropped and counted. Each vertex keeps its exact normal
 /// and each triangle its patch and corner (u, v).
 pub fn teapot(n: u32) -> Result<Mesh> {
+    crate::ray_path!();
     if n == 0 {
         return Err(Error::new("teapot: tessellation must be at least 1"));
     }
@@ -116,6 +120,7 @@ pub fn teapot(n: u32) -> Result<Mesh> {
 /// A patch's `nu × nv` grid: the (u, v) samples, u-major, and two triangles per quad, wound so
 /// that the face normal is ∂S/∂v × ∂S/∂u (outward): clockwise in the (u, v) plane.
 pub fn uniform_grid(nu: usize, nv: usize) -> PatchSamples {
+    crate::ray_path!();
     let mut samples = Vec::with_capacity((nu + 1) * (nv + 1));
     for i in 0..=nu {
         for j in 0..=nv {
@@ -148,6 +153,7 @@ pub struct PatchSamples {
 /// exact normal and each triangle with its patch and corner (u, v). Patches that sample a
 /// shared edge at the same parameters share its vertices, so the mesh has no cracks there.
 pub fn teapot_from_samples(of: impl Fn(usize) -> PatchSamples) -> Result<Mesh> {
+    crate::ray_path!();
     let patches = teapot_patches();
     let mut welder = Welder::new(WELD_TOLERANCE);
     let (mut triangles, mut triangle_patch, mut corner_uv) = (Vec::new(), Vec::new(), Vec::new());

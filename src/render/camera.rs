@@ -22,6 +22,7 @@ impl Camera {
     /// A camera at `eye` looking at `target`, with `up` roughly up and a vertical field of view
     /// in degrees.
     pub fn look_at(eye: Vec3, target: Vec3, up: Vec3, vertical_fov_deg: f32) -> Self {
+        crate::ray_path!();
         let forward = (target - eye).normalize();
         let right = forward.cross(up).normalize();
         let up = right.cross(forward);
@@ -38,6 +39,7 @@ impl Camera {
     /// The camera with its eye moved by `offset`, still aimed at the point `pivot` ahead of
     /// the old eye: a small perturbation for tolerance tests.
     pub fn nudged(&self, offset: Vec3, pivot: f32) -> Self {
+        crate::ray_path!();
         let eye = self.eye + offset;
         let target = self.eye + self.forward * pivot;
         let forward = (target - eye).normalize();
@@ -55,6 +57,7 @@ impl Camera {
     /// The same camera moved around its target to look from `direction` (from the target
     /// towards the eye), at the same distance: the framing is kept, the viewpoint changes.
     pub fn orbit(&self, direction: Vec3) -> Self {
+        crate::ray_path!();
         let distance = (self.eye - self.target).length();
         let fov_deg = (self.tan_half_fov.atan() * 2.0).to_degrees();
         let eye = self.target + direction.normalize() * distance;
@@ -64,6 +67,7 @@ impl Camera {
     /// Where `p` appears in the image (pixels, `y = 0` at the top), if it is in front of the
     /// camera: the inverse of `ray`.
     pub fn project(&self, p: Vec3, width: u32, height: u32) -> Option<(f32, f32)> {
+        crate::ray_path!();
         let d = p - self.eye;
         let z = d.dot(self.forward);
         if z <= 0.0 {
@@ -81,6 +85,7 @@ impl Camera {
     /// How many pixels one unit of length spans at `p`, across the line of sight, in an image
     /// `height` pixels tall; `None` behind the camera.
     pub fn pixels_per_unit(&self, p: Vec3, height: u32) -> Option<f32> {
+        crate::ray_path!();
         let z = (p - self.eye).dot(self.forward);
         (z > 0.0).then(|| height as f32 / (2.0 * self.tan_half_fov * z))
     }
@@ -88,6 +93,7 @@ impl Camera {
     /// The ray through image position (`x`, `y`) in pixels, `y = 0` at the top; pixel centres
     /// sit at half-integers. The direction is unit length.
     pub fn ray(&self, x: f32, y: f32, width: u32, height: u32) -> Ray {
+        crate::ray_path!();
         let aspect = width as f32 / height as f32;
         let px = (x / width as f32 * 2.0 - 1.0) * aspect * self.tan_half_fov;
         let py = (1.0 - y / height as f32 * 2.0) * self.tan_half_fov;

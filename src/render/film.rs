@@ -23,6 +23,7 @@ pub struct Framebuffer {
 impl Framebuffer {
     /// 8-bit sRGB. Anything non-finite becomes black, so no NaN reaches a pixel.
     pub fn to_rgb8(&self) -> RgbImage {
+        crate::ray_path!();
         encode_image(self.width, self.height, &self.pixels, |&c| c)
     }
 }
@@ -35,6 +36,7 @@ pub fn encode_image<T: Sync>(
     pixels: &[T],
     linear: impl Fn(&T) -> Vec3 + Sync,
 ) -> RgbImage {
+    crate::ray_path!();
     let mut img = RgbImage::new(width, height);
     let row = width.max(1) as usize;
     img.par_chunks_mut(3 * row)
@@ -50,6 +52,7 @@ pub fn encode_image<T: Sync>(
 
 /// Linear [0, 1] to an sRGB byte (clamped; NaN to 0).
 pub fn encode_srgb(linear: f32) -> u8 {
+    crate::ray_path!();
     let x = if linear.is_finite() {
         linear.clamp(0.0, 1.0)
     } else {
@@ -70,6 +73,7 @@ pub fn par_pixels<T: Send + Clone + Default>(
     label: &str,
     f: impl Fn(u32, u32) -> T + Sync,
 ) -> Vec<T> {
+    crate::ray_path!();
     let mut out = vec![T::default(); width as usize * height as usize];
     let progress = Progress::new(height as u64, label);
     out.par_chunks_mut(width.max(1) as usize)
@@ -94,6 +98,7 @@ pub fn par_tiles<T: Send + Clone + Default>(
     label: &str,
     tile: impl Fn(u32, u32) -> [[T; 4]; 4] + Sync,
 ) -> Vec<T> {
+    crate::ray_path!();
     let mut out = vec![T::default(); width as usize * height as usize];
     let progress = Progress::new(height.div_ceil(4) as u64, label);
     out.par_chunks_mut(4 * width.max(1) as usize)
@@ -124,6 +129,7 @@ pub fn tile_rays(
     height: u32,
     ray: impl Fn(u32, u32) -> Ray,
 ) -> [[Ray; 4]; 4] {
+    crate::ray_path!();
     let mut rows = [[Ray::new(Vec3::ZERO, Vec3::Z); 4]; 4];
     for (dy, row) in (0u32..).zip(&mut rows) {
         for (dx, r) in (0u32..).zip(row) {
@@ -141,6 +147,7 @@ const MAX_PACKED_SAMPLES: u32 = 16;
 /// centres (one sample), or each 2 × 2 block of a pixel's samples (an even number per axis;
 /// measured faster than a packet of four pixels' samples at two per axis).
 pub fn render(scene: &Scene, width: u32, height: u32, samples: u32) -> Framebuffer {
+    crate::ray_path!();
     let samples = samples.max(1);
     let weight = 1.0 / (samples * samples) as f32;
     let ray = |x: u32, y: u32, i: u32, j: u32| {

@@ -45,11 +45,13 @@ pub(super) enum Nearest {
 impl Scene {
     /// The radiance (linear RGB) arriving along `ray`.
     pub fn trace(&self, ray: &Ray) -> Vec3 {
+        crate::ray_path!();
         self.trace_logged(ray, &mut PathLog::default())
     }
 
     /// `trace`, recording what its secondary rays did in `log`.
     pub fn trace_logged(&self, ray: &Ray, log: &mut PathLog) -> Vec3 {
+        crate::ray_path!();
         self.radiance(ray, 0, None, log)
     }
 
@@ -64,6 +66,7 @@ impl Scene {
     /// lit), or a surface point to light and its material.
     #[inline]
     pub(super) fn surface(&self, ray: &Ray, nearest: Option<Nearest>) -> Seen {
+        crate::ray_path!();
         let Some(nearest) = nearest else {
             return Seen::Shown(sky(ray.direction));
         };
@@ -132,6 +135,7 @@ impl Scene {
         local: Vec3,
         log: &mut PathLog,
     ) -> Vec3 {
+        crate::ray_path!();
         if material.reflectance <= 0.0 {
             return local;
         }
@@ -183,6 +187,7 @@ impl Scene {
         log: &mut PathLog,
         mesh_hit: Option<WorldHit>,
     ) -> Option<Nearest> {
+        crate::ray_path!();
         if leaving.is_none() && self.integrator.count_own {
             log.primary_offset = mesh_hit.map(|hit| self.primary_offset(ray, &hit));
         }
@@ -235,6 +240,7 @@ impl Scene {
     /// few ulps of the start (other patches are never excluded).
     #[inline]
     pub(super) fn own_exclusion(&self, origin: Vec3, leaving: Option<Prim>) -> (f32, Option<u32>) {
+        crate::ray_path!();
         if !self.integrator.exclude_own {
             return (0.0, None);
         }

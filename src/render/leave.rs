@@ -40,6 +40,7 @@ impl RayOffset {
     /// bounds the rounding error of each coordinate of `p` (used by `ErrorBound`).
     #[inline]
     pub fn apply(self, p: Vec3, n: Vec3, error: Vec3) -> Vec3 {
+        crate::ray_path!();
         match self {
             RayOffset::WaechterBinder => offset_ray_origin(p, n),
             RayOffset::ErrorBound => offset_past_error(p, n, error),
@@ -53,6 +54,7 @@ impl RayOffset {
 /// direction, then one more float away on each axis so the rounding of the sum cannot undo it.
 #[inline]
 pub fn offset_past_error(p: Vec3, n: Vec3, error: Vec3) -> Vec3 {
+    crate::ray_path!();
     let offset = n * n.abs().dot(error);
     let moved = p + offset;
     let away = |x: f32, o: f32| -> f32 {
@@ -75,6 +77,7 @@ pub fn offset_past_error(p: Vec3, n: Vec3, error: Vec3) -> Vec3 {
 /// The mirror direction of `d` about the unit normal `n` (`d` need not be unit).
 #[inline]
 pub fn reflect(d: Vec3, n: Vec3) -> Vec3 {
+    crate::ray_path!();
     d - 2.0 * d.dot(n) * n
 }
 
@@ -89,6 +92,7 @@ pub const BENT_MIN_COS: f32 = 1e-3;
 /// Rendering System", 2017).
 #[inline]
 pub fn bend_above(r: Vec3, n_g: Vec3) -> Vec3 {
+    crate::ray_path!();
     let cos = r.dot(n_g);
     if clears_the_bend(cos) {
         return r;
@@ -103,6 +107,7 @@ pub fn bend_above(r: Vec3, n_g: Vec3) -> Vec3 {
 /// (`PathLog::grazing` counts the others).
 #[inline]
 pub(super) fn clears_the_bend(cos: f32) -> bool {
+    crate::ray_path!();
     cos >= BENT_MIN_COS
 }
 
@@ -113,6 +118,7 @@ pub(super) fn clears_the_bend(cos: f32) -> bool {
 /// shadow rays leave from above the neighbouring facets instead of through them.
 #[inline]
 pub fn terminator_point(p: Vec3, bary: [f32; 3], corners: [Vec3; 3], normals: [Vec3; 3]) -> Vec3 {
+    crate::ray_path!();
     (0..3).fold(p, |lifted, k| {
         let below = (p - corners[k]).dot(normals[k]).min(0.0);
         lifted - bary[k] * below * normals[k]

@@ -43,6 +43,7 @@ impl Phong {
 
     /// A matte prop for the mirror to show.
     pub fn matte(color: Vec3) -> Phong {
+        crate::ray_path!();
         Phong {
             color,
             specular: 0.2,
@@ -55,6 +56,7 @@ impl Phong {
     /// Light reflected towards `to_eye` from one light in direction `to_light` (both unit)
     /// at a point with unit normal `n`, per unit of light intensity. Zero below the horizon.
     pub fn direct(&self, n: Vec3, to_light: Vec3, to_eye: Vec3) -> Vec3 {
+        crate::ray_path!();
         let cos = n.dot(to_light);
         if cos <= 0.0 {
             return Vec3::ZERO;

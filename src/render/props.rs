@@ -38,6 +38,7 @@ impl Sphere {
     /// taken from the ray's closest approach, which does not cancel far from the sphere
     /// (Haines et al., "Precision Improvements for Ray/Sphere Intersection", Ray Tracing Gems 2019).
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<f32> {
+        crate::ray_path!();
         let f = ray.origin - self.center;
         let r2 = self.radius * self.radius;
         // Most rays pass well clear: their line's squared distance from the centre, times
@@ -68,6 +69,7 @@ impl Sphere {
 
     /// The surface point where `ray` meets sphere number `index` at `t`.
     pub fn surface_point(&self, ray: &Ray, t: f32, index: usize) -> SurfacePoint {
+        crate::ray_path!();
         let n = (ray.at(t) - self.center).normalize_or(Vec3::Y);
         let front_face = n.dot(ray.direction) < 0.0;
         let n = if front_face { n } else { -n };
@@ -92,12 +94,14 @@ pub struct Ground {
 impl Ground {
     /// Ray parameter where `ray` meets the ground, if it does in front of its origin.
     pub fn distance(&self, ray: &Ray) -> Option<f32> {
+        crate::ray_path!();
         let t = (self.height - ray.origin.y) / ray.direction.y;
         (t.is_finite() && t > 0.0).then_some(t)
     }
 
     /// The surface point where `ray` meets the ground at `t`, and the checker's material there.
     pub fn surface_point(&self, ray: &Ray, t: f32) -> (SurfacePoint, Phong) {
+        crate::ray_path!();
         let p = ray.at(t);
         let checker = ((p.x / self.square).floor() + (p.z / self.square).floor()) as i64 & 1;
         let material = Phong {
@@ -115,6 +119,7 @@ impl Ground {
 
 /// A soft blue sky, brighter towards the horizon.
 pub fn sky(direction: Vec3) -> Vec3 {
+    crate::ray_path!();
     let up = direction.normalize_or_zero().y.clamp(0.0, 1.0);
     Vec3::new(0.78, 0.85, 0.95).lerp(Vec3::new(0.32, 0.45, 0.72), up)
 }

@@ -65,6 +65,7 @@ impl Scene {
     /// glazed red unless its file gave one), on a checkered ground, framed by a camera in
     /// front, slightly right and above, a key light up-left and a dimmer fill light right.
     pub fn standard(mesh: Mesh) -> Scene {
+        crate::ray_path!();
         let bounds = mesh.framing_bounds();
         let (center, radius) = (bounds.center(), (bounds.extent().length() * 0.5).max(1e-6));
         let material = Phong {
@@ -107,6 +108,7 @@ impl Scene {
         crease_deg: Option<f32>,
         interpolation: Interpolation,
     ) -> Scene {
+        crate::ray_path!();
         let normals = ShadingNormals::smooth(&mesh, weighting, crease_deg, interpolation);
         Scene {
             normals,
@@ -116,11 +118,13 @@ impl Scene {
 
     /// The mesh.
     pub fn mesh(&self) -> &Mesh {
+        crate::ray_path!();
         self.world.mesh()
     }
 
     /// Where `ray` first meets the world (props and ground ignored), and its surface point.
     pub fn first_hit(&self, ray: &Ray) -> Option<(WorldHit, SurfacePoint)> {
+        crate::ray_path!();
         let hit = self.world.intersect(ray, 0.0, f32::INFINITY, None)?;
         Some((hit, world_point(&self.world, &hit, ray, &self.normals)))
     }
@@ -130,6 +134,7 @@ impl Scene {
     /// PN triangles, from the scene's own corner normals (a flat scene curves by its
     /// angle-weighted vertex normals, and stays flat-shaded); or the exact surface behind it.
     pub fn with_geometry(self, geometry: Geometry, refine: u32) -> Result<Scene> {
+        crate::ray_path!();
         if geometry == Geometry::Exact {
             let world = World::exact(self.world.into_mesh())?;
             return Ok(Scene { world, ..self });
@@ -159,6 +164,7 @@ impl Scene {
     /// The same scene seen from `view`: the camera orbits its target, keeping its distance,
     /// so the framing holds; the standard view leaves the scene exactly as it was.
     pub fn seen_from(self, view: Viewpoint) -> Scene {
+        crate::ray_path!();
         match view {
             Viewpoint::Standard => self,
             other => Scene {
@@ -170,6 +176,7 @@ impl Scene {
 
     /// The same scene around another mesh (its hierarchy built anew), everything else kept.
     pub fn with_mesh(self, mesh: Mesh) -> Scene {
+        crate::ray_path!();
         Scene {
             world: World::new(mesh),
             ..self
@@ -179,6 +186,7 @@ impl Scene {
 
 /// The standard camera for a mesh with these bounds: in front, slightly right and above.
 pub fn framing_camera(bounds: Bounds) -> Camera {
+    crate::ray_path!();
     framing_camera_from(bounds, STANDARD_DIRECTION)
 }
 
@@ -207,6 +215,7 @@ impl Viewpoint {
 
     /// From the framed centre towards the eye.
     pub fn direction(self) -> Vec3 {
+        crate::ray_path!();
         match self {
             Viewpoint::Standard => STANDARD_DIRECTION,
             Viewpoint::LeftLow => Vec3::new(-1.0, 0.2, 0.5),
@@ -216,6 +225,7 @@ impl Viewpoint {
 
     /// The name `--view` takes and the figures report.
     pub fn name(self) -> &'static str {
+        crate::ray_path!();
         match self {
             Viewpoint::Standard => "standard",
             Viewpoint::LeftLow => "left_low",
@@ -226,6 +236,7 @@ impl Viewpoint {
 
 /// A camera framing a mesh with these bounds from `direction` (from the centre to the eye).
 pub fn framing_camera_from(bounds: Bounds, direction: Vec3) -> Camera {
+    crate::ray_path!();
     let (center, radius) = (bounds.center(), (bounds.extent().length() * 0.5).max(1e-6));
     // Back off until the bounding sphere nearly fits the field of view: a box's corners
     // are never all in view at once, so 0.8 of the sphere's distance still frames it.

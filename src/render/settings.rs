@@ -28,6 +28,7 @@ pub struct Integrator {
 
 impl Default for Integrator {
     fn default() -> Self {
+        crate::ray_path!();
         Integrator {
             max_depth: DEFAULT_DEPTH,
             offset: RayOffset::ErrorBound,

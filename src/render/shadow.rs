@@ -26,6 +26,7 @@ impl Scene {
         shadow: impl Fn(&SurfacePoint, usize) -> Option<ShadowRay>,
         occluded: impl Fn(&SurfacePoint, usize, &ShadowRay) -> bool,
     ) -> Vec3 {
+        crate::ray_path!();
         match seen {
             Seen::Shown(colour) => *colour,
             Seen::Lit(sp, material) => {
@@ -55,6 +56,7 @@ impl Scene {
         shadow: impl Fn(usize) -> Option<ShadowRay>,
         occluded: impl Fn(usize, &ShadowRay) -> bool,
     ) -> Vec3 {
+        crate::ray_path!();
         let to_eye = -d;
         let mut color = m.ambient * m.color;
         for (i, light) in self.lights.iter().enumerate() {
@@ -81,6 +83,7 @@ impl Scene {
         origin: Vec3,
         light: &Light,
     ) -> Option<ShadowRay> {
+        crate::ray_path!();
         let l = (light.position - sp.position).normalize();
         if sp.shading_normal.dot(l) <= 0.0 || self.self_shadowed(sp, l) {
             return None;
@@ -98,6 +101,7 @@ impl Scene {
     /// the facet cannot reach it. Hanika's lifted point is above the facet, so it is traced.
     #[inline]
     pub fn self_shadowed(&self, sp: &SurfacePoint, l: Vec3) -> bool {
+        crate::ray_path!();
         self.integrator.terminator == Terminator::Flat && sp.geometric_normal.dot(l) <= 0.0
     }
 
@@ -106,6 +110,7 @@ impl Scene {
     /// smooth surface.
     #[inline]
     pub fn shadow_origin(&self, sp: &SurfacePoint) -> Vec3 {
+        crate::ray_path!();
         let p = match (self.integrator.terminator, self.normals.corners(), sp.prim) {
             (Terminator::Hanika, Some(corners), Prim::Triangle { index, barycentric }) => {
                 let side = if sp.front_face { 1.0 } else { -1.0 };
@@ -141,6 +146,7 @@ impl Scene {
     /// `distance`. With `exclude_own`, `leaving` itself never does.
     #[inline]
     pub fn occluded(&self, ray: &Ray, distance: f32, leaving: Prim) -> bool {
+        crate::ray_path!();
         let (t_min, exclude) = self.own_exclusion(ray.origin, Some(leaving));
         self.props_block(ray, distance, leaving)
             || self.world.occluded(ray, t_min, distance, exclude)
@@ -149,6 +155,7 @@ impl Scene {
     /// Whether the ground or a sphere blocks `ray` (leaving `leaving`) before `distance`.
     #[inline]
     pub(super) fn props_block(&self, ray: &Ray, distance: f32, leaving: Prim) -> bool {
+        crate::ray_path!();
         let exclude_own = self.integrator.exclude_own;
         let ground = self.props.ground.is_some_and(|g| {
             ray.origin.y > g.height && g.distance(ray).is_some_and(|t| t < distance)

@@ -51,6 +51,7 @@ impl ShadingNormals {
         crease_deg: Option<f32>,
         interpolation: Interpolation,
     ) -> ShadingNormals {
+        crate::ray_path!();
         ShadingNormals::Smooth {
             corners: Arc::new(corner_normals(mesh, weighting, crease_deg).normals),
             interpolation,
@@ -59,6 +60,7 @@ impl ShadingNormals {
 
     /// The corner normals, when smooth.
     pub fn corners(&self) -> Option<&[[Vec3; 3]]> {
+        crate::ray_path!();
         match self {
             ShadingNormals::Smooth { corners, .. } => Some(corners),
             _ => None,
@@ -67,6 +69,7 @@ impl ShadingNormals {
 
     /// The same corner normals blended by `interpolation` (flat and exact stay as they are).
     pub fn blended_by(&self, interpolation: Interpolation) -> ShadingNormals {
+        crate::ray_path!();
         match self {
             ShadingNormals::Smooth { corners, .. } => ShadingNormals::Smooth {
                 corners: corners.clone(),
@@ -79,12 +82,14 @@ impl ShadingNormals {
 
 /// The three corners of the triangle `hit` names.
 pub fn hit_corners(mesh: &Mesh, hit: &Hit) -> [Vec3; 3] {
+    crate::ray_path!();
     mesh.triangles[hit.triangle as usize].map(|v| mesh.positions[v as usize])
 }
 
 /// The hit point rebuilt from the barycentrics: exact on the triangle's plane, unlike
 /// origin + t·d.
 pub fn hit_position(corners: [Vec3; 3], hit: &Hit) -> Vec3 {
+    crate::ray_path!();
     let b = hit.barycentric;
     corners[0] * b[0] + corners[1] * b[1] + corners[2] * b[2]
 }
@@ -93,6 +98,7 @@ pub fn hit_position(corners: [Vec3; 3], hit: &Hit) -> Vec3 {
 /// at `position` on the triangle `hit` names, both on the side the face normal points to.
 /// Cost: one cross product and one normalisation, plus the blend.
 pub fn normals_at(mesh: &Mesh, hit: &Hit, position: Vec3, normals: &ShadingNormals) -> [Vec3; 2] {
+    crate::ray_path!();
     let [a, b, c] = hit_corners(mesh, hit);
     // A triangle too small for f32 still gets a direction rather than NaN.
     let geometric = (b - a).cross(c - a).try_normalize().unwrap_or(Vec3::Y);
@@ -112,6 +118,7 @@ pub fn shading_normal(
     geometric: Vec3,
     normals: &ShadingNormals,
 ) -> Vec3 {
+    crate::ray_path!();
     let (tri, bary) = (hit.triangle as usize, hit.barycentric);
     let blend = match normals {
         ShadingNormals::Flat => return geometric,
@@ -168,6 +175,7 @@ pub enum Prim {
 impl Prim {
     /// The triangle's index, for a triangle.
     pub fn triangle(&self) -> Option<u32> {
+        crate::ray_path!();
         match self {
             Prim::Triangle { index, .. } => Some(*index),
             _ => None,
@@ -195,6 +203,7 @@ pub struct SurfacePoint {
 impl SurfacePoint {
     /// A point of an exact shape (sphere, ground), where both normals are `n`.
     pub fn exact(position: Vec3, n: Vec3, prim: Prim, front_face: bool, error: Vec3) -> Self {
+        crate::ray_path!();
         SurfacePoint {
             position,
             geometric_normal: n,
@@ -208,6 +217,7 @@ impl SurfacePoint {
 
 /// Builds the surface point for `hit` on `mesh`, seen along `ray`.
 pub fn surface_point(mesh: &Mesh, hit: &Hit, ray: &Ray, normals: &ShadingNormals) -> SurfacePoint {
+    crate::ray_path!();
     let corners = hit_corners(mesh, hit);
     let position = hit_position(corners, hit);
     let [geometric, shading] = normals_at(mesh, hit, position, normals);
@@ -238,6 +248,7 @@ pub fn world_point(
     ray: &Ray,
     normals: &ShadingNormals,
 ) -> SurfacePoint {
+    crate::ray_path!();
     match hit {
         WorldHit::Triangle(h) => surface_point(world.mesh(), h, ray, normals),
         WorldHit::Patch(h) => patch_point(h, ray),
@@ -247,6 +258,7 @@ pub fn world_point(
 
 /// The surface point of a patch hit: the point and exact normal the hit carries.
 pub fn patch_point(hit: &PatchHit, ray: &Ray) -> SurfacePoint {
+    crate::ray_path!();
     let prim = Prim::Patch {
         index: hit.patch,
         uv: [hit.u, hit.v],

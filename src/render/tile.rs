@@ -16,6 +16,7 @@ impl Scene {
     /// (`trace_rows`): the same as four calls of `trace`, bit for bit. Worlds that are not a
     /// triangle mesh trace the rays one by one.
     pub fn trace4(&self, rays: &[Ray; 4]) -> [Vec3; 4] {
+        crate::ray_path!();
         let [colours] = self.trace_rows(std::array::from_ref(rays));
         colours
     }
@@ -24,6 +25,7 @@ impl Scene {
     /// their hits, and one per light for the shadow rays from those hits
     /// (`Bvh::occluded_rows`). The same as calls of `trace`, bit for bit.
     pub fn trace_rows<const G: usize>(&self, rows: &[[Ray; 4]; G]) -> [[Vec3; 4]; G] {
+        crate::ray_path!();
         self.trace_rows_logged(rows)
             .map(|row| row.map(|(colour, _)| colour))
     }
@@ -34,6 +36,7 @@ impl Scene {
         &self,
         rows: &[[Ray; 4]; G],
     ) -> [[(Vec3, PathLog); 4]; G] {
+        crate::ray_path!();
         let Some(bvh) = self.world.bvh() else {
             return rows.each_ref().map(|row| {
                 row.each_ref().map(|r| {

@@ -33,6 +33,7 @@ const REFINE_STEPS: usize = 60;
 /// numbers taken to f64, where the formulas are solved); `None` for any other surface, which
 /// this tracer does not trace (the patches have their own, `trace::patches`).
 pub fn intersect(surface: &Surface, ray: &Ray, t_min: f64, t_max: f64) -> Option<ShapeHit> {
+    crate::ray_path!();
     let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3());
     match *surface {
         Surface::Sphere { center, radius } => {

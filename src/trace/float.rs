@@ -16,6 +16,7 @@ pub const FAR_WIDENING: f32 = 1.0 + 2.0 * gamma(3);
 /// The smallest f32 above `x` (finite `x`; the crate's Rust version predates `f32::next_up`).
 #[inline]
 pub fn next_up(x: f32) -> f32 {
+    crate::ray_path!();
     if x == 0.0 {
         return f32::from_bits(1);
     }

@@ -14,11 +14,13 @@ pub struct Ray {
 impl Ray {
     /// A ray from `origin` along `direction`.
     pub fn new(origin: Vec3, direction: Vec3) -> Self {
+        crate::ray_path!();
         Ray { origin, direction }
     }
 
     /// The point at parameter `t`.
     pub fn at(&self, t: f32) -> Vec3 {
+        crate::ray_path!();
         self.origin + t * self.direction
     }
 }
@@ -30,6 +32,7 @@ impl Ray {
 /// 2019): the offset is a fixed number of ulps of the point's own coordinates, so it scales with
 /// the point's magnitude (a fixed epsilon is too small far from the origin and too large near it).
 pub fn offset_ray_origin(p: Vec3, n: Vec3) -> Vec3 {
+    crate::ray_path!();
     /// Below this magnitude ulps are tiny, so a small absolute offset is used instead.
     const ORIGIN: f32 = 1.0 / 32.0;
     /// The absolute offset near the origin, in scene units.

@@ -34,6 +34,7 @@ pub enum TriangleTest {
 impl TriangleTest {
     /// The name used in tables and JSON: `watertight`, `moller_trumbore`.
     pub fn name(self) -> &'static str {
+        crate::ray_path!();
         match self {
             TriangleTest::Watertight => "watertight",
             TriangleTest::MollerTrumbore => "moller_trumbore",
@@ -51,6 +52,7 @@ impl TriangleTest {
         [p0, p1, p2]: [Vec3; 3],
         t_max: f32,
     ) -> Option<Hit> {
+        crate::ray_path!();
         match self {
             TriangleTest::Watertight => intersect_watertight(prepared, triangle, p0, p1, p2, t_max),
             TriangleTest::MollerTrumbore => {
@@ -76,6 +78,7 @@ pub struct WatertightRay {
 impl WatertightRay {
     /// Prepares `ray` (its direction must be non-zero).
     pub fn new(ray: &Ray) -> Self {
+        crate::ray_path!();
         // The axis where the direction is largest becomes z; swap x and y to keep the winding.
         let kz = ray.direction.abs().max_position();
         // An array, not the Vec3: indexing a Vec3 at run time is a three-way branch.
@@ -109,6 +112,7 @@ pub fn intersect_watertight(
     p2: Vec3,
     t_max: f32,
 ) -> Option<Hit> {
+    crate::ray_path!();
     // The axis order is fixed per ray; naming it at compile time keeps the vertices in
     // registers (an indexed Vec3 would go through memory). The branch is always predicted.
     match (ray.kx, ray.ky) {
@@ -205,6 +209,7 @@ pub struct Hits4 {
 /// bit for bit (its f64 edge fallback included).
 #[inline(always)]
 pub fn intersect_watertight4(ray: &WatertightRay, corners: &Corners4, t_max: f32) -> Hits4 {
+    crate::ray_path!();
     let (kx, ky, kz) = (ray.kx, ray.ky, ray.kz);
     let origin = ray.origin.to_array();
     let (sx, sy, sz) = (
@@ -283,6 +288,7 @@ pub fn intersect_moller_trumbore(
     p2: Vec3,
     t_max: f32,
 ) -> Option<Hit> {
+    crate::ray_path!();
     /// Determinants below this are treated as a ray parallel to the triangle.
     const PARALLEL_EPSILON: f32 = 1e-12;
     let e1 = p1 - p0;
@@ -319,6 +325,7 @@ pub fn intersect_moller_trumbore(
 /// theirs. Chapter 9 asks it whether a ray that missed truly passed outside. Edges count as
 /// inside.
 pub fn crosses_in_f64(ray: &Ray, corners: [Vec3; 3]) -> bool {
+    crate::ray_path!();
     let [p0, p1, p2] = corners.map(|p| p.as_dvec3());
     let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3());
     let (e1, e2) = (p1 - p0, p2 - p0);

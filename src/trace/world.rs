@@ -35,6 +35,7 @@ pub enum Geometry {
 impl Geometry {
     /// The curved patch each triangle becomes, for phong and pn.
     pub fn curving(self) -> Option<Curving> {
+        crate::ray_path!();
         match self {
             Geometry::Phong => Some(Curving::Phong {
                 alpha: DEFAULT_ALPHA,
@@ -70,6 +71,7 @@ pub enum WorldHit {
 impl WorldHit {
     /// Ray parameter of the hit.
     pub fn t(&self) -> f32 {
+        crate::ray_path!();
         match self {
             WorldHit::Triangle(h) => h.t,
             WorldHit::Patch(h) => h.t as f32,
@@ -90,6 +92,7 @@ pub struct World {
 impl World {
     /// Builds the hierarchy over `mesh` and keeps both.
     pub fn new(mesh: Mesh) -> World {
+        crate::ray_path!();
         let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
         World::with(mesh, Tracer::Triangles(bvh))
     }
@@ -103,6 +106,7 @@ impl World {
     /// The exact surface behind `mesh`, traced directly; the mesh is kept to frame the scene.
     /// A mesh without one (an OBJ file, the cube) is an error.
     pub fn exact(mesh: Mesh) -> Result<World> {
+        crate::ray_path!();
         let tracer = match &mesh.surface {
             Surface::Patches { patches, .. } => Tracer::Patches(ExactPatches::new(patches.clone())),
             Surface::Sphere { .. } | Surface::Torus { .. } => Tracer::Shape,
@@ -119,16 +123,19 @@ impl World {
 
     /// The mesh.
     pub fn mesh(&self) -> &Mesh {
+        crate::ray_path!();
         &self.mesh
     }
 
     /// The diagonal of the mesh's bounds: the object's size.
     pub fn size(&self) -> f32 {
+        crate::ray_path!();
         self.size
     }
 
     /// Its hierarchy, when the triangles are traced.
     pub fn bvh(&self) -> Option<&Bvh> {
+        crate::ray_path!();
         match &self.tracer {
             Tracer::Triangles(bvh) => Some(bvh),
             _ => None,
@@ -137,6 +144,7 @@ impl World {
 
     /// The exact patches, when they are traced.
     pub fn patches(&self) -> Option<&ExactPatches> {
+        crate::ray_path!();
         match &self.tracer {
             Tracer::Patches(p) => Some(p),
             _ => None,
@@ -145,11 +153,13 @@ impl World {
 
     /// Whether the exact surface is traced rather than triangles.
     pub fn is_exact(&self) -> bool {
+        crate::ray_path!();
         self.bvh().is_none()
     }
 
     /// The mesh, giving up what traced it.
     pub fn into_mesh(self) -> Mesh {
+        crate::ray_path!();
         self.mesh
     }
 
@@ -164,6 +174,7 @@ impl World {
         t_max: f32,
         exclude: Option<u32>,
     ) -> Option<WorldHit> {
+        crate::ray_path!();
         match &self.tracer {
             Tracer::Triangles(bvh) => match exclude {
                 Some(t) => bvh.intersect_excluding(ray, t_max, t),
@@ -186,6 +197,7 @@ impl World {
 
     /// Whether anything blocks `ray` with `t_min < t < t_max` (`exclude` as in `intersect`).
     pub fn occluded(&self, ray: &Ray, t_min: f32, t_max: f32, exclude: Option<u32>) -> bool {
+        crate::ray_path!();
         match &self.tracer {
             Tracer::Triangles(bvh) => match exclude {
                 Some(t) => bvh.occluded_excluding(ray, t_max, t),
@@ -206,6 +218,7 @@ impl World {
 
     /// Bytes the tracer holds beyond the mesh: the BVH's nodes, or the patches' quadtrees.
     pub fn tracer_bytes(&self) -> usize {
+        crate::ray_path!();
         match &self.tracer {
             Tracer::Triangles(bvh) => bvh.memory_bytes(),
             Tracer::Patches(p) => p.memory_bytes(),
@@ -231,6 +244,7 @@ const PARITY_TILT: Vec3 = Vec3::new(0.0123, 0.0171, 0.0089);
 
 /// The number of faces whose normal points into the object, and how that was decided.
 pub fn inward_faces(world: &World) -> (usize, OrientationCheck) {
+    crate::ray_path!();
     let mesh = world.mesh();
     let normals = face_normals(mesh);
     if let Some(truth) = &mesh.true_normals {

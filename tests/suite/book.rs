@@ -48,6 +48,10 @@ fn include_problem(dir: &Path, path: &str, anchor: &str) -> Option<String> {
     match smoothray::tools::book::fragment(&dir.join(path), anchor) {
         Err(e) => Some(e.to_string()),
         Ok(text) if text.trim().is_empty() => Some(format!("{path}:{anchor}: empty")),
+        // The recorder's marks are the suite's instrumentation, not the page's idea.
+        Ok(text) if text.contains("ray_path!") => {
+            Some(format!("{path}:{anchor}: shows the ray-path mark"))
+        }
         Ok(text) => {
             let n = text.lines().count();
             (n > MAX_FRAGMENT)

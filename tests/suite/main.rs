@@ -11,6 +11,7 @@ mod geometry;
 mod golden;
 mod heap;
 mod obj;
+mod ray_path;
 mod reflective;
 mod smooth;
 mod speed_accuracy;

@@ -14,15 +14,15 @@ const MAX_LINES: usize = 400;
 
 /// One source file of the library: its module path (`["trace", "bvh", "traverse"]`), the
 /// folder it belongs to (a module with children shares theirs), and its text.
-struct SourceFile {
-    path: PathBuf,
-    module: Vec<String>,
-    folder: Vec<String>,
-    text: String,
+pub(crate) struct SourceFile {
+    pub(crate) path: PathBuf,
+    pub(crate) module: Vec<String>,
+    pub(crate) folder: Vec<String>,
+    pub(crate) text: String,
 }
 
 /// Every `.rs` file below `src/`.
-fn library() -> Vec<SourceFile> {
+pub(crate) fn library() -> Vec<SourceFile> {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let mut paths = Vec::new();
     collect_rs(&src, &mut paths);

@@ -60,7 +60,8 @@ pub fn expand_includes(text: &str, page: &Path) -> Result<String> {
 }
 
 /// The lines of `source` between its `ANCHOR` and `ANCHOR_END` comments for `anchor`, with
-/// their common indentation removed.
+/// their common indentation removed, and without the ray-path recorder's marks (instrumentation
+/// for the suite, not part of the idea the page shows).
 pub fn fragment(source: &Path, anchor: &str) -> Result<String> {
     let text = std::fs::read_to_string(source)
         .map_err(|e| Error::new(format!("{}: cannot read: {e}", source.display())))?;
@@ -75,7 +76,11 @@ pub fn fragment(source: &Path, anchor: &str) -> Result<String> {
             source.display()
         )));
     };
-    let body = &lines[start + 1..end.max(start + 1)];
+    let body: Vec<&str> = lines[start + 1..end.max(start + 1)]
+        .iter()
+        .copied()
+        .filter(|l| l.trim() != RAY_PATH_MARK)
+        .collect();
     let indent = body
         .iter()
         .filter(|l| !l.trim().is_empty())
@@ -87,6 +92,9 @@ pub fn fragment(source: &Path, anchor: &str) -> Result<String> {
         .map(|l| l.get(indent..).unwrap_or("").to_owned() + "\n")
         .collect())
 }
+
+/// The line that opens every function the ray-path recorder sees (`crate::ray_path`).
+const RAY_PATH_MARK: &str = "crate::ray_path!();";
 
 /// This run's figures of a chapter, as an HTML table: every number, flag and short text at
 /// the top of `out/<chapter>.json` (lists and tables are in the JSON itself).

@@ -42,6 +42,7 @@ const PARALLEL_THRESHOLD: usize = 4096;
 impl Bvh {
     /// Builds the hierarchy. Triangles are given by vertex positions and index triples.
     pub fn build(positions: &[Vec3], triangles: &[[u32; 3]]) -> Bvh {
+        crate::ray_path!();
         Bvh::build_with_leaf_size(positions, triangles, wide::MAX_LEAF)
     }
 
@@ -54,6 +55,7 @@ impl Bvh {
         triangles: &[[u32; 3]],
         max_leaf: usize,
     ) -> Bvh {
+        crate::ray_path!();
         let mut prims: Vec<Primitive> = triangles
             .par_iter()
             .enumerate()

@@ -16,6 +16,7 @@ pub(super) fn collapse<L: Layout>(
     pairs: &[Pair],
     max_leaf: usize,
 ) -> (Vec<L>, Vec<(u32, u8)>, usize) {
+    crate::ray_path!();
     collapse_with::<L>(root, pairs, max_leaf, false)
 }
 
@@ -63,6 +64,7 @@ pub(super) fn collapse8(
     pairs: &[Pair],
     max_leaf: usize,
 ) -> (Vec<Wide8>, Vec<(u32, u8)>, usize) {
+    crate::ray_path!();
     collapse_with::<Wide8>(root, pairs, max_leaf, true)
 }
 
@@ -76,6 +78,7 @@ pub(super) fn share_blocks(
     runs8: &[(u32, u8)],
     runs: &[(u32, u8)],
 ) -> Option<Vec<Wide8>> {
+    crate::ray_path!();
     if nodes.len().max(runs.len()) >= 1 << INDEX_BITS {
         return None;
     }
@@ -105,6 +108,7 @@ pub(super) fn fill_blocks(
     runs: &[(u32, u8)],
     slot: impl Fn(usize) -> (u32, [Vec3; 3]) + Sync,
 ) -> Vec<Block> {
+    crate::ray_path!();
     runs.par_iter()
         .map(|&(start, count)| {
             let mut corners = [[[f32::NAN; BLOCK]; 3]; 3];

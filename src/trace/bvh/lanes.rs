@@ -21,6 +21,7 @@ pub(super) struct Lanes {
 impl Lanes {
     #[inline]
     pub(super) fn new([a, b, c, d]: &[Ray; PACKET]) -> Lanes {
+        crate::ray_path!();
         let lanes = |f: fn(&Ray) -> Vec3, k: usize| Vec4::new(f(a)[k], f(b)[k], f(c)[k], f(d)[k]);
         let (origin, direction) = (|r: &Ray| r.origin, |r: &Ray| r.direction);
         Lanes {
@@ -40,6 +41,7 @@ impl Lanes {
         planes: &[[usize; 3]; 2],
         t_max: Vec4,
     ) -> u32 {
+        crate::ray_path!();
         let (entered, _) = slab_lanes(
             |p, axis| {
                 (Vec4::splat(wide.bounds[p].to_array()[k]) - self.origin[axis]) * self.inv_dir[axis]
@@ -65,6 +67,7 @@ impl Interval {
     /// order), and their octant.
     #[inline]
     pub(super) fn new(groups: &[Lanes]) -> Option<(Interval, usize)> {
+        crate::ray_path!();
         let (o, i) = (&groups[0].origin, &groups[0].inv_dir);
         let (mut o_lo, mut o_hi, mut i_lo, mut i_hi) = (*o, *o, *i, *i);
         // Lanes whose origin and inverse direction are finite (x · 0 = 0), the latter non-zero.
@@ -106,6 +109,7 @@ impl Interval {
     /// ray's own distance.
     #[inline(always)]
     pub(super) fn enter4(&self, wide: &Wide, t_max: f32) -> (u32, Vec4) {
+        crate::ray_path!();
         let b = &wide.bounds;
         let [o_lo, o_hi] = &self.origin;
         let [i_lo, i_hi] = &self.inv_dir;

@@ -47,22 +47,27 @@ impl Node {
     /// Interior: `first` is the first child (the second follows), `count` is 0.
     /// Leaf: `first` is the first triangle slot, `count` the number of triangles.
     fn new(b: &Aabb, first: u32, count: u32) -> Node {
+        crate::ray_path!();
         Node {
             min: b.min.truncate().extend(f32::from_bits(first)),
             max: b.max.truncate().extend(f32::from_bits(count)),
         }
     }
     fn first(&self) -> usize {
+        crate::ray_path!();
         (self.min.w.to_bits() & !(3 << AXIS_SHIFT)) as usize
     }
     /// An interior node's split axis (0, 1, 2).
     fn axis(&self) -> usize {
+        crate::ray_path!();
         (self.min.w.to_bits() >> AXIS_SHIFT) as usize
     }
     fn count(&self) -> usize {
+        crate::ray_path!();
         self.max.w.to_bits() as usize
     }
     fn bounds(&self) -> Aabb {
+        crate::ray_path!();
         Aabb {
             min: self.min,
             max: self.max,
@@ -106,6 +111,7 @@ struct Block {
 /// Blocks are equal when their bits are: empty lanes' NaN corners compare equal.
 impl PartialEq for Block {
     fn eq(&self, other: &Block) -> bool {
+        crate::ray_path!();
         let bits = |b: &Block| b.corners.map(|c| c.map(|v| v.to_array().map(f32::to_bits)));
         self.ids == other.ids && bits(self) == bits(other)
     }
@@ -114,6 +120,7 @@ impl PartialEq for Block {
 impl Block {
     /// Triangle `lane`'s corners.
     fn corners(&self, lane: usize) -> [Vec3; 3] {
+        crate::ray_path!();
         self.corners.map(|c| {
             Vec3::new(
                 c[0].to_array()[lane],
@@ -137,18 +144,22 @@ impl Aabb {
         max: Vec4::splat(f32::NEG_INFINITY),
     };
     fn grow(&mut self, b: &Aabb) {
+        crate::ray_path!();
         self.min = self.min.min(b.min);
         self.max = self.max.max(b.max);
     }
     fn grow_point(&mut self, p: Vec4) {
+        crate::ray_path!();
         self.min = self.min.min(p);
         self.max = self.max.max(p);
     }
     fn union(mut self, b: &Aabb) -> Aabb {
+        crate::ray_path!();
         self.grow(b);
         self
     }
     fn half_area(&self) -> f32 {
+        crate::ray_path!();
         let e = (self.max - self.min).truncate().max(Vec3::ZERO);
         e.x * e.y + e.y * e.z + e.z * e.x
     }
@@ -173,6 +184,7 @@ pub struct TreeStats {
 impl Bvh {
     /// Bytes held: nodes, and the blocks of reordered vertices and their mesh ids.
     pub fn memory_bytes(&self) -> usize {
+        crate::ray_path!();
         self.nodes.len() * std::mem::size_of::<wide::Wide>()
             + self.nodes8.len() * std::mem::size_of::<wide::Wide8>()
             + self.blocks.len() * std::mem::size_of::<Block>()
@@ -181,18 +193,21 @@ impl Bvh {
     /// The binary tree's size, depth and SAH cost (`sah::TRAVERSAL_COST` per interior
     /// node), as built, before it was collapsed four-wide.
     pub fn stats(&self) -> TreeStats {
+        crate::ray_path!();
         self.stats
     }
 
     /// Levels of four-wide nodes on the tree's longest path (the root's is 1): how deep a
     /// walk's stack may grow.
     pub fn levels(&self) -> usize {
+        crate::ray_path!();
         self.depth
     }
 
     /// The same tree with single rays on the four-wide walk, as on a CPU without AVX2: what
     /// the eight-wide walk must agree with, and what it gains.
     pub fn four_wide_only(mut self) -> Bvh {
+        crate::ray_path!();
         self.nodes8 = Vec::new();
         self
     }
@@ -201,6 +216,7 @@ impl Bvh {
 /// The figures of the binary tree `root` over `pairs`, in one pass from the last pair to
 /// the first (a pair's children's pairs come after it).
 fn binary_stats(root: &Node, pairs: &[Pair]) -> TreeStats {
+    crate::ray_path!();
     let root_area = root.bounds().half_area().max(f32::MIN_POSITIVE) as f64;
     let cost = |n: &Node| {
         let area = n.bounds().half_area() as f64 / root_area;

@@ -47,6 +47,7 @@ impl Bvh {
     /// four calls of `intersect`. Rays that do not agree on the sign of every direction
     /// component, or run parallel to an axis, are traced one by one.
     pub fn intersect4(&self, rays: &[Ray; PACKET], t_max: f32) -> [Option<Hit>; PACKET] {
+        crate::ray_path!();
         let [hits] = self.intersect_rows(std::array::from_ref(rays), t_max);
         hits
     }
@@ -57,6 +58,7 @@ impl Bvh {
         rows: &[[Ray; PACKET]; PACKET],
         t_max: f32,
     ) -> [[Option<Hit>; PACKET]; PACKET] {
+        crate::ray_path!();
         self.intersect_rows(rows, t_max)
     }
 
@@ -66,6 +68,7 @@ impl Bvh {
         rows: &[[Ray; PACKET]; G],
         t_max: f32,
     ) -> [[Option<Hit>; PACKET]; G] {
+        crate::ray_path!();
         let mut best = [[None; PACKET]; G];
         let mut t = [[t_max; PACKET]; G];
         let walked = self.walk_packet(rows, &mut t, |g, r, hit| {
@@ -90,6 +93,7 @@ impl Bvh {
         t_max: &[[f32; PACKET]; G],
         active: [u32; G],
     ) -> [u32; G] {
+        crate::ray_path!();
         let Some(first) = (0..G * PACKET).find(|&i| active[i / PACKET] & (1 << (i % PACKET)) != 0)
         else {
             return [0; G];

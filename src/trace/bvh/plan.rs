@@ -22,6 +22,7 @@ pub(super) struct Plan {
 
 impl Plan {
     pub(super) fn new<L: Layout>(root: &Node, pairs: &[Pair], sizes: &[[u32; 2]]) -> Plan {
+        crate::ray_path!();
         let width = L::WIDTH;
         let root_area = root.bounds().half_area().max(f32::MIN_POSITIVE);
         // Per pair and side: the least cost of its subtree in at most j lanes.
@@ -71,12 +72,14 @@ impl Plan {
     /// Lanes the first child of interior node `pair` takes when it is opened into all of a
     /// node's lanes.
     pub(super) fn opened(&self, pair: usize) -> usize {
+        crate::ray_path!();
         (self.splits[pair][WIDTH8 - 1] as usize).max(1)
     }
 
     /// Lanes the first child of pair `pair`'s subtree takes within `lanes`, or 0 when the
     /// subtree takes one lane (a wide node of its own).
     pub(super) fn split(&self, pair: usize, lanes: usize) -> usize {
+        crate::ray_path!();
         self.splits[pair][lanes - 1] as usize
     }
 }

@@ -14,10 +14,12 @@ pub(super) struct Primitive {
 
 impl Primitive {
     pub(super) fn id(&self) -> u32 {
+        crate::ray_path!();
         self.bounds.min.w.to_bits()
     }
     /// Twice the box centre (the factor cancels in binning); w is meaningless.
     pub(super) fn centroid2(&self) -> Vec4 {
+        crate::ray_path!();
         self.bounds.min + self.bounds.max
     }
 }
@@ -36,6 +38,7 @@ pub const TRAVERSAL_COST: f32 = 4.0;
 /// filled or not, so the SAH counts whole blocks. Against counting triangles one by one, the
 /// bench torus's tree is 12% smaller and single rays 2-4% faster (4k to 10⁶ triangles).
 pub(super) fn lanes_tested(triangles: usize) -> usize {
+    crate::ray_path!();
     triangles.div_ceil(wide::BLOCK) * wide::BLOCK
 }
 
@@ -50,6 +53,7 @@ pub(super) struct Binning {
 
 impl Binning {
     pub(super) fn new(centroids: &Aabb) -> Binning {
+        crate::ray_path!();
         let extent = centroids.max - centroids.min;
         let scale = Vec4::select(
             extent.cmpgt(Vec4::ZERO),
@@ -64,6 +68,7 @@ impl Binning {
     /// The side of the plane after bin `bin` on `axis` (below the last bin): the binning's
     /// own arithmetic, compared with the plane instead of rounded to a bin.
     pub(super) fn left_of(&self, axis: usize, bin: usize) -> LeftOf {
+        crate::ray_path!();
         LeftOf {
             axis,
             lo: self.lo[axis],
@@ -73,6 +78,7 @@ impl Binning {
     }
     #[inline]
     pub(super) fn bins(&self, p: &Primitive) -> [usize; 3] {
+        crate::ray_path!();
         // Clamped before the conversion (NaN clamps to 0), so one SIMD truncation is exact
         // for every lane; `as i32` per lane would check each for NaN and overflow again.
         let b = ((p.centroid2() - self.lo) * self.scale)
@@ -98,6 +104,7 @@ impl LeftOf {
     /// a NaN or negative `x` is bin 0, as `Binning::bins` rounds them.
     #[inline]
     pub(super) fn holds(&self, p: &Primitive) -> bool {
+        crate::ray_path!();
         let c = p.bounds.min[self.axis] + p.bounds.max[self.axis];
         let x = (c - self.lo) * self.scale;
         x < self.plane || x.is_nan()
@@ -119,12 +126,14 @@ impl Bins {
 }
 
 pub(super) fn bin_primitives(prims: &[Primitive], binning: &Binning) -> Bins {
+    crate::ray_path!();
     let mut bins = Bins::EMPTY;
     add_to_bins(prims, binning, &mut bins);
     bins
 }
 
 pub(super) fn add_to_bins(prims: &[Primitive], binning: &Binning, bins: &mut Bins) {
+    crate::ray_path!();
     for p in prims {
         for (axis, bin) in binning.bins(p).into_iter().enumerate() {
             bins.bounds[axis][bin].grow(&p.bounds);
@@ -134,6 +143,7 @@ pub(super) fn add_to_bins(prims: &[Primitive], binning: &Binning, bins: &mut Bin
 }
 
 pub(super) fn merge_bins(mut a: Bins, b: Bins) -> Bins {
+    crate::ray_path!();
     for axis in 0..3 {
         for bin in 0..BINS {
             a.bounds[axis][bin].grow(&b.bounds[axis][bin]);
@@ -154,6 +164,7 @@ pub(super) struct Split {
 
 /// The best binned SAH plane, its cost in triangle tests, and the bounds either side.
 pub(super) fn best_split(prims: &[Primitive], bounds: &Aabb, centroids: &Aabb) -> Option<Split> {
+    crate::ray_path!();
     let binning = Binning::new(centroids);
     // Min, max and counts do not depend on order: parallel binning gives the same bins.
     // Binned where it stays (a Bins is 1.7 kB, and small nodes are most of the calls).

@@ -16,27 +16,32 @@ const NO_TRIANGLE: u32 = u32::MAX;
 impl Bvh {
     /// The nearest hit with `t < t_max`, using the watertight test.
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
+        crate::ray_path!();
         self.intersect_with(ray, t_max, TriangleTest::Watertight)
     }
 
     /// The nearest hit with `t < t_max`, using the given triangle test.
     pub fn intersect_with(&self, ray: &Ray, t_max: f32, test: TriangleTest) -> Option<Hit> {
+        crate::ray_path!();
         self.nearest(ray, t_max, test, NO_TRIANGLE)
     }
 
     /// Whether anything blocks the ray before `t_max` (shadow rays).
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
+        crate::ray_path!();
         self.any_hit(ray, t_max, NO_TRIANGLE)
     }
 
     /// The nearest hit on any triangle but `skip`: chapter 6's acne oracle (a ray leaving a
     /// flat triangle cannot truly meet it again).
     pub fn intersect_excluding(&self, ray: &Ray, t_max: f32, skip: u32) -> Option<Hit> {
+        crate::ray_path!();
         self.nearest(ray, t_max, TriangleTest::Watertight, skip)
     }
 
     /// Whether any triangle but `skip` blocks the ray before `t_max` (see `intersect_excluding`).
     pub fn occluded_excluding(&self, ray: &Ray, t_max: f32, skip: u32) -> bool {
+        crate::ray_path!();
         self.any_hit(ray, t_max, skip)
     }
 
@@ -105,6 +110,7 @@ impl Bvh {
     /// How many triangles the ray crosses (all of them, not just the nearest): for
     /// inside/outside parity tests.
     pub fn count_hits(&self, ray: &Ray) -> usize {
+        crate::ray_path!();
         let mut n = 0;
         let mut t_max = f32::INFINITY;
         self.traverse(ray, &mut t_max, TriangleTest::Watertight, |_| {
@@ -117,6 +123,7 @@ impl Bvh {
     /// How many nodes (interior and leaf) the nearest-hit walk of `ray` visits: the tree's
     /// quality as a ray sees it.
     pub fn nodes_visited(&self, ray: &Ray) -> usize {
+        crate::ray_path!();
         let mut t_max = f32::INFINITY;
         let mut visited = 0;
         self.walk(
@@ -133,6 +140,7 @@ impl Bvh {
     /// rays take the eight-wide walk (`traverse8.rs`); None when they take the four-wide one,
     /// whose visits `nodes_visited` counts.
     pub fn eight_wide_nodes_visited(&self, ray: &Ray) -> Option<usize> {
+        crate::ray_path!();
         #[cfg(target_arch = "x86_64")]
         if let Some(v3) = self.eight_wide(ray.direction) {
             return Some(self.visits8(v3, ray));
@@ -243,6 +251,7 @@ impl Bvh {
         t_max: &mut f32,
         on_hit: &mut impl FnMut(Hit) -> Visit,
     ) -> bool {
+        crate::ray_path!();
         for block in &self.blocks[blocks] {
             if self.test_block(ray, prepared, block, test, t_max, on_hit) {
                 return true;
@@ -263,6 +272,7 @@ impl Bvh {
         t_max: &mut f32,
         on_hit: &mut impl FnMut(Hit) -> Visit,
     ) -> bool {
+        crate::ray_path!();
         let mut answer = |hit: Hit, t_max: &mut f32| match on_hit(hit) {
             Visit::Stop => true,
             Visit::Shrink => {

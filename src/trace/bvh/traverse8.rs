@@ -41,6 +41,7 @@ struct Slabs8 {
 
 /// Whether this CPU runs the eight-wide walk: the build makes the eight-wide tree only then.
 pub(super) fn available() -> bool {
+    crate::ray_path!();
     V3::try_new().is_some()
 }
 
@@ -49,6 +50,7 @@ impl Bvh {
     /// zero direction component.
     #[inline(always)]
     pub(super) fn eight_wide(&self, direction: Vec3) -> Option<V3> {
+        crate::ray_path!();
         if self.nodes8.is_empty() || direction.cmpeq(Vec3::ZERO).any() {
             return None;
         }
@@ -66,6 +68,7 @@ impl Bvh {
         test: TriangleTest,
         skip: u32,
     ) -> Option<Hit> {
+        crate::ray_path!();
         v3.vectorize(Nearest8 {
             walk: Walk8::new(self, v3, [ox, oy, oz, dx, dy, dz], t_max, skip),
             test,
@@ -75,11 +78,13 @@ impl Bvh {
     /// `any_hit_of` on the eight-wide tree.
     #[inline(always)]
     pub(super) fn any_hit8(&self, v3: V3, numbers: [f32; 6], t_max: f32, skip: u32) -> bool {
+        crate::ray_path!();
         v3.vectorize(AnyHit8(Walk8::new(self, v3, numbers, t_max, skip)))
     }
 
     /// How many eight-wide nodes and leaves the nearest-hit walk of `ray` enters.
     pub(super) fn visits8(&self, v3: V3, ray: &Ray) -> usize {
+        crate::ray_path!();
         let (o, d) = (ray.origin, ray.direction);
         let walk = Walk8::new(self, v3, [o.x, o.y, o.z, d.x, d.y, d.z], f32::INFINITY, 0);
         v3.vectorize(Visits8(walk))
@@ -159,6 +164,7 @@ impl pulp::NullaryFnOnce for Nearest8<'_> {
     type Output = Option<Hit>;
     #[inline(always)]
     fn call(self) -> Option<Hit> {
+        crate::ray_path!();
         let (ray, mut t_max, skip) = self.walk.unpack();
         let mut query = NearestHit { skip, best: None };
         self.walk
@@ -173,6 +179,7 @@ impl pulp::NullaryFnOnce for AnyHit8<'_> {
     type Output = bool;
     #[inline(always)]
     fn call(self) -> bool {
+        crate::ray_path!();
         let (ray, mut t_max, skip) = self.0.unpack();
         let mut query = AnyHit { skip, found: false };
         let test = TriangleTest::Watertight;
@@ -188,6 +195,7 @@ impl pulp::NullaryFnOnce for Visits8<'_> {
     type Output = usize;
     #[inline(always)]
     fn call(self) -> usize {
+        crate::ray_path!();
         let (ray, mut t_max, _) = self.0.unpack();
         let mut visited = 0;
         self.0.run(

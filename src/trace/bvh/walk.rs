@@ -30,6 +30,7 @@ pub(super) fn pop_in_front<T: Copy, const N: usize>(
     t_max: f32,
     near: impl Fn(&T) -> f32,
 ) -> Option<T> {
+    crate::ray_path!();
     while *depth > 0 {
         *depth -= 1;
         if near(&stack[*depth]) <= t_max * FAR_WIDENING {
@@ -56,6 +57,7 @@ pub(super) fn in_order<T, const N: usize>(
     depth: &mut usize,
     make: impl Fn(usize) -> T,
 ) -> Option<T> {
+    crate::ray_path!();
     let order = wide.order[octant];
     let mut next = None;
     for position in (0..WIDTH).rev() {
@@ -88,6 +90,7 @@ impl Entry {
     };
     #[inline(always)]
     pub fn child(wide: &Wide, k: usize, near: f32) -> Entry {
+        crate::ray_path!();
         Entry {
             child: wide.child[k],
             blocks: wide.blocks[k],
@@ -115,6 +118,7 @@ pub(super) struct Slabs<'r> {
 impl<'r> Slabs<'r> {
     #[inline(always)]
     pub(super) fn new(ray: &'r Ray) -> Slabs<'r> {
+        crate::ray_path!();
         let (o, d) = (ray.origin, ray.direction);
         let inv = Vec3::ONE / d;
         let negative = [d.x < 0.0, d.y < 0.0, d.z < 0.0];
@@ -132,6 +136,7 @@ impl<'r> Slabs<'r> {
     /// distance where it enters each.
     #[inline(always)]
     pub(super) fn enter4(&self, wide: &Wide, t_max: f32) -> (u32, [f32; WIDTH]) {
+        crate::ray_path!();
         if self.axis_parallel {
             return enter4_axis_parallel(wide, self.ray, t_max);
         }
@@ -163,6 +168,7 @@ pub(super) const fn octant_planes(octant: usize) -> [[usize; 3]; 2] {
 /// first (min, or max when the direction is negative), and of the other.
 #[inline]
 pub(super) fn planes(negative: [bool; 3]) -> [[usize; 3]; 2] {
+    crate::ray_path!();
     octant_planes(octant(negative))
 }
 
@@ -170,6 +176,7 @@ pub(super) fn planes(negative: [bool; 3]) -> [[usize; 3]; 2] {
 /// negative.
 #[inline]
 pub(super) fn octant(negative: [bool; 3]) -> usize {
+    crate::ray_path!();
     negative[0] as usize | (negative[1] as usize) << 1 | (negative[2] as usize) << 2
 }
 
@@ -183,6 +190,7 @@ pub(super) fn slab_lanes(
     [near_plane, far_plane]: &[[usize; 3]; 2],
     t_max: Vec4,
 ) -> (u32, Vec4) {
+    crate::ray_path!();
     let near = distance(near_plane[0], 0)
         .max(distance(near_plane[1], 1))
         .max(distance(near_plane[2], 2))
@@ -255,6 +263,7 @@ impl Query for NearestHit {
     type Answer = Option<Hit>;
     #[inline(always)]
     fn visit(&mut self, hit: Hit) -> Visit {
+        crate::ray_path!();
         if hit.triangle == self.skip {
             return Visit::Continue;
         }
@@ -263,6 +272,7 @@ impl Query for NearestHit {
     }
     #[inline(always)]
     fn answer(self) -> Option<Hit> {
+        crate::ray_path!();
         self.best
     }
 }
@@ -277,6 +287,7 @@ impl Query for AnyHit {
     type Answer = bool;
     #[inline(always)]
     fn visit(&mut self, hit: Hit) -> Visit {
+        crate::ray_path!();
         if hit.triangle == self.skip {
             return Visit::Continue;
         }
@@ -285,6 +296,7 @@ impl Query for AnyHit {
     }
     #[inline(always)]
     fn answer(self) -> bool {
+        crate::ray_path!();
         self.found
     }
 }

@@ -39,6 +39,7 @@ pub(super) struct Wide {
 impl Wide {
     /// Child `k`'s box, as `(min, max)`.
     pub fn child_bounds(&self, k: usize) -> ([f32; 3], [f32; 3]) {
+        crate::ray_path!();
         let lane = |axis: usize| self.bounds[axis].to_array()[k];
         ([lane(0), lane(1), lane(2)], [lane(3), lane(4), lane(5)])
     }
@@ -86,6 +87,7 @@ impl Layout for Wide {
     const WIDTH: usize = WIDTH;
     const MAX_BLOCKS: usize = u16::MAX as usize;
     fn shell(boxes: &[Aabb], order: impl Fn(usize) -> u32) -> Wide {
+        crate::ray_path!();
         Wide {
             bounds: planes::<WIDTH>(boxes).map(Vec4::from_array),
             child: [0; WIDTH],
@@ -94,6 +96,7 @@ impl Layout for Wide {
         }
     }
     fn set_child(&mut self, k: usize, child: u32, blocks: u16) {
+        crate::ray_path!();
         self.child[k] = child;
         self.blocks[k] = blocks;
     }
@@ -103,6 +106,7 @@ impl Layout for Wide8 {
     const WIDTH: usize = WIDTH8;
     const MAX_BLOCKS: usize = 255;
     fn shell(boxes: &[Aabb], order: impl Fn(usize) -> u32) -> Wide8 {
+        crate::ray_path!();
         Wide8 {
             bounds: planes::<WIDTH8>(boxes),
             code: [0; WIDTH8],
@@ -110,6 +114,7 @@ impl Layout for Wide8 {
         }
     }
     fn set_child(&mut self, k: usize, child: u32, blocks: u16) {
+        crate::ray_path!();
         self.code[k] = child | (blocks as u32) << INDEX_BITS;
     }
 }

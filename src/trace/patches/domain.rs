@@ -24,6 +24,7 @@ pub(super) struct Box32 {
 impl Box32 {
     /// `b` rounded outwards to f32.
     pub(super) fn around(b: &Bounds) -> Box32 {
+        crate::ray_path!();
         let down = |x: f64| {
             let y = x as f32;
             if y as f64 > x {
@@ -68,6 +69,7 @@ pub(super) struct Box4 {
 impl Box4 {
     /// Up to four boxes; lanes past them are never entered.
     pub(super) fn pack(boxes: &[Box32]) -> Box4 {
+        crate::ray_path!();
         let lane = |k: usize, axis: usize, max: bool| match boxes.get(k) {
             Some(b) if max => b.max[axis],
             Some(b) => b.min[axis],
@@ -110,6 +112,7 @@ pub(super) struct Ray64 {
 
 impl Ray64 {
     pub(super) fn new(ray: &Ray) -> Ray64 {
+        crate::ray_path!();
         let direction = ray.direction.as_dvec3();
         Ray64 {
             origin: ray.origin.as_dvec3(),
@@ -125,6 +128,7 @@ impl Ray64 {
     /// (never later than the true entry).
     #[inline]
     pub(super) fn enters32(&self, b: &Box32, t_min: f64, t_max: f64) -> Option<f64> {
+        crate::ray_path!();
         if self.axis_parallel {
             return self.enters(&b.bounds(), t_min, t_max);
         }
@@ -141,6 +145,7 @@ impl Ray64 {
     /// box within `[t_min, t_max]`; never later than the true entry).
     #[inline]
     pub(super) fn enters4(&self, b: &Box4, t_min: f64, t_max: f64) -> [f64; 4] {
+        crate::ray_path!();
         if self.axis_parallel {
             return std::array::from_fn(|k| match k < b.lanes {
                 true => self
@@ -182,6 +187,7 @@ impl Ray64 {
 
     /// The entry distance into `b` if the ray meets it within `[t_min, t_max]`.
     pub(super) fn enters(&self, b: &Bounds, t_min: f64, t_max: f64) -> Option<f64> {
+        crate::ray_path!();
         let (mut near, mut far) = (t_min, t_max);
         for k in 0..3 {
             if self.direction[k] == 0.0 {
@@ -210,6 +216,7 @@ pub(super) struct Domain {
 impl Domain {
     /// Its four quarters.
     pub(super) fn quarters(&self) -> [Domain; 4] {
+        crate::ray_path!();
         let (um, vm) = (0.5 * (self.u[0] + self.u[1]), 0.5 * (self.v[0] + self.v[1]));
         [
             Domain {
@@ -232,6 +239,7 @@ impl Domain {
     }
 
     pub(super) fn contains(&self, u: f64, v: f64) -> bool {
+        crate::ray_path!();
         (self.u[0] - DOMAIN_MARGIN..=self.u[1] + DOMAIN_MARGIN).contains(&u)
             && (self.v[0] - DOMAIN_MARGIN..=self.v[1] + DOMAIN_MARGIN).contains(&v)
     }

@@ -105,6 +105,7 @@ pub struct ExactPatches {
 /// Sorts up to four `(entry, child)` pairs by entry: insertion sort, cheaper than the
 /// library's at this size.
 fn nearest_first(hits: &mut [(f64, usize)]) {
+    crate::ray_path!();
     for a in 1..hits.len() {
         let mut b = a;
         while b > 0 && hits[b].0 < hits[b - 1].0 {
@@ -116,17 +117,20 @@ fn nearest_first(hits: &mut [(f64, usize)]) {
 
 /// Index of sub-patch `(i, j)` of quadtree level `level` among a patch's boxes.
 fn node(level: u32, i: usize, j: usize) -> usize {
+    crate::ray_path!();
     (4usize.pow(level) - 1) / 3 + (i << level) + j
 }
 
 /// The hull box of `patch` restricted to `domain`, widened by a rounding margin.
 fn hull(patch: &BicubicPatch, domain: &Domain, scale: f64) -> Bounds {
+    crate::ray_path!();
     padded_hull(&patch.sub_patch(domain.u, domain.v), scale)
 }
 
 /// The hull box of a piece's control points, widened by a rounding margin: the subdivision
 /// rounds at about 1e-16 of the size; the margin is far above that.
 fn padded_hull(piece: &BicubicPatch, scale: f64) -> Bounds {
+    crate::ray_path!();
     let (min, max) = piece.hull_bounds();
     let pad = DVec3::splat(1e-12 * scale);
     Bounds {
@@ -138,6 +142,7 @@ fn padded_hull(piece: &BicubicPatch, scale: f64) -> Bounds {
 impl ExactPatches {
     /// Builds the quadtree of every patch.
     pub fn new(patches: Arc<Vec<BicubicPatch>>) -> ExactPatches {
+        crate::ray_path!();
         let mut bounds = Vec::with_capacity(patches.len() * NODES);
         let scales: Vec<f64> = patches.iter().map(|p| p.scale()).collect();
         for (patch, &scale) in patches.iter().zip(&scales) {
@@ -209,11 +214,13 @@ impl ExactPatches {
 
     /// The patches.
     pub fn patches(&self) -> &[BicubicPatch] {
+        crate::ray_path!();
         &self.patches
     }
 
     /// Bytes held: control points, boxes and scales.
     pub fn memory_bytes(&self) -> usize {
+        crate::ray_path!();
         self.patches.len() * std::mem::size_of::<BicubicPatch>()
             + self.children.len() * std::mem::size_of::<Box4>()
             + self.roots.len() * std::mem::size_of::<Box4>()
@@ -228,6 +235,7 @@ impl ExactPatches {
     /// on a `samples × samples` grid over each leaf (finer than the cone's own 5 × 5): positive
     /// when every normal is inside, as the grazing test's proof needs.
     pub fn cone_margin(&self, samples: usize) -> f64 {
+        crate::ray_path!();
         let leaves = 1usize << LEVELS;
         let at = |k: usize, x: usize| (k as f64 + x as f64 / (samples - 1) as f64) / leaves as f64;
         let mut least = f64::INFINITY;
@@ -251,6 +259,7 @@ impl ExactPatches {
 
     /// The nearest hit with `t_min < t < t_max`.
     pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<PatchHit> {
+        crate::ray_path!();
         self.intersect_excluding(ray, t_min, t_max, None)
     }
 
@@ -264,6 +273,7 @@ impl ExactPatches {
         t_max: f64,
         own: Option<(u32, f64)>,
     ) -> Option<PatchHit> {
+        crate::ray_path!();
         let Root { patch, u, v, t } = self.nearest_root(ray, t_min, t_max, own)?;
         let surface = &self.patches[patch as usize];
         Some(PatchHit {
@@ -284,6 +294,7 @@ impl ExactPatches {
         t_max: f64,
         own: Option<(u32, f64)>,
     ) -> Option<Root> {
+        crate::ray_path!();
         let ray = Ray64::new(ray);
         self.patches.first()?;
         ray.enters32(&self.all, t_min, t_max)?;
@@ -333,6 +344,7 @@ impl ExactPatches {
 
     /// Whether any patch blocks the ray between `t_min` and `t_max`.
     pub fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        crate::ray_path!();
         self.nearest_root(ray, t_min, t_max, None).is_some()
     }
 
@@ -349,6 +361,7 @@ impl ExactPatches {
         best: &mut Option<Root>,
         t_max: f64,
     ) {
+        crate::ray_path!();
         if level == LEVELS {
             let leaf = (p << (2 * LEVELS)) + (i << LEVELS) + j;
             let cone = &self.cones[leaf];

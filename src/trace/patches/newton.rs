@@ -22,6 +22,7 @@ pub(super) struct Cone {
 impl Cone {
     /// How far the unit normal `n` lies inside the cone, in radians (negative: outside).
     pub(super) fn margin(&self, n: DVec3) -> f64 {
+        crate::ray_path!();
         let half_angle = (self.sine as f64).min(1.0).asin();
         half_angle - n.dot(self.axis.as_dvec3()).clamp(-1.0, 1.0).acos()
     }
@@ -29,6 +30,7 @@ impl Cone {
     /// Whether `ray` is steep enough to cross the leaf at most once.
     #[inline]
     pub(super) fn is_steep(&self, ray: &Ray64) -> bool {
+        crate::ray_path!();
         let d = ray.direction;
         let len = d.length();
         len > 0.0 && (self.axis.as_dvec3().dot(d) / len).abs() > self.sine as f64
@@ -37,6 +39,7 @@ impl Cone {
 
 /// The cone of the normals sampled on leaf `(i, j)` of a patch cut into `n × n` leaves.
 pub(super) fn cone(patch: &BicubicPatch, i: usize, j: usize, n: usize) -> Cone {
+    crate::ray_path!();
     let mut normals = Vec::with_capacity(CONE_SAMPLES * CONE_SAMPLES);
     for a in 0..CONE_SAMPLES {
         for b in 0..CONE_SAMPLES {
@@ -76,6 +79,7 @@ pub(super) struct Tangent {
 impl Tangent {
     /// The tangent plane of `patch` at `(u, v)`.
     pub(super) fn at(patch: &BicubicPatch, u: f64, v: f64) -> Tangent {
+        crate::ray_path!();
         let (p, su, sv) = patch.evaluate(u, v);
         Tangent {
             centre: p.as_vec3(),
@@ -88,6 +92,7 @@ impl Tangent {
     /// with no evaluation of the patch. `None` when the ray runs along the plane.
     #[inline]
     pub(super) fn step(&self, ray: &Ray64) -> Option<(f64, f64, f64)> {
+        crate::ray_path!();
         let (su, sv, d) = (self.su.as_dvec3(), self.sv.as_dvec3(), ray.direction);
         let g = ray.origin - self.centre.as_dvec3();
         // su·Δu + sv·Δv − d·t = o − c, by Cramer's rule.
@@ -116,6 +121,7 @@ pub(super) fn newton(
     guess: Option<(f64, f64, f64)>,
     tolerance: f64,
 ) -> Option<(f64, f64, f64, DVec3)> {
+    crate::ray_path!();
     let (o, d) = (ray.origin, ray.direction);
     let width = (domain.u[1] - domain.u[0]).max(domain.v[1] - domain.v[0]);
     let (mut u, mut v, mut t) = match guess {

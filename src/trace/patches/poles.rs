@@ -8,6 +8,7 @@ use glam::DVec3;
 
 /// Which edges of `patch` (u = 0, u = 1, v = 0, v = 1) collapse to one point.
 pub(super) fn collapsed_edges(patch: &BicubicPatch, scale: f64) -> [bool; 4] {
+    crate::ray_path!();
     let edge = |k: usize| -> [DVec3; 4] {
         std::array::from_fn(|m| match k {
             0 => patch.points[0][m],
@@ -31,6 +32,7 @@ impl ExactPatches {
         p: usize,
         domain: &Domain,
     ) -> Option<(f64, f64, f64)> {
+        crate::ray_path!();
         let [u0, u1, v0, v1] = self.poles[p];
         let (um, vm) = (
             0.5 * (domain.u[0] + domain.u[1]),
@@ -61,6 +63,7 @@ impl ExactPatches {
         v: f64,
         t: f64,
     ) -> (f64, f64, f64) {
+        crate::ray_path!();
         let reach = 0.1 * (domain.u[1] - domain.u[0]).max(domain.v[1] - domain.v[0]);
         let [u0, u1, v0, v1] = self.poles[p];
         let past = |x: f64, edge: f64| (x - edge).abs() <= reach;

@@ -25,6 +25,7 @@ impl ExactPatches {
         best: &mut Option<Root>,
         t_max: f64,
     ) {
+        crate::ray_path!();
         let patch = &self.patches[p];
         let limit = best.map_or(t_max, |b| b.t);
         let accept = |(u, v, t): (f64, f64, f64), best: &mut Option<Root>| {

@@ -486,47 +486,78 @@ fn each_leaf_cone_holds_its_normals() {
     );
 }
 
-/// Rays aimed at the teapot's two poles (the lid knob's top and the bottom's centre) from
-/// every direction, from inside the teapot as well as outside, each missing the pole by at most
-/// half the rounding the pole rule allows a ray (`RAY_ROUNDING`): each must meet the surface
-/// there, not beyond the grazing reach of the pole (a ray passing just outside a cap descends
-/// onto it up to 1e-3 later). At a pole Newton cannot turn v, so these are the rays the pole rule
-/// and the boxes' early entry (`ENTRY_SLACK`) exist for; the counts for the rule cut to 0.4 ulps
-/// and the entry moved later instead of earlier are in the note below.
-#[test]
-fn rays_aimed_at_the_poles_meet_them() {
+/// The rays of `RAYS` aimed at `pole` from every direction (from inside the teapot as well as
+/// outside), each off the pole by `off(origin, direction, uniform)`, that do not meet the
+/// surface by the pole: a miss, or a first hit beyond `REACH` past the aim point (a ray passing
+/// just outside a cap descends onto it a little later: 1.2e-3 later for the most grazing ray
+/// here, under the nearly flat bottom).
+fn aimed_at_pole_misses(
+    pole: glam::Vec3,
+    off: impl Fn(glam::Vec3, glam::Vec3, &mut dyn FnMut() -> f32) -> glam::Vec3,
+) -> Vec<(Ray, Option<f64>, f32)> {
     use glam::Vec3;
     let exact = ExactPatches::new(teapot_patches());
     let mut state = 12345u64;
-    let mut uniform = || {
+    let mut uniform = move || {
         state ^= state << 13;
         state ^= state >> 7;
         state ^= state << 17;
         (state >> 11) as f32 / (1u64 << 53) as f32
     };
     let mut misses = Vec::new();
-    for pole in [Vec3::new(0.0, 3.15, 0.0), Vec3::ZERO] {
-        for _ in 0..RAYS_PER_POLE {
-            let (angle, z) = (uniform() * std::f32::consts::TAU, uniform() * 2.0 - 1.0);
-            let r = (1.0 - z * z).sqrt();
-            let d = Vec3::new(r * angle.cos(), z, r * angle.sin());
-            let distance = 0.5 + 8.0 * uniform();
-            let origin = pole - d * distance;
-            // Half the pole rule's tolerance for this ray: 4 ulps of its largest coordinates.
-            let allowed = 4.0
-                * f32::EPSILON
-                * (origin.abs().max_element() + (d * distance).abs().max_element());
-            let off = (Vec3::new(uniform(), uniform(), uniform()) - 0.5).normalize_or_zero()
-                * 0.5
-                * allowed
-                * uniform();
-            let ray = Ray::new(origin + off, d);
-            match exact.intersect(&ray, 0.0, f64::INFINITY) {
-                Some(hit) if hit.t <= distance as f64 + 1e-3 => {}
-                other => misses.push((ray, other.map(|h| h.t), distance)),
-            }
+    for _ in 0..RAYS {
+        let (angle, z) = (uniform() * std::f32::consts::TAU, uniform() * 2.0 - 1.0);
+        let r = (1.0 - z * z).sqrt();
+        let d = Vec3::new(r * angle.cos(), z, r * angle.sin());
+        let distance = 0.5 + 8.0 * uniform();
+        let origin = pole - d * distance;
+        let ray = Ray::new(origin + off(origin, d * distance, &mut uniform), d);
+        match exact.intersect(&ray, 0.0, f64::INFINITY) {
+            Some(hit) if hit.t <= (distance + REACH) as f64 => {}
+            other => misses.push((ray, other.map(|h| h.t), distance)),
         }
     }
+    misses
+}
+
+/// Rays aimed at each pole in `aimed_at_pole_misses`.
+const RAYS: usize = 40_000;
+/// How far past its aim point a ray may first meet the surface and still meet it by the pole:
+/// far below the teapot's other surfaces near its poles (0.1 and more away).
+const REACH: f32 = 0.01;
+
+/// At the two poles (the lid knob's top, the bottom's centre), rays that miss the pole by at
+/// most half the rounding the pole rule allows a ray (`RAY_ROUNDING`: 4 ulps of its largest
+/// coordinates) meet the surface there, as the rule promises: Newton cannot turn v at a pole.
+/// With the rule cut to 0.4 ulps, 93 of the 40 000 aimed at the knob missed.
+#[test]
+fn rays_within_the_pole_rule_meet_the_poles() {
+    for pole in [glam::Vec3::new(0.0, 3.15, 0.0), glam::Vec3::ZERO] {
+        let misses = aimed_at_pole_misses(pole, |origin, travel, uniform| {
+            let allowed =
+                4.0 * f32::EPSILON * (origin.abs().max_element() + travel.abs().max_element());
+            let towards = glam::Vec3::new(uniform(), uniform(), uniform()) - 0.5;
+            towards.normalize_or_zero() * 0.5 * allowed * uniform()
+        });
+        assert!(
+            misses.is_empty(),
+            "{pole}: {} missed, e.g. {:?}",
+            misses.len(),
+            &misses[..misses.len().min(3)]
+        );
+    }
+}
+
+/// Rays aimed up to 3.2e-6 off the bottom's centre on each axis (8 steps of 4e-7; beyond the
+/// pole rule for most of them) meet the bottom there (none of 200 000 such rays missed in a
+/// longer run): the boxes' early entry (`ENTRY_SLACK`) keeps them. With the entry moved later by
+/// the same amount instead, 76 of these 40 000 missed.
+#[test]
+fn rays_aimed_near_the_bottom_centre_meet_it() {
+    let misses = aimed_at_pole_misses(glam::Vec3::ZERO, |_, _, uniform| {
+        let steps = uniform() * 16.0 - 8.0;
+        (glam::Vec3::new(uniform(), uniform(), uniform()) - 0.5) * steps * 4e-7
+    });
     assert!(
         misses.is_empty(),
         "{} missed, e.g. {:?}",
@@ -534,6 +565,3 @@ fn rays_aimed_at_the_poles_meet_them() {
         &misses[..misses.len().min(3)]
     );
 }
-
-/// How many rays `rays_aimed_at_the_poles_meet_them` aims at each pole.
-const RAYS_PER_POLE: usize = 40_000;

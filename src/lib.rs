@@ -9,9 +9,10 @@
 //! - [`geometry`]: what the surfaces are: meshes, the teapot's patches, shapes, OBJ files,
 //!   face and vertex normals, and the exact surface behind each mesh.
 //! - [`trace`]: rays meeting geometry: the triangle tests, the hierarchy, the exact patches and
-//!   shapes, and the world that owns a mesh and what traces it together.
+//!   shapes, the props' shapes, and the world that owns a mesh and what traces it together,
+//!   among the props: one hit per ray.
 //! - [`render`]: from a camera ray to a pixel's colour: camera, scene, integrator, surface
-//!   points and their normals, materials, props.
+//!   points and their normals, materials, how the props look.
 //! - [`measure`]: the figures: angle statistics, per-pixel normal errors, image metrics,
 //!   silhouettes, distances to the exact surface, the exact intersector's failures, cost.
 //! - [`io`]: what goes in and out: flags, figures as tables or JSON, images, charts, CSV.

@@ -6,9 +6,8 @@
 //! Without the `ray-path` feature (which only the test suite turns on) the macro is nothing at
 //! all: release builds pay not even a branch.
 
-use std::cell::Cell;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Mutex;
+use std::cell::{Cell, RefCell};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// One function entered: the file it is in, and how many recorded calls enclose it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -21,28 +20,32 @@ pub struct Entered {
     pub depth: u32,
 }
 
-/// Whether a recording is under way (checked first, so nothing else is touched otherwise).
-static RECORDING: AtomicBool = AtomicBool::new(false);
-/// The entries of the recording under way, in the order they ran.
-static LOG: Mutex<Vec<Entered>> = Mutex::new(Vec::new());
-/// Only one recording at a time: tests run in parallel.
-static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
+/// Whether a recording is under way anywhere (checked first, so that nothing else is touched
+/// otherwise).
+static RECORDING: AtomicUsize = AtomicUsize::new(0);
 
 thread_local! {
+    /// This thread's recording, when it is the one recorded: the entries in the order they ran.
+    static LOG: RefCell<Option<Vec<Entered>>> = const { RefCell::new(None) };
     static DEPTH: Cell<u32> = const { Cell::new(0) };
 }
 
-/// Runs `work` and returns what it returned with every recorded function it entered, on any
-/// thread, in order. Calls made by other work at the same moment are recorded too, so record
-/// only work that runs alone (one pixel, one ray).
-pub fn record<R>(work: impl FnOnce() -> R) -> (R, Vec<Entered>) {
-    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    LOG.lock().unwrap_or_else(|e| e.into_inner()).clear();
-    RECORDING.store(true, Ordering::SeqCst);
-    let out = work();
-    RECORDING.store(false, Ordering::SeqCst);
-    let log = std::mem::take(&mut *LOG.lock().unwrap_or_else(|e| e.into_inner()));
-    (out, log)
+/// Runs `work` on a thread pool of its own, one thread wide (so its parallel loops run there
+/// too, in order), and returns what it returned with every recorded function it entered.
+/// Other work running at the same moment, on other threads, is not recorded.
+pub fn record<R: Send>(work: impl FnOnce() -> R + Send) -> (R, Vec<Entered>) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a thread for the recording");
+    pool.install(|| {
+        LOG.with(|log| *log.borrow_mut() = Some(Vec::new()));
+        RECORDING.fetch_add(1, Ordering::SeqCst);
+        let out = work();
+        RECORDING.fetch_sub(1, Ordering::SeqCst);
+        let log = LOG.with(|log| log.borrow_mut().take()).unwrap_or_default();
+        (out, log)
+    })
 }
 
 /// Notes that the function whose body starts at `line` of `file` was entered, until the guard is dropped (what
@@ -50,14 +53,16 @@ pub fn record<R>(work: impl FnOnce() -> R) -> (R, Vec<Entered>) {
 #[doc(hidden)]
 #[inline]
 pub fn enter(file: &'static str, line: u32) -> Option<Leave> {
-    if !RECORDING.load(Ordering::Relaxed) {
+    if RECORDING.load(Ordering::Relaxed) == 0 {
         return None;
     }
-    let depth = DEPTH.with(|d| d.replace(d.get() + 1));
-    LOG.lock()
-        .unwrap_or_else(|e| e.into_inner())
-        .push(Entered { file, line, depth });
-    Some(Leave)
+    LOG.with(|log| {
+        let mut log = log.borrow_mut();
+        let log = log.as_mut()?;
+        let depth = DEPTH.with(|d| d.replace(d.get() + 1));
+        log.push(Entered { file, line, depth });
+        Some(Leave)
+    })
 }
 
 /// Leaving a recorded function: its callees' depth goes back down.

@@ -3,11 +3,15 @@
 use super::common::{as_asked, load, note_geometry, render_and_write, DEFAULT_MESH};
 use super::goldens::{golden_render, golden_teapot, Golden, TOLERANCE};
 use crate::error::Result;
-use crate::geometry::normals::{face_normal, face_normal_written_out};
+use crate::geometry::normals::{face_normal, face_normal_written_out, face_normals};
 use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
 use crate::render::scene::{Scene, Shader};
-use crate::trace::world::{inward_faces, World};
+use crate::trace::bvh::Bvh;
+use crate::trace::ray::{offset_ray_origin, Ray};
+use crate::trace::world::World;
+use glam::Vec3;
+use rayon::prelude::*;
 
 /// Chapter 1's figures: the mesh's size, area, bounds and orientation, and a check that the
 /// written-out cross product is glam's.
@@ -52,6 +56,7 @@ pub fn scene(mesh: crate::geometry::mesh::Mesh) -> Scene {
         shader: Shader::FaceNormalColor,
         ..Scene::standard(mesh)
     }
+    .without_props()
 }
 
 /// The teapot's face normals as colours.
@@ -74,4 +79,58 @@ pub fn run(args: &CommonArgs) -> Result<Figures> {
     super::common::export_obj(&mut f, args, &scene)?;
     render_and_write(&scene, args, "ch01_cross_product", &mut f)?;
     Ok(f)
+}
+
+/// How the orientation of faces was judged.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OrientationCheck {
+    /// Against the exact surface normals at the triangle's corners.
+    ExactNormals,
+    /// A ray from the face along its normal crosses the mesh an odd number of times
+    /// (for closed meshes).
+    RayParity,
+}
+
+/// A small vector with no symmetry, added to parity rays' directions.
+const PARITY_TILT: Vec3 = Vec3::new(0.0123, 0.0171, 0.0089);
+
+/// The number of faces whose normal points into the object, and how that was decided.
+pub fn inward_faces(world: &World) -> (usize, OrientationCheck) {
+    let mesh = world.mesh();
+    let normals = face_normals(mesh);
+    if let Some(truth) = &mesh.true_normals {
+        let inward = mesh
+            .triangles
+            .iter()
+            .zip(&normals)
+            .filter(|(t, n)| {
+                let exact: Vec3 = t.iter().map(|&v| truth[v as usize]).sum();
+                n.dot(exact) < 0.0
+            })
+            .count();
+        return (inward, OrientationCheck::ExactNormals);
+    }
+    // An exact world keeps no hierarchy over its mesh: build one for the parity rays.
+    let built;
+    let bvh = match world.bvh() {
+        Some(bvh) => bvh,
+        None => {
+            built = Bvh::build(&mesh.positions, &mesh.triangles);
+            &built
+        }
+    };
+    let inward = (0..mesh.triangles.len())
+        .into_par_iter()
+        .filter(|&i| {
+            let [a, b, c] = mesh.corners(i);
+            let n = normals[i];
+            // Tilt off the normal by a generic small vector, so that a symmetric mesh's
+            // ray does not run exactly through a shared edge (counted once per triangle).
+            let direction = (n + PARITY_TILT).normalize();
+            let ray = Ray::new(offset_ray_origin((a + b + c) / 3.0, n), direction);
+            bvh.count_hits(&ray) % 2 == 1
+        })
+        .count();
+    (inward, OrientationCheck::RayParity)
 }

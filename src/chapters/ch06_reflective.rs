@@ -18,10 +18,10 @@ use crate::render::film::{encode_image, encode_srgb, par_pixels, par_tiles, rend
 use crate::render::integrator::PathLog;
 use crate::render::leave::{bend_above, reflect, RayOffset, Terminator, NAIVE_EPSILON};
 use crate::render::material::Phong;
-use crate::render::props::Sphere;
 use crate::render::scene::{framing_camera, Light, Scene};
 use crate::render::settings::DEFAULT_DEPTH;
 use crate::render::surface_point::Interpolation;
+use crate::trace::props::Sphere;
 use glam::Vec3;
 use image::RgbImage;
 use rayon::prelude::*;
@@ -57,23 +57,23 @@ pub fn scene(mesh: Mesh, smooth: bool, reflectance: f32, depth: u32) -> Scene {
         ..Phong::CHROME
     };
     scene.integrator.max_depth = depth;
-    scene.props.spheres = props(scene.mesh().framing_bounds());
     let mut framed = scene.mesh().framing_bounds();
-    for s in &scene.props.spheres {
+    for (s, material) in props(framed) {
         framed.min = framed.min.min(s.center - s.radius);
         framed.max = framed.max.max(s.center + s.radius);
+        scene.add_sphere(s, material);
     }
     scene.camera = framing_camera(framed);
     scene
 }
 
-/// Two spheres standing on the ground: a blue one front left, a green one behind right.
-pub fn props(bounds: Bounds) -> Vec<Sphere> {
+/// Two spheres standing on the ground, each with its material: a blue one front left, a green
+/// one behind right.
+pub fn props(bounds: Bounds) -> Vec<(Sphere, Phong)> {
     let size = bounds.extent().length() * 0.5;
-    let on_ground = |x: f32, z: f32, radius: f32, color: Vec3| Sphere {
-        center: Vec3::new(x, bounds.min.y + radius, z),
-        radius,
-        material: Phong::matte(color),
+    let on_ground = |x: f32, z: f32, radius: f32, color: Vec3| {
+        let center = Vec3::new(x, bounds.min.y + radius, z);
+        (Sphere { center, radius }, Phong::matte(color))
     };
     vec![
         on_ground(

@@ -162,11 +162,12 @@ pub fn reference_scene(surface: &str) -> Result<Scene> {
 /// Gives `scene` the camera, lights and ground of `reference`, so images of one surface at
 /// any tessellation are comparable pixel for pixel.
 fn frame_like(scene: &mut Scene, reference: &Scene) {
-    (scene.camera, scene.lights, scene.props.ground) = (
+    (scene.camera, scene.lights, scene.looks) = (
         reference.camera,
         reference.lights.clone(),
-        reference.props.ground,
+        reference.looks.clone(),
     );
+    *scene.world.props_mut() = reference.world.props().clone();
 }
 
 // ANCHOR: mark_pareto

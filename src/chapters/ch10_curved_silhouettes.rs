@@ -134,12 +134,14 @@ fn rung_scene_on(
         Scene::standard(mesh)
     }
     .with_geometry(rung.geometry, refine)?;
-    Ok(Scene {
+    let mut scene = Scene {
         camera: reference.camera,
         lights: reference.lights.clone(),
-        props: reference.props.clone(),
+        looks: reference.looks.clone(),
         ..scene
-    })
+    };
+    *scene.world.props_mut() = reference.world.props().clone();
+    Ok(scene)
 }
 
 /// One line of the table.

@@ -25,7 +25,8 @@ pub fn per_hit_pixel<T: Send + Clone>(
         let ray = scene
             .camera
             .ray(x as f32 + 0.5, y as f32 + 0.5, width, height);
-        let Some(WorldHit::Triangle(hit)) = scene.world.intersect(&ray, 0.0, f32::INFINITY, None)
+        let Some(WorldHit::Triangle(hit)) =
+            scene.world.intersect_mesh(&ray, 0.0, f32::INFINITY, None)
         else {
             return None;
         };
@@ -88,7 +89,10 @@ pub fn exact_surface_error(scene: &Scene, width: u32, height: u32) -> (f64, Angl
         let (point, truth) = match hit {
             WorldHit::Patch(h) => (h.point, h.normal),
             WorldHit::Shape(h) => (h.point, h.normal),
-            WorldHit::Triangle(_) => return None,
+            // first_hit meets the mesh alone: no prop.
+            WorldHit::Triangle(_) | WorldHit::Sphere { .. } | WorldHit::Ground { .. } => {
+                return None
+            }
         };
         let on_ray = ray.origin.as_dvec3() + hit.t() as f64 * ray.direction.as_dvec3();
         let n = if sp.front_face {

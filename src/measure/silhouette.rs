@@ -23,7 +23,9 @@ pub fn mesh_mask(bvh: &Bvh, camera: &Camera, width: u32, height: u32) -> Mask {
 pub fn world_mask(world: &World, camera: &Camera, width: u32, height: u32) -> Mask {
     par_pixels(width, height, "mask", |x, y| {
         let ray = camera.ray(x as f32 + 0.5, y as f32 + 0.5, width, height);
-        world.intersect(&ray, 0.0, f32::INFINITY, None).is_some()
+        world
+            .intersect_mesh(&ray, 0.0, f32::INFINITY, None)
+            .is_some()
     })
 }
 

@@ -1,5 +1,5 @@
 //! The integrator: the radiance arriving along a ray (`Scene::trace`). A camera ray meets the
-//! nearest of the mesh, the props and the ground; the hit becomes a surface point, lit by each
+//! world (the mesh, the props or the ground: one `WorldHit`); the hit becomes a surface point, lit by each
 //! light its shadow ray reaches (`shadow.rs`), blended with a mirror reflection traced the same
 //! way, leaving the surface as `leave.rs` says. `tile.rs` traces 4 × 4 tiles of camera rays
 //! as packets through the same steps.
@@ -10,7 +10,7 @@ use crate::render::props::sky;
 use crate::render::scene::{Scene, Shader};
 use crate::render::surface_point::{world_point, Prim, SurfacePoint};
 use crate::trace::ray::Ray;
-use crate::trace::world::WorldHit;
+use crate::trace::world::{Exclude, WorldHit};
 use glam::Vec3;
 
 /// What a path's secondary rays did: chapter 6 counts pixels by these.
@@ -34,14 +34,6 @@ pub struct PathLog {
     pub primary_offset: Option<f32>,
 }
 
-/// The first thing a ray meets, and where.
-#[derive(Clone, Copy)]
-pub(super) enum Nearest {
-    World(WorldHit),
-    Sphere(usize, f32),
-    Ground(f32),
-}
-
 impl Scene {
     /// The radiance (linear RGB) arriving along `ray`.
     pub fn trace(&self, ray: &Ray) -> Vec3 {
@@ -62,53 +54,36 @@ impl Scene {
         self.radiance_at(ray, depth, nearest, log)
     }
 
-    /// What `ray` shows where it meets `nearest`: a colour (the sky, or a shader that is not
+    /// What `ray` shows where it meets `hit`: a colour (the sky, or a shader that is not
     /// lit), or a surface point to light and its material.
     #[inline]
-    pub(super) fn surface(&self, ray: &Ray, nearest: Option<Nearest>) -> Seen {
+    pub(super) fn surface(&self, ray: &Ray, hit: Option<WorldHit>) -> Seen {
         crate::ray_path!();
-        let Some(nearest) = nearest else {
+        let Some(hit) = hit else {
             return Seen::Shown(sky(ray.direction));
         };
-        match nearest {
-            Nearest::World(hit) => {
-                let sp = world_point(&self.world, &hit, ray, &self.normals);
-                if self.shader == Shader::FaceNormalColor {
-                    // The raw face normal, unflipped: inward faces show their true colour.
-                    let n = if sp.front_face {
-                        sp.geometric_normal
-                    } else {
-                        -sp.geometric_normal
-                    };
-                    return Seen::Shown((n + Vec3::ONE) * 0.5);
-                }
-                Seen::Lit(sp, self.material)
-            }
-            Nearest::Sphere(i, t) => {
-                let s = &self.props.spheres[i];
-                Seen::Lit(s.surface_point(ray, t, i), s.material)
-            }
-            Nearest::Ground(t) => {
-                let g = self
-                    .props
-                    .ground
-                    .expect("a ground distance comes from a ground");
-                let (sp, m) = g.surface_point(ray, t);
-                Seen::Lit(sp, m)
-            }
+        let sp = world_point(&self.world, &hit, ray, &self.normals);
+        let material = match hit {
+            WorldHit::Sphere { index, .. } => self.looks.sphere_materials[index],
+            WorldHit::Ground { .. } => self.looks.checker.material_at(sp.position),
+            _ => self.material,
+        };
+        if self.shader == Shader::FaceNormalColor {
+            // The raw face normal, unflipped: inward faces show their true colour.
+            let n = if sp.front_face {
+                sp.geometric_normal
+            } else {
+                -sp.geometric_normal
+            };
+            return Seen::Shown((n + Vec3::ONE) * 0.5);
         }
+        Seen::Lit(sp, material)
     }
 
     /// `radiance` once the first thing the ray meets is known.
     #[inline]
-    fn radiance_at(
-        &self,
-        ray: &Ray,
-        depth: u32,
-        nearest: Option<Nearest>,
-        log: &mut PathLog,
-    ) -> Vec3 {
-        let seen = self.surface(ray, nearest);
+    fn radiance_at(&self, ray: &Ray, depth: u32, hit: Option<WorldHit>, log: &mut PathLog) -> Vec3 {
+        let seen = self.surface(ray, hit);
         let origin = match &seen {
             Seen::Lit(sp, _) => self.shadow_origin(sp),
             Seen::Shown(_) => Vec3::ZERO,
@@ -172,53 +147,42 @@ impl Scene {
 
     /// The first thing `ray` meets. With `exclude_own`, never `leaving` itself (the acne oracle).
     #[inline]
-    fn nearest(&self, ray: &Ray, leaving: Option<Prim>, log: &mut PathLog) -> Option<Nearest> {
+    fn nearest(&self, ray: &Ray, leaving: Option<Prim>, log: &mut PathLog) -> Option<WorldHit> {
         let (t_min, exclude) = self.own_exclusion(ray.origin, leaving);
-        let mesh_hit = self.world.intersect(ray, t_min, f32::INFINITY, exclude);
-        self.nearest_given(ray, leaving, log, mesh_hit)
+        let hit = self.world.intersect(ray, t_min, f32::INFINITY, exclude);
+        self.logged(ray, leaving, log, hit)
     }
 
-    /// `nearest`, given what the ray meets in the world: the props may still be nearer.
+    /// `hit`, what `ray` (leaving `leaving`) met first, noted in `log`: a return to the
+    /// triangle or sphere it leaves, and for a camera ray how far its secondary rays' origins
+    /// move off the mesh.
     #[inline]
-    pub(super) fn nearest_given(
+    pub(super) fn logged(
         &self,
         ray: &Ray,
         leaving: Option<Prim>,
         log: &mut PathLog,
-        mesh_hit: Option<WorldHit>,
-    ) -> Option<Nearest> {
+        hit: Option<WorldHit>,
+    ) -> Option<WorldHit> {
         crate::ray_path!();
         if leaving.is_none() && self.integrator.count_own {
-            log.primary_offset = mesh_hit.map(|hit| self.primary_offset(ray, &hit));
+            log.primary_offset = hit
+                .filter(WorldHit::on_mesh)
+                .map(|hit| self.primary_offset(ray, &hit));
         }
-        if let Some(WorldHit::Triangle(h)) = mesh_hit {
-            if Some(h.triangle) == leaving.and_then(|p| p.triangle()) {
+        match (hit, leaving) {
+            (Some(WorldHit::Triangle(h)), Some(Prim::Triangle { index, .. }))
+                if h.triangle == index =>
+            {
                 log.self_hits += 1;
                 log.own_met += self.integrator.count_own as u32;
             }
-        }
-        let mut best = mesh_hit.map(|h| (h.t(), Nearest::World(h)));
-        if self.shader != Shader::Phong {
-            return best.map(|(_, n)| n);
-        }
-        for (i, sphere) in self.props.spheres.iter().enumerate() {
-            if self.integrator.exclude_own && leaving == Some(Prim::Sphere(i)) {
-                continue;
+            (Some(WorldHit::Sphere { index, .. }), Some(Prim::Sphere(i))) if index == i => {
+                log.own_met += self.integrator.count_own as u32;
             }
-            if let Some(t) = sphere.intersect(ray, best.map_or(f32::INFINITY, |b| b.0)) {
-                if leaving == Some(Prim::Sphere(i)) {
-                    log.own_met += self.integrator.count_own as u32;
-                }
-                best = Some((t, Nearest::Sphere(i, t)));
-            }
+            _ => {}
         }
-        if let Some(t) = self.props.ground.and_then(|g| g.distance(ray)) {
-            // The mesh wins a tie: the teapot stands on the ground.
-            if best.is_none_or(|b| t < b.0) {
-                best = Some((t, Nearest::Ground(t)));
-            }
-        }
-        best.map(|(_, n)| n)
+        hit
     }
 
     /// How far the offset moves a secondary ray's origin off `hit`, the world hit of camera
@@ -233,19 +197,33 @@ impl Scene {
     }
 
     /// What the acne oracle keeps a ray from `origin`, leaving `leaving`, from hitting: the
-    /// nearest distance it may hit the world at, and a triangle it may not hit. A flat triangle
+    /// nearest distance it may hit the world at, and a triangle or sphere it may not hit. A flat triangle
     /// cannot truly be met again, so it is excluded whole; a curved exact surface can (a
     /// concave patch, the spout where it meets the body), so only the start's own
     /// neighbourhood on its own patch is: `OWN_NEIGHBOURHOOD` of the object's size, plus a
     /// few ulps of the start (other patches are never excluded).
     #[inline]
-    pub(super) fn own_exclusion(&self, origin: Vec3, leaving: Option<Prim>) -> (f32, Option<u32>) {
+    pub(super) fn own_exclusion(&self, origin: Vec3, leaving: Option<Prim>) -> (f32, Exclude) {
         crate::ray_path!();
+        let none = Exclude::default();
         if !self.integrator.exclude_own {
-            return (0.0, None);
+            return (0.0, none);
         }
         match leaving {
-            Some(Prim::Triangle { index, .. }) => (0.0, Some(index)),
+            Some(Prim::Triangle { index, .. }) => (
+                0.0,
+                Exclude {
+                    mesh: Some(index),
+                    ..none
+                },
+            ),
+            Some(Prim::Sphere(index)) => (
+                0.0,
+                Exclude {
+                    sphere: Some(index),
+                    ..none
+                },
+            ),
             Some(prim @ (Prim::Patch { .. } | Prim::Shape)) => {
                 let size = self.world.size();
                 let ulps = 2.0 * f32::EPSILON * origin.abs().max_element();
@@ -253,9 +231,15 @@ impl Scene {
                     Prim::Patch { index, .. } => Some(index),
                     _ => None,
                 };
-                (OWN_NEIGHBOURHOOD * size + ulps, patch)
+                (
+                    OWN_NEIGHBOURHOOD * size + ulps,
+                    Exclude {
+                        mesh: patch,
+                        ..none
+                    },
+                )
             }
-            _ => (0.0, None),
+            _ => (0.0, none),
         }
     }
 }

@@ -9,9 +9,10 @@ use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::Weighting;
 use crate::render::camera::Camera;
 use crate::render::material::Phong;
-use crate::render::props::{Ground, Props};
+use crate::render::props::{Checker, PropLooks};
 use crate::render::settings::Integrator;
 use crate::render::surface_point::{world_point, Interpolation, ShadingNormals, SurfacePoint};
+use crate::trace::props::{Ground, Props, Sphere};
 use crate::trace::ray::Ray;
 use crate::trace::world::{Geometry, World, WorldHit};
 use glam::Vec3;
@@ -51,8 +52,8 @@ pub struct Scene {
     pub camera: Camera,
     /// Lights (each casts hard shadows).
     pub lights: Vec<Light>,
-    /// Spheres and the ground.
-    pub props: Props,
+    /// How the world's spheres and ground look.
+    pub looks: PropLooks,
     /// How paths are followed: depth, offsets, the terminator fix.
     pub integrator: Integrator,
 }
@@ -84,19 +85,23 @@ impl Scene {
                     intensity: Vec3::splat(0.3),
                 },
             ],
-            props: Props {
-                spheres: Vec::new(),
-                ground: Some(Ground {
-                    height: bounds.min.y,
+            looks: PropLooks {
+                sphere_materials: Vec::new(),
+                checker: Checker {
                     square: radius * 0.5,
                     colors: [Vec3::splat(0.75), Vec3::splat(0.55)],
-                }),
+                },
             },
             material,
             shader: Shader::Phong,
             integrator: Integrator::default(),
             normals: ShadingNormals::Flat,
-            world: World::new(mesh),
+            world: World::new(mesh).with_props(Props {
+                spheres: Vec::new(),
+                ground: Some(Ground {
+                    height: bounds.min.y,
+                }),
+            }),
         }
     }
 
@@ -122,10 +127,25 @@ impl Scene {
         self.world.mesh()
     }
 
-    /// Where `ray` first meets the world (props and ground ignored), and its surface point.
+    /// A sphere beside the mesh, wearing `material`.
+    pub fn add_sphere(&mut self, sphere: Sphere, material: Phong) {
+        crate::ray_path!();
+        self.world.props_mut().spheres.push(sphere);
+        self.looks.sphere_materials.push(material);
+    }
+
+    /// The same scene with no spheres and no ground.
+    pub fn without_props(mut self) -> Scene {
+        crate::ray_path!();
+        *self.world.props_mut() = Props::default();
+        self.looks.sphere_materials.clear();
+        self
+    }
+
+    /// Where `ray` first meets the mesh (props and ground ignored), and its surface point.
     pub fn first_hit(&self, ray: &Ray) -> Option<(WorldHit, SurfacePoint)> {
         crate::ray_path!();
-        let hit = self.world.intersect(ray, 0.0, f32::INFINITY, None)?;
+        let hit = self.world.intersect_mesh(ray, 0.0, f32::INFINITY, None)?;
         Some((hit, world_point(&self.world, &hit, ray, &self.normals)))
     }
 
@@ -136,7 +156,8 @@ impl Scene {
     pub fn with_geometry(self, geometry: Geometry, refine: u32) -> Result<Scene> {
         crate::ray_path!();
         if geometry == Geometry::Exact {
-            let world = World::exact(self.world.into_mesh())?;
+            let (mesh, props) = self.world.into_parts();
+            let world = World::exact(mesh)?.with_props(props);
             return Ok(Scene { world, ..self });
         }
         let Some(curving) = geometry.curving() else {
@@ -154,8 +175,9 @@ impl Scene {
             },
             other => other.clone(),
         };
+        let props = self.world.props().clone();
         Ok(Scene {
-            world: World::new(curved.mesh),
+            world: World::new(curved.mesh).with_props(props),
             normals,
             ..self
         })
@@ -177,8 +199,9 @@ impl Scene {
     /// The same scene around another mesh (its hierarchy built anew), everything else kept.
     pub fn with_mesh(self, mesh: Mesh) -> Scene {
         crate::ray_path!();
+        let props = self.world.props().clone();
         Scene {
-            world: World::new(mesh),
+            world: World::new(mesh).with_props(props),
             ..self
         }
     }

@@ -137,7 +137,9 @@ impl Scene {
                 let [a, b, c] = self.mesh().corners(index as usize);
                 intersect_watertight(&WatertightRay::new(ray), index, a, b, c, distance).is_some()
             }
-            Prim::Sphere(i) => self.props.spheres[i].intersect(ray, distance).is_some(),
+            Prim::Sphere(i) => self.world.props().spheres[i]
+                .intersect(ray, distance)
+                .is_some(),
             _ => false,
         }
     }
@@ -148,22 +150,7 @@ impl Scene {
     pub fn occluded(&self, ray: &Ray, distance: f32, leaving: Prim) -> bool {
         crate::ray_path!();
         let (t_min, exclude) = self.own_exclusion(ray.origin, Some(leaving));
-        self.props_block(ray, distance, leaving)
-            || self.world.occluded(ray, t_min, distance, exclude)
-    }
-
-    /// Whether the ground or a sphere blocks `ray` (leaving `leaving`) before `distance`.
-    #[inline]
-    pub(super) fn props_block(&self, ray: &Ray, distance: f32, leaving: Prim) -> bool {
-        crate::ray_path!();
-        let exclude_own = self.integrator.exclude_own;
-        let ground = self.props.ground.is_some_and(|g| {
-            ray.origin.y > g.height && g.distance(ray).is_some_and(|t| t < distance)
-        });
-        ground
-            || self.props.spheres.iter().enumerate().any(|(i, s)| {
-                !(exclude_own && leaving == Prim::Sphere(i)) && s.intersect(ray, distance).is_some()
-            })
+        self.world.occluded(ray, t_min, distance, exclude)
     }
 }
 

@@ -7,6 +7,7 @@ use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::{corner_normals, Weighting};
 use crate::trace::float::gamma;
 use crate::trace::patches::PatchHit;
+use crate::trace::props::Sphere;
 use crate::trace::ray::Ray;
 use crate::trace::triangle::Hit;
 use crate::trace::world::{World, WorldHit};
@@ -241,7 +242,7 @@ pub fn surface_point(mesh: &Mesh, hit: &Hit, ray: &Ray, normals: &ShadingNormals
 }
 
 /// Builds the surface point for any hit in `world`: a triangle's as `surface_point`; on the
-/// exact surface, both normals are the true one.
+/// exact surface, both normals are the true one; on a prop, its own.
 pub fn world_point(
     world: &World,
     hit: &WorldHit,
@@ -253,7 +254,36 @@ pub fn world_point(
         WorldHit::Triangle(h) => surface_point(world.mesh(), h, ray, normals),
         WorldHit::Patch(h) => patch_point(h, ray),
         WorldHit::Shape(h) => exact_point(h.point, h.normal, Prim::Shape, ray),
+        WorldHit::Sphere { index, t } => {
+            sphere_point(&world.props().spheres[*index], ray, *t, *index)
+        }
+        WorldHit::Ground { t } => {
+            let height = world.props().ground.map_or(0.0, |g| g.height);
+            ground_point(ray, *t, height)
+        }
     }
+}
+
+/// The surface point where `ray` meets `sphere`, prop number `index`, at `t`.
+pub fn sphere_point(sphere: &Sphere, ray: &Ray, t: f32, index: usize) -> SurfacePoint {
+    crate::ray_path!();
+    let n = (ray.at(t) - sphere.center).normalize_or(Vec3::Y);
+    let front_face = n.dot(ray.direction) < 0.0;
+    let n = if front_face { n } else { -n };
+    // Back onto the sphere: ray.at(t) is off it by the rounding of t.
+    let p = sphere.center + n * sphere.radius;
+    let error = gamma(5) * (sphere.center.abs() + sphere.radius);
+    SurfacePoint::exact(p, n, Prim::Sphere(index), front_face, error)
+}
+
+/// The surface point where `ray` meets the ground, the plane `y = height`, at `t`.
+pub fn ground_point(ray: &Ray, t: f32, height: f32) -> SurfacePoint {
+    crate::ray_path!();
+    let p = ray.at(t);
+    let front_face = ray.direction.y < 0.0;
+    // On the plane exactly (y = height); x and z only say where on it.
+    let on_plane = Vec3::new(p.x, height, p.z);
+    SurfacePoint::exact(on_plane, Vec3::Y, Prim::Ground, front_face, Vec3::ZERO)
 }
 
 /// The surface point of a patch hit: the point and exact normal the hit carries.

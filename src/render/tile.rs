@@ -8,7 +8,6 @@ use crate::render::shadow::ShadowRay;
 use crate::render::surface_point::{Prim, SurfacePoint};
 use crate::trace::bvh::Bvh;
 use crate::trace::ray::Ray;
-use crate::trace::world::WorldHit;
 use glam::Vec3;
 
 impl Scene {
@@ -37,7 +36,7 @@ impl Scene {
         rows: &[[Ray; 4]; G],
     ) -> [[(Vec3, PathLog); 4]; G] {
         crate::ray_path!();
-        let Some(bvh) = self.world.bvh() else {
+        let (Some(bvh), Some(hits)) = (self.world.bvh(), self.world.intersect_rows(rows)) else {
             return rows.each_ref().map(|row| {
                 row.each_ref().map(|r| {
                     let mut log = PathLog::default();
@@ -45,7 +44,6 @@ impl Scene {
                 })
             });
         };
-        let hits = bvh.intersect_rows(rows, f32::INFINITY);
         // Plain loops over the tile: nested array closures were left as calls (see
         // `tile_rays`).
         let mut out = [[(Vec3::ZERO, PathLog::default()); 4]; G];
@@ -59,9 +57,8 @@ impl Scene {
             for r in 0..4 {
                 let (ray, log) = (&rows[g][r], &mut out[g][r].1);
                 // A camera ray leaves nothing, so nothing is excluded: `nearest`'s hit.
-                let mesh_hit = hits[g][r].map(WorldHit::Triangle);
-                let nearest = self.nearest_given(ray, None, log, mesh_hit);
-                surfaces[g][r] = self.surface(ray, nearest);
+                let hit = self.logged(ray, None, log, hits[g][r]);
+                surfaces[g][r] = self.surface(ray, hit);
                 if let Seen::Lit(sp, _) = &surfaces[g][r] {
                     let origin = self.shadow_origin(sp);
                     origins[g][r] = origin;
@@ -83,7 +80,8 @@ impl Scene {
                 };
                 let occluded = |sp: &SurfacePoint, light: usize, s: &ShadowRay| match &blocked {
                     Some(blocked) => {
-                        self.props_block(&s.ray, s.distance, sp.prim)
+                        // The oracle's exclusions never reach here: no sphere is skipped.
+                        self.world.props_block(&s.ray, s.distance, None)
                             || blocked[light][g] & (1 << r) != 0
                     }
                     None => self.occluded(&s.ray, s.distance, sp.prim),

@@ -1,21 +1,20 @@
 //! The world a ray meets: a mesh and what traces it, built together in one step and never
-//! changed apart, so that a hit always names the mesh's own triangle or patch. What traces it is
-//! the `--geometry` choice: the mesh's triangles under a BVH, or the exact surface behind the
-//! mesh (Bézier patches or a formula), for which the mesh only frames the scene (chapter 10).
-//! Here too is the orientation check that needs a mesh and its hierarchy (chapter 1).
+//! changed apart, so that a hit always names the mesh's own triangle or patch, and the props
+//! around it (spheres for the mirror to show, the ground it stands on). What traces the mesh is
+//! the `--geometry` choice: its triangles under a BVH, or the exact surface behind it (Bézier
+//! patches or a formula), for which the mesh only frames the scene (chapter 10). Every ray gets
+//! one answer, a `WorldHit`, whatever it met.
 
 use crate::error::{Error, Result};
 use crate::geometry::curved::{Curving, DEFAULT_ALPHA};
 use crate::geometry::mesh::Mesh;
-use crate::geometry::normals::face_normals;
 use crate::geometry::surface::Surface;
 use crate::trace::bvh::Bvh;
 use crate::trace::exact_shapes::{self, ShapeHit};
 use crate::trace::patches::{ExactPatches, PatchHit};
-use crate::trace::ray::{offset_ray_origin, Ray};
+use crate::trace::props::Props;
+use crate::trace::ray::Ray;
 use crate::trace::triangle::Hit;
-use glam::Vec3;
-use rayon::prelude::*;
 
 /// What a mesh is traced as: `--geometry` on every chapter that renders a mesh.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, clap::ValueEnum)]
@@ -66,6 +65,18 @@ pub enum WorldHit {
     Patch(PatchHit),
     /// The exact sphere or torus.
     Shape(ShapeHit),
+    /// Prop sphere number `index`, at `t`.
+    Sphere {
+        /// Which of the props' spheres.
+        index: usize,
+        /// Ray parameter of the hit.
+        t: f32,
+    },
+    /// The ground, at `t`.
+    Ground {
+        /// Ray parameter of the hit.
+        t: f32,
+    },
 }
 
 impl WorldHit {
@@ -76,8 +87,24 @@ impl WorldHit {
             WorldHit::Triangle(h) => h.t,
             WorldHit::Patch(h) => h.t as f32,
             WorldHit::Shape(h) => h.t as f32,
+            WorldHit::Sphere { t, .. } | WorldHit::Ground { t } => *t,
         }
     }
+
+    /// Whether the hit is on the mesh's surface (a triangle, patch or exact shape), not a prop.
+    pub fn on_mesh(&self) -> bool {
+        crate::ray_path!();
+        !matches!(self, WorldHit::Sphere { .. } | WorldHit::Ground { .. })
+    }
+}
+
+/// What a ray may not meet again, for chapter 6's oracle (`World::intersect`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Exclude {
+    /// A triangle never hit, or the patch hit only beyond `t_min` (`World::intersect_mesh`).
+    pub mesh: Option<u32>,
+    /// A prop sphere never hit.
+    pub sphere: Option<usize>,
 }
 
 /// A mesh with what traces it. To change the mesh, build a new world from it.
@@ -87,6 +114,8 @@ pub struct World {
     tracer: Tracer,
     /// The diagonal of the mesh's bounds, kept for what secondary rays ask per ray.
     size: f32,
+    /// The spheres and the ground around the mesh.
+    props: Props,
 }
 
 impl World {
@@ -100,7 +129,13 @@ impl World {
     /// `mesh` traced by `tracer`.
     fn with(mesh: Mesh, tracer: Tracer) -> World {
         let size = mesh.bounds().extent().length();
-        World { mesh, tracer, size }
+        let props = Props::default();
+        World {
+            mesh,
+            tracer,
+            size,
+            props,
+        }
     }
 
     /// The exact surface behind `mesh`, traced directly; the mesh is kept to frame the scene.
@@ -157,17 +192,119 @@ impl World {
         self.bvh().is_none()
     }
 
-    /// The mesh, giving up what traced it.
-    pub fn into_mesh(self) -> Mesh {
+    /// The mesh and the props, giving up what traced the mesh.
+    pub fn into_parts(self) -> (Mesh, Props) {
         crate::ray_path!();
-        self.mesh
+        (self.mesh, self.props)
     }
 
-    /// The nearest hit with `t_min < t < t_max`. Triangles ignore `t_min` (their hits are
+    /// The same world among `props`.
+    pub fn with_props(self, props: Props) -> World {
+        crate::ray_path!();
+        World { props, ..self }
+    }
+
+    /// The spheres and the ground.
+    pub fn props(&self) -> &Props {
+        crate::ray_path!();
+        &self.props
+    }
+
+    /// The spheres and the ground, to change (a scene adds a sphere with its material:
+    /// `Scene::add_sphere`).
+    pub fn props_mut(&mut self) -> &mut Props {
+        crate::ray_path!();
+        &mut self.props
+    }
+
+    /// The nearest thing `ray` meets with `t_min < t < t_max`: the mesh (as `intersect_mesh`,
+    /// `exclude.mesh` excluded), or a prop in front of it (never `exclude.sphere`).
+    pub fn intersect(
+        &self,
+        ray: &Ray,
+        t_min: f32,
+        t_max: f32,
+        exclude: Exclude,
+    ) -> Option<WorldHit> {
+        crate::ray_path!();
+        let hit = self.intersect_mesh(ray, t_min, t_max, exclude.mesh);
+        self.nearer_props(ray, hit, t_max, exclude.sphere)
+    }
+
+    /// `intersect` for `G` rows of four rays from the camera, the mesh's hits found in one
+    /// packet walk; `None` when the mesh is not traced as triangles.
+    pub fn intersect_rows<const G: usize>(
+        &self,
+        rows: &[[Ray; 4]; G],
+    ) -> Option<[[Option<WorldHit>; 4]; G]> {
+        crate::ray_path!();
+        let hits = self.bvh()?.intersect_rows(rows, f32::INFINITY);
+        let mut out = [[None; 4]; G];
+        for ((out, hits), rays) in out.iter_mut().zip(&hits).zip(rows) {
+            for ((out, hit), ray) in out.iter_mut().zip(hits).zip(rays) {
+                *out = self.nearer_props(ray, hit.map(WorldHit::Triangle), f32::INFINITY, None);
+            }
+        }
+        Some(out)
+    }
+
+    /// `hit`, or the prop `ray` meets in front of it (before `t_max`; never sphere `skip`).
+    /// The mesh wins a tie with the ground: the teapot stands on it.
+    fn nearer_props(
+        &self,
+        ray: &Ray,
+        hit: Option<WorldHit>,
+        t_max: f32,
+        skip: Option<usize>,
+    ) -> Option<WorldHit> {
+        crate::ray_path!();
+        let mut best = hit;
+        let limit = |best: &Option<WorldHit>| best.map_or(t_max, |b| b.t());
+        for (index, sphere) in self.props.spheres.iter().enumerate() {
+            if skip == Some(index) {
+                continue;
+            }
+            if let Some(t) = sphere.intersect(ray, limit(&best)) {
+                best = Some(WorldHit::Sphere { index, t });
+            }
+        }
+        if let Some(t) = self.props.ground.and_then(|g| g.distance(ray)) {
+            if t < limit(&best) {
+                best = Some(WorldHit::Ground { t });
+            }
+        }
+        best
+    }
+
+    /// Whether the ground or a prop sphere (never sphere `skip`) blocks `ray` before `distance`.
+    pub fn props_block(&self, ray: &Ray, distance: f32, skip: Option<usize>) -> bool {
+        crate::ray_path!();
+        let ground = self.props.ground.is_some_and(|g| {
+            ray.origin.y > g.height && g.distance(ray).is_some_and(|t| t < distance)
+        });
+        ground
+            || self
+                .props
+                .spheres
+                .iter()
+                .enumerate()
+                .any(|(i, s)| skip != Some(i) && s.intersect(ray, distance).is_some())
+    }
+
+    /// Whether anything blocks `ray` with `t_min < t < t_max`: a prop, or the mesh (as
+    /// `occluded_mesh`).
+    pub fn occluded(&self, ray: &Ray, t_min: f32, t_max: f32, exclude: Exclude) -> bool {
+        crate::ray_path!();
+        self.props_block(ray, t_max, exclude.sphere)
+            || self.occluded_mesh(ray, t_min, t_max, exclude.mesh)
+    }
+
+    /// The nearest hit on the mesh's surface alone (the props left out: what the figures
+    /// measure), with `t_min < t < t_max`. Triangles ignore `t_min` (their hits are
     /// trusted from zero: the offset keeps secondary rays off their own face). `exclude` is
     /// what the ray leaves, for chapter 6's oracle: a triangle's index is never hit; a patch's
     /// index is hit only beyond `t_min`, and then every other patch from zero.
-    pub fn intersect(
+    pub fn intersect_mesh(
         &self,
         ray: &Ray,
         t_min: f32,
@@ -195,8 +332,9 @@ impl World {
         }
     }
 
-    /// Whether anything blocks `ray` with `t_min < t < t_max` (`exclude` as in `intersect`).
-    pub fn occluded(&self, ray: &Ray, t_min: f32, t_max: f32, exclude: Option<u32>) -> bool {
+    /// Whether the mesh blocks `ray` with `t_min < t < t_max` (`exclude` as in
+    /// `intersect_mesh`).
+    pub fn occluded_mesh(&self, ray: &Ray, t_min: f32, t_max: f32, exclude: Option<u32>) -> bool {
         crate::ray_path!();
         match &self.tracer {
             Tracer::Triangles(bvh) => match exclude {
@@ -226,59 +364,4 @@ impl World {
             Tracer::Shape => 0,
         }
     }
-}
-
-/// How the orientation of faces was judged.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum OrientationCheck {
-    /// Against the exact surface normals at the triangle's corners.
-    ExactNormals,
-    /// A ray from the face along its normal crosses the mesh an odd number of times
-    /// (for closed meshes).
-    RayParity,
-}
-
-/// A small vector with no symmetry, added to parity rays' directions.
-const PARITY_TILT: Vec3 = Vec3::new(0.0123, 0.0171, 0.0089);
-
-/// The number of faces whose normal points into the object, and how that was decided.
-pub fn inward_faces(world: &World) -> (usize, OrientationCheck) {
-    crate::ray_path!();
-    let mesh = world.mesh();
-    let normals = face_normals(mesh);
-    if let Some(truth) = &mesh.true_normals {
-        let inward = mesh
-            .triangles
-            .iter()
-            .zip(&normals)
-            .filter(|(t, n)| {
-                let exact: Vec3 = t.iter().map(|&v| truth[v as usize]).sum();
-                n.dot(exact) < 0.0
-            })
-            .count();
-        return (inward, OrientationCheck::ExactNormals);
-    }
-    // An exact world keeps no hierarchy over its mesh: build one for the parity rays.
-    let built;
-    let bvh = match world.bvh() {
-        Some(bvh) => bvh,
-        None => {
-            built = Bvh::build(&mesh.positions, &mesh.triangles);
-            &built
-        }
-    };
-    let inward = (0..mesh.triangles.len())
-        .into_par_iter()
-        .filter(|&i| {
-            let [a, b, c] = mesh.corners(i);
-            let n = normals[i];
-            // Tilt off the normal by a generic small vector, so that a symmetric mesh's
-            // ray does not run exactly through a shared edge (counted once per triangle).
-            let direction = (n + PARITY_TILT).normalize();
-            let ray = Ray::new(offset_ray_origin((a + b + c) / 3.0, n), direction);
-            bvh.count_hits(&ray) % 2 == 1
-        })
-        .count();
-    (inward, OrientationCheck::RayParity)
 }

@@ -2,6 +2,7 @@
 
 use glam::{Vec3, Vec4};
 use proptest::prelude::*;
+use smoothray::chapters::ch01_cross_product::inward_faces;
 use smoothray::geometry::mesh::Mesh;
 use smoothray::geometry::normals::{face_normal, face_normal_written_out};
 use smoothray::geometry::shapes;
@@ -12,7 +13,7 @@ use smoothray::trace::triangle::TriangleTest;
 use smoothray::trace::triangle::{
     intersect_moller_trumbore, intersect_watertight, intersect_watertight4, WatertightRay,
 };
-use smoothray::trace::world::{inward_faces, World};
+use smoothray::trace::world::World;
 use std::collections::HashMap;
 
 #[test]
@@ -203,7 +204,7 @@ fn teapot_faces_point_outward() {
     let mesh = teapot(8).unwrap();
     let mesh = World::new(mesh);
     assert_eq!(inward_faces(&mesh).0, 0);
-    let mesh = mesh.into_mesh();
+    let (mesh, _) = mesh.into_parts();
     // Independently of the patch normals: the body's faces (patches 5-12) point away from the axis.
     let smoothray::geometry::surface::Surface::Patches { triangle_patch, .. } = &mesh.surface
     else {

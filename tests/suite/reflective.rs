@@ -16,10 +16,10 @@ use smoothray::render::leave::{
     bend_above, offset_past_error, reflect, terminator_point, RayOffset, BENT_MIN_COS,
 };
 use smoothray::render::material::Phong;
-use smoothray::render::props::Sphere;
 use smoothray::render::scene::Scene;
 use smoothray::render::settings::DEFAULT_DEPTH;
 use smoothray::trace::float::gamma;
+use smoothray::trace::props::Sphere;
 use smoothray::trace::ray::Ray;
 use smoothray::trace::world::Geometry;
 
@@ -155,8 +155,7 @@ fn a_reflection_closer_than_the_bend_is_logged_as_grazing() {
     let sheet = Mesh::new("sheet", positions, vec![[0, 2, 1], [0, 3, 2]]).unwrap();
     let mut s = Scene::standard(sheet);
     s.material = Phong::CHROME;
-    s.props.ground = None;
-    s.props.spheres.clear();
+    let s = s.without_props();
     let logged = |cos: f32| {
         // Onto the sheet's centre from half a unit above it, at incidence cosine `cos`: the
         // mirror ray leaves at `cos` too.
@@ -223,16 +222,11 @@ fn reflectance_blends_phong_and_mirror() {
     for (i, (p, m)) in phong.pixels.iter().zip(&mirror_cut.pixels).enumerate() {
         let (x, y) = (i as u32 % w, i as u32 / w);
         let ray = s.camera.ray(x as f32 + 0.5, y as f32 + 0.5, w, h);
+        // The teapot is the nearest thing (no prop in front of it).
         let on_teapot = s
             .world
-            .intersect(&ray, 0.0, f32::INFINITY, None)
-            .is_some_and(|hit| {
-                // The teapot is the nearest thing (no prop in front of it).
-                s.props
-                    .spheres
-                    .iter()
-                    .all(|sp| sp.intersect(&ray, hit.t()).is_none())
-            });
+            .intersect(&ray, 0.0, f32::INFINITY, Default::default())
+            .is_some_and(|hit| hit.on_mesh());
         let expected = if on_teapot { *p * 0.2 } else { *p };
         teapot_pixels += on_teapot as usize;
         worst = worst.max((expected - *m).abs().max_element() / p.max_element().max(1e-3));
@@ -343,7 +337,7 @@ proptest! {
     #[test]
     fn far_spheres_are_hit_precisely(exponent in 0i32..6, offset in -0.9f32..0.9) {
         let far = 10f32.powi(exponent);
-        let sphere = Sphere { center: Vec3::ZERO, radius: 1.0, material: Phong::GLAZED };
+        let sphere = Sphere { center: Vec3::ZERO, radius: 1.0 };
         let ray = Ray::new(Vec3::new(offset, 0.0, far + 2.0), Vec3::NEG_Z);
         let t = sphere.intersect(&ray, f32::INFINITY).expect("a hit");
         let exact = far as f64 + 2.0 - (1.0 - (offset as f64).powi(2)).sqrt();

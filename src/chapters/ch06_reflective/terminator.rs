@@ -70,7 +70,7 @@ pub fn terminator_row(
             }
             lit += 1;
             let shadow = Ray::new(origin, (light.position - origin).normalize());
-            if scene.self_shadowed(&sp, l) || scene.world.occluded(&shadow, 0.0, near, None) {
+            if scene.self_shadowed(&sp, l) || scene.world.occluded_mesh(&shadow, 0.0, near, None) {
                 blocked += 1;
             }
         }

@@ -30,7 +30,7 @@ pub fn leak_picture(scene: &Scene, width: u32, height: u32) -> image::RgbImage {
             let distance = (*p - scene.camera.eye).length();
             let seen = scene
                 .world
-                .intersect(&ray, 0.0, f32::INFINITY, None)
+                .intersect_mesh(&ray, 0.0, f32::INFINITY, None)
                 .is_none_or(|h| h.t() > distance - 0.01 * size);
             if !seen {
                 continue;

@@ -44,7 +44,12 @@ fn ns_per_pass(scene: &Scene, (w, h): (u32, u32)) -> f64 {
     let start = std::time::Instant::now();
     let hits = rays
         .iter()
-        .filter(|r| scene.world.intersect(r, 0.0, f32::INFINITY, None).is_some())
+        .filter(|r| {
+            scene
+                .world
+                .intersect_mesh(r, 0.0, f32::INFINITY, None)
+                .is_some()
+        })
         .count();
     let seconds = start.elapsed().as_secs_f64();
     std::hint::black_box(hits);

@@ -25,7 +25,8 @@ pub fn wireframe(scene: &Scene, width: u32, height: u32, samples: u32) -> RgbIma
     let s = samples.max(1);
     let cover_at = |x: f32, y: f32| -> f32 {
         let ray = camera.ray(x, y, width, height);
-        let Some(WorldHit::Triangle(hit)) = scene.world.intersect(&ray, 0.0, f32::INFINITY, None)
+        let Some(WorldHit::Triangle(hit)) =
+            scene.world.intersect_mesh(&ray, 0.0, f32::INFINITY, None)
         else {
             return 0.0;
         };

@@ -1,23 +1,21 @@
 //! Which source files a ray runs through, recorded as it runs: the book's "A camera ray's path"
-//! is checked against this record by the suite (`tests/suite/structure.rs`), not written from
+//! is checked against this record by the suite (`tests/suite/ray_path.rs`), not written from
 //! memory. Every function another file can call in `geometry`, `trace` and `render` opens with
 //! [`ray_path!`] (the structure test checks that too), so no file a ray enters goes unrecorded.
 //!
 //! Without the `ray-path` feature (which only the test suite turns on) the macro is nothing at
 //! all: release builds pay not even a branch.
 
-use std::cell::{Cell, RefCell};
+use std::cell::RefCell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-/// One function entered: the file it is in, and how many recorded calls enclose it.
+/// One function entered: the file it is in, and where.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Entered {
     /// The source file, as `file!()` names it (`src/trace/world.rs`).
     pub file: &'static str,
     /// The line of the mark: the first line of the function's body.
     pub line: u32,
-    /// Recorded calls around this one on its thread: 0 for the outermost.
-    pub depth: u32,
 }
 
 /// Whether a recording is under way anywhere (checked first, so that nothing else is touched
@@ -27,7 +25,6 @@ static RECORDING: AtomicUsize = AtomicUsize::new(0);
 thread_local! {
     /// This thread's recording, when it is the one recorded: the entries in the order they ran.
     static LOG: RefCell<Option<Vec<Entered>>> = const { RefCell::new(None) };
-    static DEPTH: Cell<u32> = const { Cell::new(0) };
 }
 
 /// Runs `work` on a thread pool of its own, one thread wide (so its parallel loops run there
@@ -48,31 +45,25 @@ pub fn record<R: Send>(work: impl FnOnce() -> R + Send) -> (R, Vec<Entered>) {
     })
 }
 
-/// Notes that the function whose body starts at `line` of `file` was entered, until the guard is dropped (what
-/// [`ray_path!`] expands to).
+/// Whether a recording is under way anywhere: the one test the mark makes when no recording
+/// is (a load and a branch).
 #[doc(hidden)]
-#[inline]
-pub fn enter(file: &'static str, line: u32) -> Option<Leave> {
-    if RECORDING.load(Ordering::Relaxed) == 0 {
-        return None;
-    }
-    LOG.with(|log| {
-        let mut log = log.borrow_mut();
-        let log = log.as_mut()?;
-        let depth = DEPTH.with(|d| d.replace(d.get() + 1));
-        log.push(Entered { file, line, depth });
-        Some(Leave)
-    })
+#[inline(always)]
+pub fn recording() -> bool {
+    RECORDING.load(Ordering::Relaxed) != 0
 }
 
-/// Leaving a recorded function: its callees' depth goes back down.
+/// Notes that the function whose body starts at `line` of `file` was entered, if this thread
+/// is the one recorded (what [`ray_path!`] calls while a recording is under way).
 #[doc(hidden)]
-pub struct Leave;
-
-impl Drop for Leave {
-    fn drop(&mut self) {
-        DEPTH.with(|d| d.set(d.get().saturating_sub(1)));
-    }
+#[cold]
+#[inline(never)]
+pub fn enter(file: &'static str, line: u32) {
+    LOG.with(|log| {
+        if let Some(log) = log.borrow_mut().as_mut() {
+            log.push(Entered { file, line });
+        }
+    });
 }
 
 /// Opens every function other files call in `geometry`, `trace` and `render`: with the
@@ -81,6 +72,8 @@ impl Drop for Leave {
 macro_rules! ray_path {
     () => {
         #[cfg(feature = "ray-path")]
-        let _entered = $crate::ray_path::enter(file!(), line!());
+        if $crate::ray_path::recording() {
+            $crate::ray_path::enter(file!(), line!());
+        }
     };
 }

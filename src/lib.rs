@@ -5,7 +5,7 @@
 //!
 //! - [`error`]: errors as values, one line that names the input; every layer returns them.
 //! - [`progress`]: progress bars on stderr for long work, from the pixel loop up.
-//! - [`ray_path`]: which files a ray runs through, recorded for the suite (`ray-path` feature).
+//! - [`ray_path`](mod@ray_path): which files a ray runs through, recorded for the suite (`ray-path` feature).
 //! - [`geometry`]: what the surfaces are: meshes, the teapot's patches, shapes, OBJ files,
 //!   face and vertex normals, and the exact surface behind each mesh.
 //! - [`trace`]: rays meeting geometry: the triangle tests, the hierarchy, the exact patches and

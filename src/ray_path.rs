@@ -1,7 +1,7 @@
 //! Which source files a ray runs through, recorded as it runs: the book's "A camera ray's path"
 //! is checked against this record by the suite (`tests/suite/ray_path.rs`), not written from
 //! memory. Every function another file can call in `geometry`, `trace` and `render` opens with
-//! [`ray_path!`] (the structure test checks that too), so no file a ray enters goes unrecorded.
+//! [`ray_path!`](crate::ray_path!) (the suite checks that too), so no file a ray enters goes unrecorded.
 //!
 //! Without the `ray-path` feature (which only the test suite turns on) the macro is nothing at
 //! all: release builds pay not even a branch.

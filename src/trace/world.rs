@@ -198,8 +198,8 @@ impl World {
         (self.mesh, self.props)
     }
 
-    /// The same world among `props`.
-    pub fn with_props(self, props: Props) -> World {
+    /// The same world among `props`. Crate-only, as `props_mut`: a sphere needs its material.
+    pub(crate) fn with_props(self, props: Props) -> World {
         crate::ray_path!();
         World { props, ..self }
     }
@@ -210,9 +210,9 @@ impl World {
         &self.props
     }
 
-    /// The spheres and the ground, to change (a scene adds a sphere with its material:
-    /// `Scene::add_sphere`).
-    pub fn props_mut(&mut self) -> &mut Props {
+    /// The spheres and the ground, to change. Crate-only: every sphere needs a material from
+    /// the scene, so outside the crate a sphere is added by `Scene::add_sphere`.
+    pub(crate) fn props_mut(&mut self) -> &mut Props {
         crate::ray_path!();
         &mut self.props
     }

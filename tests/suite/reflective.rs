@@ -463,3 +463,61 @@ fn hanikas_shadow_origin_clears_the_lifted_points_rounding() {
         "a shadow origin lies {worst} below the lifted point"
     );
 }
+
+/// The world answers each ray with the one nearest thing it meets: the mesh, a prop sphere in
+/// front of it, or the ground; the mesh wins a tie with the ground it stands on, and a sphere a
+/// ray is told to skip is never the answer.
+#[test]
+fn the_world_answers_with_the_nearest_of_mesh_and_props() {
+    use smoothray::trace::world::{Exclude, WorldHit};
+    // A unit square at y = 0 (the ground's own height), facing up.
+    let positions = vec![
+        Vec3::new(-1.0, 0.0, -1.0),
+        Vec3::new(1.0, 0.0, -1.0),
+        Vec3::new(1.0, 0.0, 1.0),
+        Vec3::new(-1.0, 0.0, 1.0),
+    ];
+    let sheet = Mesh::new("sheet", positions, vec![[0, 2, 1], [0, 3, 2]]).unwrap();
+    let mut scene = Scene::standard(sheet);
+    let sphere = Sphere {
+        center: Vec3::new(0.0, 2.0, 0.0),
+        radius: 0.5,
+    };
+    scene.add_sphere(sphere, Phong::GLAZED);
+    let world = &scene.world;
+    let none = Exclude::default();
+    let down = |x: f32| Ray::new(Vec3::new(x, 5.0, 0.0), Vec3::NEG_Y);
+    // Straight down through the sphere: the sphere, at its top.
+    let hit = world.intersect(&down(0.0), 0.0, f32::INFINITY, none);
+    assert!(
+        matches!(hit, Some(WorldHit::Sphere { index: 0, t }) if (t - 2.5).abs() < 1e-5),
+        "{hit:?}"
+    );
+    // Beside the sphere onto the sheet, which lies on the ground: the sheet wins the tie.
+    let hit = world.intersect(&down(0.7), 0.0, f32::INFINITY, none);
+    assert!(
+        matches!(hit, Some(WorldHit::Triangle(h)) if (h.t - 5.0).abs() < 1e-5),
+        "{hit:?}"
+    );
+    // Past the sheet's edge: the ground.
+    let hit = world.intersect(&down(3.0), 0.0, f32::INFINITY, none);
+    assert!(
+        matches!(hit, Some(WorldHit::Ground { t }) if (t - 5.0).abs() < 1e-5),
+        "{hit:?}"
+    );
+    // Told to skip the sphere, the ray through it meets the sheet.
+    let skip = Exclude {
+        sphere: Some(0),
+        ..none
+    };
+    let hit = world.intersect(&down(0.0), 0.0, f32::INFINITY, skip);
+    assert!(matches!(hit, Some(WorldHit::Triangle(_))), "{hit:?}");
+    // The mesh alone, for the figures: the sheet even under the sphere.
+    let hit = world.intersect_mesh(&down(0.0), 0.0, f32::INFINITY, None);
+    assert!(matches!(hit, Some(WorldHit::Triangle(_))), "{hit:?}");
+    // Blocking agrees: the sphere blocks a shadow ray up from the sheet, the ground does not
+    // block one that starts on it.
+    let up = Ray::new(Vec3::new(0.0, 1e-3, 0.0), Vec3::Y);
+    assert!(world.occluded(&up, 0.0, 10.0, none));
+    assert!(!world.occluded(&up, 0.0, 10.0, skip));
+}

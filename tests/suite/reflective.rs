@@ -140,20 +140,24 @@ fn the_bent_image_retraced_where_reflections_graze_is_the_whole_bent_render() {
     assert!(retraced_pixels > 0, "no pixel was traced again");
 }
 
-/// A reflection just above the surface, closer to it than `BENT_MIN_COS`, is one the bend
-/// changes: it is logged as grazing though it is not below the surface (the retrace above
-/// rests on this; such rays are too rare for the teapot's pixels to find).
-#[test]
-fn a_reflection_closer_than_the_bend_is_logged_as_grazing() {
-    // A chrome sheet in the plane y = 0, nothing else in the scene.
+/// A square sheet of side 2 in the plane y = 0, centred on the origin, facing up.
+fn sheet() -> Mesh {
     let positions = vec![
         Vec3::new(-1.0, 0.0, -1.0),
         Vec3::new(1.0, 0.0, -1.0),
         Vec3::new(1.0, 0.0, 1.0),
         Vec3::new(-1.0, 0.0, 1.0),
     ];
-    let sheet = Mesh::new("sheet", positions, vec![[0, 2, 1], [0, 3, 2]]).unwrap();
-    let mut s = Scene::standard(sheet);
+    Mesh::new("sheet", positions, vec![[0, 2, 1], [0, 3, 2]]).unwrap()
+}
+
+/// A reflection just above the surface, closer to it than `BENT_MIN_COS`, is one the bend
+/// changes: it is logged as grazing though it is not below the surface (the retrace above
+/// rests on this; such rays are too rare for the teapot's pixels to find).
+#[test]
+fn a_reflection_closer_than_the_bend_is_logged_as_grazing() {
+    // A chrome sheet in the plane y = 0, nothing else in the scene.
+    let mut s = Scene::standard(sheet());
     s.material = Phong::CHROME;
     let s = s.without_props();
     let logged = |cos: f32| {
@@ -470,15 +474,9 @@ fn hanikas_shadow_origin_clears_the_lifted_points_rounding() {
 #[test]
 fn the_world_answers_with_the_nearest_of_mesh_and_props() {
     use smoothray::trace::world::{Exclude, WorldHit};
-    // A unit square at y = 0 (the ground's own height), facing up.
-    let positions = vec![
-        Vec3::new(-1.0, 0.0, -1.0),
-        Vec3::new(1.0, 0.0, -1.0),
-        Vec3::new(1.0, 0.0, 1.0),
-        Vec3::new(-1.0, 0.0, 1.0),
-    ];
-    let sheet = Mesh::new("sheet", positions, vec![[0, 2, 1], [0, 3, 2]]).unwrap();
-    let mut scene = Scene::standard(sheet);
+    // The sheet lies at y = 0, the ground's own height (the standard scene's ground is at the
+    // bottom of the mesh's bounds).
+    let mut scene = Scene::standard(sheet());
     let sphere = Sphere {
         center: Vec3::new(0.0, 2.0, 0.0),
         radius: 0.5,

@@ -159,15 +159,11 @@ pub fn reference_scene(surface: &str) -> Result<Scene> {
     .with_geometry(Geometry::Exact, 1)
 }
 
-/// Gives `scene` the camera, lights and ground of `reference`, so images of one surface at
+/// Gives `scene` the camera, lights and props (the ground) of `reference`, so images of one surface at
 /// any tessellation are comparable pixel for pixel.
 fn frame_like(scene: &mut Scene, reference: &Scene) {
-    (scene.camera, scene.lights, scene.looks) = (
-        reference.camera,
-        reference.lights.clone(),
-        reference.looks.clone(),
-    );
-    *scene.world.props_mut() = reference.world.props().clone();
+    (scene.camera, scene.lights) = (reference.camera, reference.lights.clone());
+    scene.take_props_of(reference);
 }
 
 // ANCHOR: mark_pareto

@@ -137,10 +137,9 @@ fn rung_scene_on(
     let mut scene = Scene {
         camera: reference.camera,
         lights: reference.lights.clone(),
-        looks: reference.looks.clone(),
         ..scene
     };
-    *scene.world.props_mut() = reference.world.props().clone();
+    scene.take_props_of(reference);
     Ok(scene)
 }
 

@@ -6,7 +6,7 @@ use crate::render::material::Phong;
 use glam::Vec3;
 
 /// What the props look like.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct PropLooks {
     /// The material of each of the world's spheres, in their order.
     pub sphere_materials: Vec<Phong>,
@@ -21,16 +21,6 @@ pub struct Checker {
     pub square: f32,
     /// The two square colours.
     pub colors: [Vec3; 2],
-}
-
-impl Default for Checker {
-    fn default() -> Self {
-        crate::ray_path!();
-        Checker {
-            square: 1.0,
-            colors: [Vec3::splat(0.75), Vec3::splat(0.55)],
-        }
-    }
 }
 
 impl Checker {

@@ -134,6 +134,14 @@ impl Scene {
         self.looks.sphere_materials.push(material);
     }
 
+    /// The spheres and the ground of `other`, with how they look (both together: a sphere
+    /// needs its material).
+    pub fn take_props_of(&mut self, other: &Scene) {
+        crate::ray_path!();
+        *self.world.props_mut() = other.world.props().clone();
+        self.looks = other.looks.clone();
+    }
+
     /// The same scene with no spheres and no ground.
     pub fn without_props(mut self) -> Scene {
         crate::ray_path!();

@@ -23,7 +23,7 @@ struct Args {
     /// measured method and tessellation that meets it.
     #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
     max_error: Option<f64>,
-    /// Timed renders per point (the median is reported), 1 to 50.
+    /// Timed renders per point, and timed batches of its normals (medians are reported), 1 to 50.
     #[arg(long, default_value_t = DEFAULT_REPS as u32, value_parser = clap::value_parser!(u32).range(1..=50))]
     reps: u32,
 }

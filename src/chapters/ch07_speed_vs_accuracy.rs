@@ -124,7 +124,7 @@ pub struct SweepConfig {
     pub size: (u32, u32),
     /// Rays per pixel along each axis.
     pub samples: u32,
-    /// Timed renders per point.
+    /// Timed renders per point, and timed batches of its normals (medians are reported).
     pub reps: usize,
     /// Budgets (p95 degrees) of the adaptive teapots swept beside the uniform ones; none for
     /// the sphere, which has no patches.

@@ -181,7 +181,7 @@ pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
                         scene.mesh().triangles.len()
                     },
                     render_ms: median(&mut times),
-                    ns_per_normal: ns_per_normal(scene.mesh(), normals),
+                    ns_per_normal: ns_per_normal(scene.mesh(), normals, config.reps),
                     mean_deg: error.mean_deg,
                     p95_deg: error.p95_deg,
                     max_deg: error.max_deg,

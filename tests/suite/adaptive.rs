@@ -167,27 +167,33 @@ proptest! {
 }
 
 /// Spending the budget where the surface bends and the camera looks beats one n for all: at
-/// every chapter 11 budget the planned mesh has at most two thirds of the triangles of the
-/// coarsest uniform n that meets the same budget at the same view (320 × 240, the tour's
-/// size, where chapter 11 reports 2.1–2.9×; planning without the measured correction gave
-/// 0.75× at 1°).
+/// every chapter 11 budget the planned mesh has at most half the triangles of the best uniform
+/// mesh (the coarsest n under any weighting) meeting the same budget at the same view, from
+/// the standard camera and from `high_back` (chapter 11's target, at 160 × 120). Without the
+/// trim, `high_back` at 4° gets 1646 triangles against 3080: 1.87×.
 #[test]
-fn planned_meshes_need_fewer_triangles_than_uniform_n() {
-    let view = standard_view(320, 240).unwrap();
-    let mut planner = RatePlanner::new(view, ADAPTIVE_WEIGHTING);
-    let mut from = 1;
-    for budget in [4.0, 2.0, 1.0, 0.5] {
-        let rates = planner.plan(budget).unwrap().rates.clone();
-        let adaptive = teapot_adaptive(&rates).unwrap().triangles.len();
-        let n = coarsest_uniform(budget, &view, from, ADAPTIVE_WEIGHTING)
-            .unwrap()
-            .0;
-        from = n;
-        let uniform = teapot(n).unwrap().triangles.len();
-        assert!(
-            adaptive as f64 * 1.5 <= uniform as f64,
-            "{budget}°: {adaptive} triangles planned, uniform n = {n} has {uniform}"
-        );
+fn planned_meshes_need_half_the_triangles_of_the_best_uniform_mesh() {
+    use smoothray::chapters::ch11_adaptive::{view_from, UniformSearch};
+    use smoothray::render::scene::Viewpoint;
+    let high_back = view_from(Viewpoint::HighBack.direction(), 160, 120).unwrap();
+    let mut from_high_back = RatePlanner::new(high_back, ADAPTIVE_WEIGHTING);
+    let mut standard = planner();
+    let planners: [(&str, &mut RatePlanner); 2] = [
+        ("standard", &mut standard),
+        ("high_back", &mut from_high_back),
+    ];
+    for (camera, planner) in planners {
+        let view = planner.view();
+        let mut search = UniformSearch::new();
+        for budget in [4.0, 2.0, 1.0, 0.5] {
+            let rates = planner.plan(budget).unwrap().rates.clone();
+            let adaptive = teapot_adaptive(&rates).unwrap().triangles.len();
+            let best = search.best(budget, &view).unwrap();
+            assert!(
+                2 * adaptive <= best.triangles,
+                "{camera}, {budget}°: {adaptive} triangles planned against {best:?}"
+            );
+        }
     }
 }
 

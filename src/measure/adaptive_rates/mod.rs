@@ -12,6 +12,9 @@
 //!    the budget, each patch with more pixels over than predicted teaches the prediction its
 //!    excess (seams between different rates are where it is optimistic) and the choice is
 //!    made again; a miss with no such patch shrinks the allowance. Last, every rate steps up.
+//! 5. **Trim.** The met choice is made coarser one class at a time while the measurement
+//!    still meets the budget with nothing turned over (`trim`): the prediction, corrected
+//!    where it was optimistic, is pessimistic elsewhere.
 //!
 //! Budgets are met on a ladder of rungs (8° halved every four), each rung starting from the
 //! one above's rates: a smaller budget never gets a coarser patch, and a budget between rungs
@@ -21,6 +24,7 @@ mod classes;
 mod measured;
 mod pixels;
 pub mod predict;
+mod trim;
 
 pub use classes::RateClasses;
 use classes::{choose, triangles};
@@ -29,12 +33,13 @@ pub use measured::{
 };
 pub use pixels::rates_for_pixels;
 pub use predict::{rung_deg, RATE_LADDER, RUNGS};
+pub use trim::turned_triangles;
 
 use crate::error::{Error, Result};
 use crate::geometry::adaptive::{teapot_adaptive, Rates};
 use crate::geometry::bezier::BicubicPatch;
 use crate::geometry::mesh::Mesh;
-use crate::geometry::normals::{vertex_normals, Weighting};
+use crate::geometry::normals::Weighting;
 use crate::geometry::surface::Surface;
 use crate::geometry::teapot::teapot;
 use crate::geometry::teapot::teapot_patches;
@@ -164,7 +169,8 @@ impl RatePlanner {
             };
             let j = self.chain.len();
             let step = self.unfold(self.reach(j, &floor, allowance)?, j)?;
-            self.chain.push(step);
+            // Trimming every rung cost twice the planning time for no fewer triangles.
+            self.chain.push(self.trim(step, j, &floor)?);
         }
         Ok(&self.chain[target])
     }
@@ -187,7 +193,8 @@ impl RatePlanner {
             return Ok(step);
         }
         let j = Self::rung_of(budget_deg)?;
-        self.unfold(self.reach(j, &floor, step.allowance)?, j)
+        let step = self.unfold(self.reach(j, &floor, step.allowance)?, j)?;
+        self.trim(step, j, &floor)
     }
 
     /// `step` with no folded triangle and no vertex normal turned more than 90° from the
@@ -198,18 +205,11 @@ impl RatePlanner {
         let top = RATE_LADDER.len() - 1;
         loop {
             let mesh = teapot_adaptive(&step.rates)?;
-            let (Surface::Patches { triangle_patch, .. }, Some(exact)) =
-                (&mesh.surface, &mesh.true_normals)
-            else {
+            let Surface::Patches { triangle_patch, .. } = &mesh.surface else {
                 return Ok(step);
             };
-            let (normals, _) = vertex_normals(&mesh, self.weighting);
-            let turned = |v: u32| normals[v as usize].dot(exact[v as usize]) < 0.0;
             let mut floor = step.classes.clone();
-            let folded = mesh.folded_triangles();
-            let bent =
-                (0..mesh.triangles.len()).filter(|&t| mesh.triangles[t].iter().any(|&v| turned(v)));
-            for t in folded.into_iter().chain(bent) {
+            for t in turned_triangles(&mesh, self.weighting) {
                 let k = triangle_patch[t] as usize;
                 let ([cu, cv], r) = (self.classes.of_patch[k], step.rates[k]);
                 let class = if r.u <= r.v { cu } else { cv };

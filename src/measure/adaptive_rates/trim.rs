@@ -1,0 +1,105 @@
+//! Step 5 of the plan, the trim: the prediction errs on the safe side, so each rung's rates
+//! are then made coarser one rate class at a time, by measurement alone.
+
+use super::{RatePlanner, Step};
+use crate::error::Result;
+use crate::geometry::adaptive::teapot_adaptive;
+use crate::geometry::mesh::Mesh;
+use crate::geometry::normals::{vertex_normals, Weighting};
+use crate::measure::adaptive_rates::{patch_errors, rung_deg, shaded_scene};
+use crate::measure::stats::AngleStats;
+
+/// Errors this large or larger are not allowed in a trimmed mesh: the shading there faces away.
+const TURNED_DEG: f64 = 90.0;
+
+/// The triangles of `mesh` that are folded (turned more than 90° from the surface at their
+/// centroid) or touch a vertex whose `weighting` normal is turned more than 90° from the exact
+/// normal there: the p95 allows both, a reader sees them.
+pub fn turned_triangles(mesh: &Mesh, weighting: Weighting) -> Vec<usize> {
+    let Some(exact) = &mesh.true_normals else {
+        return Vec::new();
+    };
+    let (normals, _) = vertex_normals(mesh, weighting);
+    let turned = |v: u32| normals[v as usize].dot(exact[v as usize]) < 0.0;
+    let mut bad = mesh.folded_triangles();
+    bad.extend((0..mesh.triangles.len()).filter(|&t| mesh.triangles[t].iter().any(|&v| turned(v))));
+    bad.sort_unstable();
+    bad.dedup();
+    bad
+}
+
+impl RatePlanner {
+    /// `step` (rung `j`) with classes made one rate coarser while the mesh, measured, still
+    /// meets the rung with nothing turned over and no pixel off by 90° or more; none goes below
+    /// `floor`. Each move taken is the one that saves the most triangles per degree the p95
+    /// grows. Lazily: a move's figure measured before the last move was taken stands for an
+    /// upper bound (later moves only add error), so only the move on top is measured again.
+    /// A class whose move fails is not tried again. Measured at `high_back`, 4°: 1624 → 1516
+    /// triangles, with every rung trimmed.
+    pub(super) fn trim(&self, mut step: Step, j: usize, floor: &[usize]) -> Result<Step> {
+        let budget = rung_deg(j);
+        let mut triangles = teapot_adaptive(&step.rates)?.triangles.len();
+        // (triangles saved per degree, class, the trial if measured on the current step)
+        let mut moves: Vec<(f64, usize, Option<(Step, usize)>)> = (0..step.classes.len())
+            .filter(|&c| step.classes[c] > floor[c])
+            .map(|c| (f64::INFINITY, c, None))
+            .collect();
+        loop {
+            moves.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+            if moves.is_empty() {
+                return Ok(step);
+            }
+            let (_, c, fresh) = moves.remove(0);
+            if let Some((trial, fewer)) = fresh {
+                (step, triangles) = (trial, fewer);
+                moves.iter_mut().for_each(|m| m.2 = None);
+                if step.classes[c] > floor[c] {
+                    moves.push((f64::INFINITY, c, None));
+                }
+                continue;
+            }
+            step.tries += 1;
+            if let Some((trial, fewer)) = self.coarser(&step, c, budget, triangles)? {
+                let grown = (trial.measured.p95_deg - step.measured.p95_deg).max(1e-9);
+                let per_degree = (triangles - fewer) as f64 / grown;
+                let tries = step.tries;
+                moves.push((per_degree, c, Some((Step { tries, ..trial }, fewer))));
+            }
+        }
+    }
+
+    /// `step` with class `c` one rate coarser and its triangles, if that has fewer than
+    /// `triangles` and the measured mesh meets `budget` with nothing turned over.
+    fn coarser(
+        &self,
+        step: &Step,
+        c: usize,
+        budget: f64,
+        triangles: usize,
+    ) -> Result<Option<(Step, usize)>> {
+        let mut classes = step.classes.clone();
+        classes[c] -= 1;
+        let rates = self.classes.rates(&classes);
+        let mesh = teapot_adaptive(&rates)?;
+        let fewer = mesh.triangles.len();
+        if fewer >= triangles || !turned_triangles(&mesh, self.weighting).is_empty() {
+            return Ok(None);
+        }
+        let scene = shaded_scene(mesh, &self.view, self.weighting);
+        let errors: Vec<f64> = patch_errors(&scene, &self.view)
+            .into_iter()
+            .map(|(_, e)| e)
+            .collect();
+        let measured = AngleStats::of(&errors);
+        if measured.p95_deg > budget || measured.max_deg >= TURNED_DEG {
+            return Ok(None);
+        }
+        let trial = Step {
+            rates,
+            classes,
+            measured,
+            ..step.clone()
+        };
+        Ok(Some((trial, fewer)))
+    }
+}

@@ -29,13 +29,15 @@ pub fn turned_triangles(mesh: &Mesh, weighting: Weighting) -> Vec<usize> {
 }
 
 impl RatePlanner {
+    // ANCHOR: trim_round
     /// `step` (rung `j`) with classes made one rate coarser while the mesh, measured, still
     /// meets the rung with nothing turned over and no pixel off by 90° or more; none goes below
     /// `floor`. Each move taken is the one that saves the most triangles per degree the p95
     /// grows. Lazily: a move's figure measured before the last move was taken stands for an
     /// upper bound (later moves only add error), so only the move on top is measured again.
-    /// A class whose move fails is not tried again. Measured at `high_back`, 4°: 1624 → 1516
-    /// triangles, with every rung trimmed.
+    /// A class whose move fails is not tried again. Measured at `high_back`, 4°, 640 × 480:
+    /// 1624 → 1498 triangles. Trimming only the halvings (8°, 4°, 2° …) took 38% less time
+    /// but left `high_back` at 4° with 1592 triangles at 160 × 120, 1.93× fewer than uniform.
     pub(super) fn trim(&self, mut step: Step, j: usize, floor: &[usize]) -> Result<Step> {
         let budget = rung_deg(j);
         let mut triangles = teapot_adaptive(&step.rates)?.triangles.len();
@@ -67,6 +69,7 @@ impl RatePlanner {
             }
         }
     }
+    // ANCHOR_END: trim_round
 
     /// `step` with class `c` one rate coarser and its triangles, if that has fewer than
     /// `triangles` and the measured mesh meets `budget` with nothing turned over.

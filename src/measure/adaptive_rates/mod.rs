@@ -51,10 +51,11 @@ use crate::trace::patches::ExactPatches;
 use predict::{predict, PatchPixels, Prediction};
 
 /// The vertex normals chapter 11 shades with and plans for: Max's weights, chosen by
-/// measurement. Planned for each weighting and measured through chapter 5 at 320 × 240, the
-/// adaptive teapot needs 1274 / 2398 / 4648 / 10082 triangles at 4° / 2° / 1° / 0.5° with
-/// Max's weights, against 1837 / 3580 / 5931 / 18799 with area weights and 10470 at 1° with
-/// angle weights (the earlier choice).
+/// measurement. Planned for each weighting (trimmed) and measured through chapter 5 at
+/// 320 × 240, the adaptive teapot needs 1312 / 2258 / 4822 / 8897 triangles at 4° / 2° / 1° /
+/// 0.5° with Max's weights (17289 in all), against 1140 / 2453 / 4263 / 9972 with angle
+/// weights (17828), 1150 / 1940 / 4943 / 9737 uniform (17770) and 1332 / 2525 / 5262 / 12371
+/// with area weights (21490).
 pub const ADAPTIVE_WEIGHTING: Weighting = Weighting::Max;
 
 /// The smallest budget the rungs reach, in degrees.

@@ -4,7 +4,7 @@ use crate::geometry::bezier::BicubicPatch;
 use crate::geometry::bounds::Bounds;
 use glam::{Vec2, Vec3};
 use std::f64::consts::PI;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, Weak};
 
 /// What is known of the surface behind a mesh.
 #[derive(Debug, Clone, Default)]
@@ -143,16 +143,21 @@ impl Surface {
             }
             Surface::Patches { patches, .. } => patches,
         };
-        let (mut min, mut max) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-        for patch in patches.iter() {
-            for i in 0..=64 {
-                for j in 0..=64 {
-                    let p = patch.evaluate(i as f64 / 64.0, j as f64 / 64.0).0.as_vec3();
-                    (min, max) = (min.min(p), max.max(p));
-                }
+        // Every scene framing a patch surface asks (chapter 11's planner builds hundreds on one
+        // teapot, and sampling took a third of its time): the last set's bounds are kept, keyed
+        // by its allocation, which the weak pointer keeps from being reused.
+        static LAST: Mutex<Option<(Weak<Vec<BicubicPatch>>, Bounds)>> = Mutex::new(None);
+        let mut last = LAST.lock().unwrap_or_else(|e| e.into_inner());
+        match &*last {
+            Some((set, bounds)) if std::ptr::eq(set.as_ptr(), Arc::as_ptr(patches)) => {
+                Some(*bounds)
+            }
+            _ => {
+                let bounds = sampled_bounds(patches);
+                *last = Some((Arc::downgrade(patches), bounds));
+                Some(bounds)
             }
         }
-        Some(Bounds { min, max })
     }
 
     /// Keeps the per-triangle data of the triangles marked `true`.
@@ -170,4 +175,18 @@ impl Surface {
             corner_uv.retain(|_| *k.next().unwrap());
         }
     }
+}
+
+/// The bounds of patches sampled on a 65 × 65 grid each.
+fn sampled_bounds(patches: &[BicubicPatch]) -> Bounds {
+    let (mut min, mut max) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+    for patch in patches {
+        for i in 0..=64 {
+            for j in 0..=64 {
+                let p = patch.evaluate(i as f64 / 64.0, j as f64 / 64.0).0.as_vec3();
+                (min, max) = (min.min(p), max.max(p));
+            }
+        }
+    }
+    Bounds { min, max }
 }

@@ -28,6 +28,16 @@ pub fn turned_triangles(mesh: &Mesh, weighting: Weighting) -> Vec<usize> {
     bad
 }
 
+/// One rate class made one rate coarser.
+struct Move {
+    /// Triangles saved per degree the p95 grows: measured, or a bound from an earlier step.
+    per_degree: f64,
+    /// The class.
+    class: usize,
+    /// The step and its triangles, if measured on the current step.
+    on_current: Option<(Step, usize)>,
+}
+
 impl RatePlanner {
     // ANCHOR: trim_round
     /// `step` (rung `j`) with classes made one rate coarser while the mesh, measured, still
@@ -41,31 +51,42 @@ impl RatePlanner {
     pub(super) fn trim(&self, mut step: Step, j: usize, floor: &[usize]) -> Result<Step> {
         let budget = rung_deg(j);
         let mut triangles = teapot_adaptive(&step.rates)?.triangles.len();
-        // (triangles saved per degree, class, the trial if measured on the current step)
-        let mut moves: Vec<(f64, usize, Option<(Step, usize)>)> = (0..step.classes.len())
+        let unmeasured = |class| Move {
+            per_degree: f64::INFINITY,
+            class,
+            on_current: None,
+        };
+        let mut moves: Vec<Move> = (0..step.classes.len())
             .filter(|&c| step.classes[c] > floor[c])
-            .map(|c| (f64::INFINITY, c, None))
+            .map(unmeasured)
             .collect();
         loop {
-            moves.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+            moves.sort_by(|a, b| {
+                (b.per_degree.total_cmp(&a.per_degree)).then(a.class.cmp(&b.class))
+            });
             if moves.is_empty() {
                 return Ok(step);
             }
-            let (_, c, fresh) = moves.remove(0);
-            if let Some((trial, fewer)) = fresh {
+            let Move {
+                class, on_current, ..
+            } = moves.remove(0);
+            if let Some((trial, fewer)) = on_current {
                 (step, triangles) = (trial, fewer);
-                moves.iter_mut().for_each(|m| m.2 = None);
-                if step.classes[c] > floor[c] {
-                    moves.push((f64::INFINITY, c, None));
+                moves.iter_mut().for_each(|m| m.on_current = None);
+                if step.classes[class] > floor[class] {
+                    moves.push(unmeasured(class));
                 }
                 continue;
             }
             step.tries += 1;
-            if let Some((trial, fewer)) = self.coarser(&step, c, budget, triangles)? {
+            if let Some((trial, fewer)) = self.coarser(&step, class, budget, triangles)? {
                 let grown = (trial.measured.p95_deg - step.measured.p95_deg).max(1e-9);
-                let per_degree = (triangles - fewer) as f64 / grown;
                 let tries = step.tries;
-                moves.push((per_degree, c, Some((Step { tries, ..trial }, fewer))));
+                moves.push(Move {
+                    per_degree: (triangles - fewer) as f64 / grown,
+                    class,
+                    on_current: Some((Step { tries, ..trial }, fewer)),
+                });
             }
         }
     }

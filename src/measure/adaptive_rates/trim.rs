@@ -47,7 +47,8 @@ impl RatePlanner {
     /// upper bound (later moves only add error), so only the move on top is measured again.
     /// A class whose move fails is not tried again. Measured at `high_back`, 4°, 640 × 480:
     /// 1624 → 1498 triangles. Trimming only the halvings (8°, 4°, 2° …) took 38% less time
-    /// but left `high_back` at 4° with 1592 triangles at 160 × 120, 1.93× fewer than uniform.
+    /// but left `high_back` at 4° at 160 × 120 with 1592 triangles, 1.93× fewer than the best
+    /// uniform mesh.
     pub(super) fn trim(&self, mut step: Step, j: usize, floor: &[usize]) -> Result<Step> {
         let budget = rung_deg(j);
         let mut triangles = teapot_adaptive(&step.rates)?.triangles.len();

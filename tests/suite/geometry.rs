@@ -484,3 +484,31 @@ fn a_patchs_quarters_are_its_restrictions() {
     let (w, _, _) = patch.evaluate(0.75, 0.75);
     assert!((p - w).length() < 1e-12);
 }
+
+/// The exact bounds of a patch surface are its own, whichever set was asked before: they are
+/// kept for the last set only, and a set moved by one unit has bounds moved by one unit.
+#[test]
+fn patch_bounds_belong_to_their_own_patches() {
+    use smoothray::geometry::surface::Surface;
+    use std::sync::Arc;
+    let surface = |patches| Surface::Patches {
+        patches,
+        triangle_patch: Vec::new(),
+        corner_uv: Vec::new(),
+    };
+    let teapot = surface(teapot_patches());
+    let mut moved = teapot_patches().as_ref().clone();
+    for patch in &mut moved {
+        patch.points = patch.points.map(|row| row.map(|p| p + glam::DVec3::X));
+    }
+    let moved = surface(Arc::new(moved));
+    let first = teapot.exact_bounds().unwrap();
+    let shifted = moved.exact_bounds().unwrap();
+    assert_eq!(
+        shifted.min - first.min,
+        Vec3::X,
+        "{first:?} and {shifted:?}"
+    );
+    assert_eq!(teapot.exact_bounds().unwrap(), first);
+    assert!(first.min.y < 0.5 && first.max.y > 3.0, "{first:?}");
+}

@@ -38,28 +38,32 @@ struct Move {
     on_current: Option<(Step, usize)>,
 }
 
+impl Move {
+    /// A move not measured yet: it goes first.
+    fn unmeasured(class: usize) -> Move {
+        Move {
+            per_degree: f64::INFINITY,
+            class,
+            on_current: None,
+        }
+    }
+}
+
 impl RatePlanner {
-    // ANCHOR: trim_round
     /// `step` (rung `j`) with classes made one rate coarser while the mesh, measured, still
     /// meets the rung with nothing turned over and no pixel off by 90° or more; none goes below
     /// `floor`. Each move taken is the one that saves the most triangles per degree the p95
     /// grows. Lazily: a move's figure measured before the last move was taken stands for an
     /// upper bound (later moves only add error), so only the move on top is measured again.
     /// A class whose move fails is not tried again. Measured at `high_back`, 4°, 640 × 480:
-    /// 1624 → 1498 triangles. Trimming only the halvings (8°, 4°, 2° …) took 38% less time
-    /// but left `high_back` at 4° at 160 × 120 with 1592 triangles, 1.93× fewer than the best
-    /// uniform mesh.
+    /// 1624 → 1498 triangles; the variants tried are in the book's performance notes.
+    // ANCHOR: trim_round
     pub(super) fn trim(&self, mut step: Step, j: usize, floor: &[usize]) -> Result<Step> {
         let budget = rung_deg(j);
         let mut triangles = teapot_adaptive(&step.rates)?.triangles.len();
-        let unmeasured = |class| Move {
-            per_degree: f64::INFINITY,
-            class,
-            on_current: None,
-        };
         let mut moves: Vec<Move> = (0..step.classes.len())
             .filter(|&c| step.classes[c] > floor[c])
-            .map(unmeasured)
+            .map(Move::unmeasured)
             .collect();
         loop {
             moves.sort_by(|a, b| {
@@ -75,7 +79,7 @@ impl RatePlanner {
                 (step, triangles) = (trial, fewer);
                 moves.iter_mut().for_each(|m| m.on_current = None);
                 if step.classes[class] > floor[class] {
-                    moves.push(unmeasured(class));
+                    moves.push(Move::unmeasured(class));
                 }
                 continue;
             }

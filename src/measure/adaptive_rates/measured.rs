@@ -62,12 +62,17 @@ pub fn patch_errors(scene: &Scene, view: &View) -> Vec<(usize, f64)> {
 /// Smooth shading's error on the teapot at `rates` (vertex normals by `weighting`, blended by
 /// barycentrics), measured as chapter 5 measures it, at `view`.
 pub fn measure(rates: &[Rates], view: &View, weighting: Weighting) -> Result<AngleStats> {
-    let scene = shaded_scene(teapot_adaptive(rates)?, view, weighting);
+    Ok(measure_mesh(teapot_adaptive(rates)?, view, weighting))
+}
+
+/// `measure` on a teapot mesh already built.
+pub fn measure_mesh(mesh: Mesh, view: &View, weighting: Weighting) -> AngleStats {
+    let scene = shaded_scene(mesh, view, weighting);
     let errors: Vec<f64> = patch_errors(&scene, view)
         .into_iter()
         .map(|(_, e)| e)
         .collect();
-    Ok(AngleStats::of(&errors))
+    AngleStats::of(&errors)
 }
 
 /// `measure` under every weighting at once, in `Weighting::ALL`'s order: one mesh, one

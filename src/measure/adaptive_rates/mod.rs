@@ -29,11 +29,11 @@ mod trim;
 pub use classes::RateClasses;
 use classes::{choose, triangles};
 pub use measured::{
-    measure, measure_by_patch, measure_every_weighting, patch_errors, shaded_scene,
+    measure, measure_by_patch, measure_every_weighting, measure_mesh, patch_errors, shaded_scene,
 };
 pub use pixels::rates_for_pixels;
 pub use predict::{rung_deg, RATE_LADDER, RUNGS};
-pub use trim::turned_triangles;
+use trim::turned_triangles;
 
 use crate::error::{Error, Result};
 use crate::geometry::adaptive::{teapot_adaptive, Rates};

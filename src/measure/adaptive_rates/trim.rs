@@ -6,8 +6,7 @@ use crate::error::Result;
 use crate::geometry::adaptive::teapot_adaptive;
 use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::{vertex_normals, Weighting};
-use crate::measure::adaptive_rates::{patch_errors, rung_deg, shaded_scene};
-use crate::measure::stats::AngleStats;
+use crate::measure::adaptive_rates::{measure_mesh, rung_deg};
 
 /// Errors this large or larger are not allowed in a trimmed mesh: the shading there faces away.
 const TURNED_DEG: f64 = 90.0;
@@ -15,7 +14,7 @@ const TURNED_DEG: f64 = 90.0;
 /// The triangles of `mesh` that are folded (turned more than 90° from the surface at their
 /// centroid) or touch a vertex whose `weighting` normal is turned more than 90° from the exact
 /// normal there: the p95 allows both, a reader sees them.
-pub fn turned_triangles(mesh: &Mesh, weighting: Weighting) -> Vec<usize> {
+pub(super) fn turned_triangles(mesh: &Mesh, weighting: Weighting) -> Vec<usize> {
     let Some(exact) = &mesh.true_normals else {
         return Vec::new();
     };
@@ -114,12 +113,7 @@ impl RatePlanner {
         if fewer >= triangles || !turned_triangles(&mesh, self.weighting).is_empty() {
             return Ok(None);
         }
-        let scene = shaded_scene(mesh, &self.view, self.weighting);
-        let errors: Vec<f64> = patch_errors(&scene, &self.view)
-            .into_iter()
-            .map(|(_, e)| e)
-            .collect();
-        let measured = AngleStats::of(&errors);
+        let measured = measure_mesh(mesh, &self.view, self.weighting);
         if measured.p95_deg > budget || measured.max_deg >= TURNED_DEG {
             return Ok(None);
         }

@@ -170,7 +170,6 @@ impl RatePlanner {
             };
             let j = self.chain.len();
             let step = self.unfold(self.reach(j, &floor, allowance)?, j)?;
-            // Trimming every rung cost twice the planning time for no fewer triangles.
             // Every rung is trimmed, so the next starts from the fewest triangles found.
             self.chain.push(self.trim(step, j, &floor)?);
         }

@@ -1,7 +1,7 @@
 //! The report: `out/report.html`, a static page with every chapter's golden, current render,
 //! difference and FLIP map, metrics, and the figures, pictures and charts the tour left in
 //! `out/` (run the tour first for those); and the book in `out/book/`, each chapter's page with
-//! its comparisons and golden checks. Open either in any browser; no server needed.
+//! its comparisons and this run's figures. Open either in any browser; no server needed.
 //!
 //! Run: `cargo run --release --bin report`
 //! `--check-screenshot PNG` instead checks that a browser's screenshot of the page is not
@@ -25,6 +25,9 @@ struct Args {
     /// Print exactly one JSON object on stdout instead of a summary.
     #[arg(long)]
     json: bool,
+    /// Rewrite only the book (`out/book/`) from the tour's figures, not the report.
+    #[arg(long)]
+    book_only: bool,
     /// Check that this screenshot of the page shows something (more than 16 colours).
     #[arg(long, value_name = "PNG")]
     check_screenshot: Option<PathBuf>,
@@ -44,8 +47,13 @@ fn main() {
             println!("{}: {colors} colours, not blank", shot.display());
             return Ok(());
         }
+        if args.book_only {
+            let book = write_book(&book_dir(), &args.out)?;
+            println!("book: {} pages in {}", book.len(), args.out.join("book").display());
+            return Ok(());
+        }
         let report = write_report(&args.out)?;
-        let book = write_book(&book_dir(), &args.out, &report.goldens)?;
+        let book = write_book(&book_dir(), &args.out)?;
         if args.json {
             let mut v = serde_json::to_value(&report).unwrap_or_default();
             v["book_pages"] = book.iter().map(|p| p.display().to_string()).collect();

@@ -1,5 +1,6 @@
 //! The chapter tour: every chapter in order, each image and its figures under `out/`
-//! (`out/<chapter>.png`, `out/<chapter>.json`), then a summary table and `out/report.html`.
+//! (`out/<chapter>.png`, `out/<chapter>.json`), then a summary table, `out/report.html` and the
+//! book with this run's figures, `out/book/index.html`. `--out DIR/` puts all of it in DIR.
 //!
 //! Run: `cargo run --release --bin tour`
 
@@ -23,12 +24,20 @@ struct Args {
 fn main() {
     let args: Args = cli::parse();
     cli::run(|| {
-        let a = &args.common;
+        // Each chapter writes its own files: `--out` names the tour's folder, not one image.
+        let dir = match &args.common.out {
+            Some(out) if out.extension().is_some() => out.parent().map(|d| d.to_path_buf()),
+            Some(out) => Some(out.clone()),
+            None => None,
+        }
+        .unwrap_or_else(|| std::path::PathBuf::from("out"));
         let progress = Progress::new(CHAPTERS.len() as u64, "chapters");
         let mut rows = Vec::new();
         for chapter in CHAPTERS {
             let start = Instant::now();
-            let figures = (chapter.run)(a)?;
+            let mut a = args.common.clone();
+            a.out = Some(dir.join(format!("{}.png", chapter.name)));
+            let figures = (chapter.run)(&a)?;
             let seconds = start.elapsed().as_secs_f64();
             let json = serde_json::to_string_pretty(&figures.to_json()).unwrap_or_default();
             let json_path = a.out_path(chapter.name).with_extension("json");
@@ -44,19 +53,14 @@ fn main() {
         }
         progress.finish();
         // The report gathers every chapter's golden, current render and figures in one page.
-        let dir = a
-            .out_path("tour")
-            .parent()
-            .map(|d| d.to_path_buf())
-            .unwrap_or_default();
         let report = write_report(&dir)?;
         // The book's pages, with this run's figures: out/book/index.html.
-        let book = write_book(&book_dir(), &dir, &report.goldens)?;
+        let book = write_book(&book_dir(), &dir)?;
         let book_page = book
             .first()
             .map(|p| p.display().to_string())
             .unwrap_or_default();
-        if a.json {
+        if args.common.json {
             let summary: Vec<_> = rows
                 .iter()
                 .map(|(name, image, key, value, s)| {

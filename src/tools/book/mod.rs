@@ -1,13 +1,19 @@
 //! The book as HTML: `book/src/*.md` (mdBook's layout) rendered into `out/book/`, in
-//! `SUMMARY.md`'s order, with each `{{#include path:anchor}}` replaced by the source lines
-//! between `// ANCHOR: anchor` and `// ANCHOR_END: anchor`, and each chapter page followed by
-//! this run's figures from `out/<chapter>.json`. A missing anchor is an error, not a gap.
+//! `SUMMARY.md`'s order, with previous and next links and a contents sidebar. Each page's
+//! directives (`directives`: this run's numbers and tables, numbered listings from the source
+//! by anchor, numbered figures) are met from the tour's `out/<chapter>.json` and images; one
+//! that cannot be met is an error, not a gap.
 
+mod directives;
+mod lookup;
 mod widgets;
 
+pub use directives::Page;
+pub use lookup::{format as format_figure, Figures};
+
+use crate::chapters::CHAPTERS;
 use crate::error::{Error, Result};
 use crate::io::files::write_atomic;
-use crate::tools::report::GoldenRow;
 use pulldown_cmark::{html, Options, Parser};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -17,46 +23,6 @@ pub fn book_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("book")
         .join("src")
-}
-
-/// The pages `SUMMARY.md` lists, in order, as (title, file name).
-pub fn summary(book: &Path) -> Result<Vec<(String, String)>> {
-    let path = book.join("SUMMARY.md");
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| Error::new(format!("{}: cannot read: {e}", path.display())))?;
-    Ok(text
-        .lines()
-        .filter_map(|l| l.split_once("]("))
-        .filter_map(|(title, rest)| {
-            let title = title.trim_start_matches(['-', ' ', '[']);
-            let file = rest.split_once(')')?.0;
-            Some((title.to_owned(), file.to_owned()))
-        })
-        .collect())
-}
-
-/// `text` (the page at `page`) with every `{{#include path:anchor}}` replaced by the anchored
-/// lines of `path`, relative to the page; the anchor comments themselves are left out.
-pub fn expand_includes(text: &str, page: &Path) -> Result<String> {
-    let mut out = String::new();
-    let mut rest = text;
-    while let Some(start) = rest.find("{{#include ") {
-        out.push_str(&rest[..start]);
-        let after = &rest[start + "{{#include ".len()..];
-        let end = after
-            .find("}}")
-            .ok_or_else(|| Error::new(format!("{}: an unclosed {{{{#include", page.display())))?;
-        let (path, anchor) = after[..end].trim().rsplit_once(':').ok_or_else(|| {
-            Error::new(format!("{}: an include without an anchor", page.display()))
-        })?;
-        out.push_str(&fragment(
-            &page.parent().unwrap_or(page).join(path),
-            anchor,
-        )?);
-        rest = &after[end + 2..];
-    }
-    out.push_str(rest);
-    Ok(out)
 }
 
 /// The lines of `source` between its `ANCHOR` and `ANCHOR_END` comments for `anchor`, with
@@ -96,75 +62,247 @@ pub fn fragment(source: &Path, anchor: &str) -> Result<String> {
 /// The line that opens every function the ray-path recorder sees (`crate::ray_path`).
 const RAY_PATH_MARK: &str = "crate::ray_path!();";
 
-/// This run's figures of a chapter, as an HTML table: every number, flag and short text at
-/// the top of `out/<chapter>.json` (lists and tables are in the JSON itself).
-fn figures_table(json: &Value) -> String {
-    let Some(map) = json.as_object() else {
-        return String::new();
+/// An entry of `SUMMARY.md`: a part's heading or a page.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Entry {
+    /// `# The tutorial`: the heading of the pages below it.
+    Part(String),
+    /// `- [title](file.md)`.
+    Page {
+        /// The title as the contents list gives it.
+        title: String,
+        /// The markdown file, relative to the book's folder.
+        file: String,
+    },
+}
+
+/// `SUMMARY.md`'s entries in order: part headings and pages.
+pub fn contents(book: &Path) -> Result<Vec<Entry>> {
+    let path = book.join("SUMMARY.md");
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| Error::new(format!("{}: cannot read: {e}", path.display())))?;
+    Ok(text
+        .lines()
+        .filter_map(|l| {
+            if let Some(part) = l.strip_prefix("# ") {
+                return (part.trim() != "Summary").then(|| Entry::Part(part.trim().to_owned()));
+            }
+            let (title, rest) = l.split_once("](")?;
+            Some(Entry::Page {
+                title: title.trim_start_matches(['-', ' ', '[']).to_owned(),
+                file: rest.split_once(')')?.0.to_owned(),
+            })
+        })
+        .collect())
+}
+
+/// The pages `SUMMARY.md` lists, in order, as (title, file name).
+pub fn summary(book: &Path) -> Result<Vec<(String, String)>> {
+    Ok(contents(book)?
+        .into_iter()
+        .filter_map(|e| match e {
+            Entry::Page { title, file } => Some((title, file)),
+            Entry::Part(_) => None,
+        })
+        .collect())
+}
+
+/// A page's file in `out/book/`: `introduction.md` is `index.html`, the others keep their stem.
+pub fn html_name(file: &str) -> String {
+    match file.trim_end_matches(".md") {
+        "introduction" => "index.html".to_owned(),
+        stem => format!("{stem}.html"),
+    }
+}
+
+/// This run's figures: every chapter's `out/<chapter>.json` as `chNN`, and the goldens'
+/// tolerances as `goldens.<golden>.min_ssim` (…`max_rms`, `max_changed_percent`,
+/// `max_flip_mean`), which a page quotes from the code rather than by hand.
+pub fn run_figures(out: &Path) -> Figures {
+    let mut sources = Vec::new();
+    let mut goldens = serde_json::Map::new();
+    for chapter in CHAPTERS {
+        let json = std::fs::read_to_string(out.join(format!("{}.json", chapter.name)));
+        if let Some(v) = json.ok().and_then(|j| serde_json::from_str(&j).ok()) {
+            sources.push((chapter.name[..4].to_owned(), v));
+        }
+        for g in chapter.goldens {
+            let t = &g.tolerance;
+            goldens.insert(
+                g.name.to_owned(),
+                serde_json::json!({
+                    "min_ssim": t.min_ssim, "max_rms": t.max_rms,
+                    "max_changed_percent": t.max_changed_fraction * 100.0,
+                    "max_flip_mean": t.max_flip_mean,
+                }),
+            );
+        }
+    }
+    sources.push(("goldens".to_owned(), Value::Object(goldens)));
+    Figures { sources }
+}
+
+/// Writes the book's pages as HTML into `out/book/` (`out` being the tour's folder, where each
+/// chapter's `<name>.json` is read from), `index.html` first; returns the pages written. A
+/// page's directives (`directives`) are met from this run, or the build fails naming them.
+pub fn write_book(book: &Path, out: &Path) -> Result<Vec<PathBuf>> {
+    let entries = contents(book)?;
+    let pages = summary(book)?;
+    let figures = run_figures(out);
+    let dir = out.join("book");
+    let mut written = Vec::new();
+    for (i, (title, file)) in pages.iter().enumerate() {
+        let path = book.join(file);
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| Error::new(format!("{}: cannot read: {e}", path.display())))?;
+        let stem = file.trim_end_matches(".md");
+        let chapter = CHAPTERS.iter().find(|c| c.name == stem);
+        let mut page = Page::new(&path, chapter.map(|c| c.number), &figures, out);
+        let markdown = page.expand(&text)?;
+        let mut body = markdown_html(&markdown);
+        if let Some(c) = chapter {
+            body.push_str(&format!(
+                "<p class=\"goldens\">This chapter's golden images are checked against this \
+                 run in <a href=\"../report.html#{}\">the report</a>.</p>\n",
+                c.name
+            ));
+        }
+        let pager = pager(&pages, i);
+        let html = format!(
+            "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
+             <title>{} — smoothray</title><style>{STYLE}{}</style></head>\n<body>\
+             {}\n<main>{pager}\n{body}{pager}</main><script>{}</script></body></html>\n",
+            escape(title),
+            widgets::STYLE,
+            navigation(&entries, file),
+            widgets::SCRIPT
+        );
+        let target = dir.join(html_name(file));
+        write_atomic(&target, html.as_bytes())?;
+        written.push(target);
+    }
+    Ok(written)
+}
+
+/// The contents as a sidebar that stays on screen: the parts' headings, each page once, the
+/// current one marked.
+fn navigation(entries: &[Entry], current: &str) -> String {
+    let mut html = String::from("<nav><ul>");
+    for entry in entries {
+        match entry {
+            Entry::Part(part) => html.push_str(&format!("</ul><h4>{}</h4><ul>", escape(part))),
+            Entry::Page { title, file } => {
+                let mark = if file == current {
+                    " aria-current=\"page\""
+                } else {
+                    ""
+                };
+                html.push_str(&format!(
+                    "<li><a href=\"{}\"{mark}>{}</a></li>",
+                    html_name(file),
+                    escape(title)
+                ));
+            }
+        }
+    }
+    html + "</ul></nav>"
+}
+
+/// Previous and next page, as a book has them.
+fn pager(pages: &[(String, String)], i: usize) -> String {
+    let link = |rel: &str, j: Option<usize>, arrow: (&str, &str)| match j.and_then(|j| pages.get(j)) {
+        Some((title, file)) => format!(
+            "<a rel=\"{rel}\" href=\"{}\">{}{}{}</a>",
+            html_name(file),
+            arrow.0,
+            escape(title),
+            arrow.1
+        ),
+        None => "<span></span>".to_owned(),
     };
-    let mut rows = String::new();
-    for (key, value) in map {
-        let shown = match value {
-            Value::Number(n) => match n.as_f64() {
-                Some(x) if x.fract() != 0.0 => format!("{x:.4}"),
-                _ => n.to_string(),
-            },
-            Value::Bool(b) => b.to_string(),
-            Value::String(s) if s.len() <= 80 => s.clone(),
-            _ => continue,
-        };
-        rows.push_str(&format!(
-            "<tr><td>{}</td><td>{}</td><td><code>{key}</code></td></tr>\n",
-            escape(&person_name(key)),
-            escape(&shown)
-        ));
-    }
-    if rows.is_empty() {
-        return String::new();
-    }
     format!(
-        "<h2>This run's figures</h2>\n<p>From <code>out/{}.json</code>, written by this tour.</p>\n\
-         <table class=\"figures\">\n<tr><th>figure</th><th>value</th><th>JSON key</th></tr>\n\
-         {rows}</table>\n",
-        json["chapter"].as_str().unwrap_or("chapter")
+        "<div class=\"pager\">{}{}</div>",
+        link("prev", i.checked_sub(1), ("← ", "")),
+        link("next", Some(i + 1), ("", " →"))
     )
 }
 
-/// A figure's key as a person would say it, its unit after a comma: `smooth_p95_deg` is
-/// "smooth 95th percentile, degrees", `render_ms` "render, ms".
-pub fn person_name(key: &str) -> String {
-    const UNITS: [(&str, &str); 9] = [
-        ("_deg", "degrees"),
-        ("_ms", "ms"),
-        ("_percent", "%"),
-        ("_per_mille", "‰"),
-        ("_mrays_per_s", "Mrays/s"),
-        ("_ns", "ns"),
-        ("_bytes", "bytes"),
-        ("_px", "pixels"),
-        ("_s", "s"),
-    ];
-    let (stem, unit) = UNITS
-        .iter()
-        .find_map(|(suffix, unit)| key.strip_suffix(suffix).map(|stem| (stem, Some(*unit))))
-        .unwrap_or((key, None));
-    let words: Vec<&str> = stem
-        .split('_')
-        .map(|w| match w {
-            "p95" => "95th percentile",
-            "mt" => "Möller–Trumbore",
-            "bvh" => "BVH",
-            "n8" => "n = 8",
-            w => w,
-        })
-        .collect();
-    let name = words
-        .join(" ")
-        .replace("moller trumbore", "Möller–Trumbore");
-    match unit {
-        Some(u) => format!("{name}, {u}"),
-        None => name,
+/// A page's markdown as HTML: links between pages point at their HTML files, and every
+/// heading has an id (mdBook's: lower case, words joined by `-`) that links can name.
+pub fn markdown_html(markdown: &str) -> String {
+    use pulldown_cmark::{CowStr, Event, Tag, TagEnd};
+    let options = Options::ENABLE_TABLES | Options::ENABLE_HEADING_ATTRIBUTES;
+    let mut events: Vec<Event> = Vec::new();
+    let mut heading: Option<usize> = None;
+    for event in Parser::new_ext(markdown, options) {
+        match event {
+            Event::Start(Tag::Link {
+                link_type,
+                dest_url,
+                title,
+                id,
+            }) => {
+                let dest = page_link(&dest_url).map(CowStr::from).unwrap_or(dest_url);
+                events.push(Event::Start(Tag::Link {
+                    link_type,
+                    dest_url: dest,
+                    title,
+                    id,
+                }));
+            }
+            Event::Start(Tag::Heading { .. }) => {
+                heading = Some(events.len());
+                events.push(event);
+            }
+            Event::End(TagEnd::Heading(_)) => {
+                if let Some(at) = heading.take() {
+                    let text: String = events[at..]
+                        .iter()
+                        .filter_map(|e| match e {
+                            Event::Text(t) | Event::Code(t) => Some(t.as_ref()),
+                            _ => None,
+                        })
+                        .collect();
+                    if let Event::Start(Tag::Heading { id, .. }) = &mut events[at] {
+                        id.get_or_insert_with(|| slug(&text).into());
+                    }
+                }
+                events.push(event);
+            }
+            e => events.push(e),
+        }
     }
+    let mut body = String::new();
+    html::push_html(&mut body, events.into_iter());
+    body
+}
+
+/// A link to another page's markdown (`ch05_smooth_shading.md#try-it`) as its HTML file.
+fn page_link(dest: &str) -> Option<String> {
+    if dest.contains("://") || dest.contains('/') {
+        return None;
+    }
+    let (file, anchor) = dest.split_once('#').unwrap_or((dest, ""));
+    let file = file.strip_suffix(".md")?;
+    let html = html_name(&format!("{file}.md"));
+    Some(match anchor {
+        "" => html,
+        a => format!("{html}#{a}"),
+    })
+}
+
+/// A heading's anchor as mdBook makes it: lower case, spaces to `-`, punctuation dropped.
+pub fn slug(heading: &str) -> String {
+    heading
+        .trim()
+        .to_lowercase()
+        .chars()
+        .filter_map(|c| match c {
+            ' ' => Some('-'),
+            c if c.is_alphanumeric() || c == '-' || c == '_' => Some(c),
+            _ => None,
+        })
+        .collect()
 }
 
 fn escape(s: &str) -> String {
@@ -173,71 +311,16 @@ fn escape(s: &str) -> String {
         .replace('>', "&gt;")
 }
 
-/// Writes the book's pages as HTML into `out/book/` (`out` being the tour's folder, where each
-/// chapter's `<name>.json` is read from), `index.html` first; returns the pages written. Each
-/// chapter page gains its comparisons and, from the report's `goldens`, its golden checks.
-pub fn write_book(book: &Path, out: &Path, goldens: &[GoldenRow]) -> Result<Vec<PathBuf>> {
-    let pages = summary(book)?;
-    let dir = out.join("book");
-    let nav: String = pages
-        .iter()
-        .map(|(title, file)| {
-            let href = file
-                .replace(".md", ".html")
-                .replace("introduction.html", "index.html");
-            format!("<li><a href=\"{href}\">{}</a></li>\n", escape(title))
-        })
-        .collect();
-    let mut written = Vec::new();
-    for (title, file) in &pages {
-        let page = book.join(file);
-        let text = std::fs::read_to_string(&page)
-            .map_err(|e| Error::new(format!("{}: cannot read: {e}", page.display())))?;
-        let markdown = expand_includes(&text, &page)?;
-        let mut body = String::new();
-        html::push_html(
-            &mut body,
-            Parser::new_ext(&markdown, Options::ENABLE_TABLES),
-        );
-        // Pages sit in out/book/: the markdown's ../../ links reach the crate's root there too.
-        let stem = file.trim_end_matches(".md");
-        if let Ok(json) = std::fs::read_to_string(out.join(format!("{stem}.json"))) {
-            if let Ok(v) = serde_json::from_str::<Value>(&json) {
-                body.push_str(&figures_table(&v));
-                body.push_str(&widgets::pictures_html(&v, stem, out));
-            }
-        }
-        let compared: String = widgets::pairs(stem)
-            .iter()
-            .map(|p| widgets::pair_html(p, out))
-            .collect();
-        if !compared.is_empty() {
-            body.push_str(&format!("<h2>Compare</h2>\n{compared}"));
-        }
-        body.push_str(&widgets::golden_checks(stem, goldens, out));
-        let name = if stem == "introduction" {
-            "index"
-        } else {
-            stem
-        };
-        let path = dir.join(format!("{name}.html"));
-        let html = format!(
-            "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
-             <title>{} — smoothray</title><style>{STYLE}{}</style></head>\n<body>\
-             <nav><ol>\n{nav}</ol></nav>\n<main>\n{body}</main><script>{}</script></body></html>\n",
-            escape(title),
-            widgets::STYLE,
-            widgets::SCRIPT
-        );
-        write_atomic(&path, html.as_bytes())?;
-        written.push(path);
-    }
-    Ok(written)
-}
-
-/// The pages' style: a narrow column to read, code and tables that scroll, pixels as pixels.
-const STYLE: &str = "body{margin:0;display:flex;font:16px/1.5 sans-serif;color:#222}\
-nav{width:16em;padding:1em;background:#f4f4f4;min-height:100vh}nav ol{padding-left:1.2em}\
-main{max-width:52em;padding:1em 2em}pre{background:#f6f6f6;padding:.6em;overflow-x:auto}\
-img{max-width:100%;image-rendering:pixelated}table{border-collapse:collapse;display:block;\
-overflow-x:auto}td,th{border:1px solid #ddd;padding:.2em .5em;text-align:left}";
+/// The pages' style: a sidebar that stays on screen, a column to read, code and tables that
+/// scroll, pixels as pixels.
+const STYLE: &str = "body{margin:0;display:flex;font:16px/1.55 sans-serif;color:#222}\
+nav{flex:0 0 15em;padding:1em;background:#f4f4f4;position:sticky;top:0;height:100vh;\
+box-sizing:border-box;overflow-y:auto;font-size:.92em}nav ul{list-style:none;padding-left:0;margin:0}\
+nav li{margin:.25em 0}nav h4{margin:1em 0 .3em;color:#666;font-size:.9em;text-transform:uppercase}\
+nav a{color:#225;text-decoration:none}nav a[aria-current]{font-weight:bold;color:#000;\
+border-left:3px solid #36c;padding-left:.4em}main{max-width:56em;padding:1em 2em;min-width:0}\
+pre{background:#f6f6f6;padding:.6em;overflow-x:auto;font-size:.84em}\
+img{max-width:100%;image-rendering:pixelated}table{border-collapse:collapse;margin:.6em 0}\
+td,th{border:1px solid #ddd;padding:.2em .5em;text-align:left}.caption{margin:1.2em 0 .2em}\
+.pager{display:flex;justify-content:space-between;gap:1em;margin:.6em 0;font-size:.92em}\
+.goldens{color:#555;font-size:.9em;margin-top:2em}";

@@ -11,6 +11,7 @@ use clap::Parser;
 use smoothray::error::Error;
 use smoothray::io::cli;
 use smoothray::io::files::read_png;
+use smoothray::tools::book::lint::lint_book;
 use smoothray::tools::book::{book_dir, write_book};
 use smoothray::tools::report::{distinct_colors, write_report};
 use std::path::PathBuf;
@@ -50,7 +51,15 @@ fn main() {
         if args.book_only {
             let book = write_book(&book_dir(), &args.out)?;
             println!("book: {} pages in {}", book.len(), args.out.join("book").display());
-            return Ok(());
+            let problems = lint_book(&book_dir())?;
+            if problems.is_empty() {
+                return Ok(());
+            }
+            println!("problems:");
+            for p in &problems {
+                println!("  {p}");
+            }
+            return Err(Error::new(format!("{} problems on the lesson pages", problems.len())));
         }
         let report = write_report(&args.out)?;
         let book = write_book(&book_dir(), &args.out)?;

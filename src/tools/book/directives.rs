@@ -1,7 +1,8 @@
 //! What a page asks the book builder for, between `{{` and `}}`:
 //!
 //! - `{{fig ch05.smooth_p95_deg}}`: a number of this run, with its unit (`:1` after the key
-//!   for one decimal); see `lookup`.
+//!   for one decimal); see `lookup`. `{{const 90°}}` is a number typed by hand because no run
+//!   measures it (a right angle, an input, a paper's constant).
 //! - `{{table ch04.error_by_angle_at_vb | angle at vb = angle_at_vb_deg:0 | … }}`: a list of
 //!   this run's rows as a table, one column per `header = field`.
 //! - `{{listing ../../src/render/surface_point.rs:shading_normal | the shading normal}}`: the
@@ -76,6 +77,9 @@ impl<'a> Page<'a> {
                 let (value, field) = self.figures.lookup(key)?;
                 Ok(escape(&format(value, &field, digits)?))
             }
+            // A number no run measures (a right angle, a paper's constant, an input), marked
+            // as typed by hand so that the book's check can tell it from a measured one.
+            "const" => Ok(escape(args.trim())),
             "table" => self.table(&parts),
             "listing" => self.listing(&parts),
             "picture" => self.picture(&parts),

@@ -5,6 +5,7 @@
 //! that cannot be met is an error, not a gap.
 
 mod directives;
+pub mod lint;
 mod lookup;
 mod widgets;
 

@@ -292,11 +292,13 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
 
     eprintln!("acne: 3 offsets x 2 shadings x 3 translations, each against its oracle");
     let (acne, strip) = acne_table_and_strip(&mesh, (args.geometry, args.refine), (w, h))?;
+    // The worst single render of each kind: a sum over renders would count no one image.
     let acne_of = |robust: bool| -> usize {
         acne.iter()
             .filter(|r| (r.offset != RayOffset::Naive) == robust)
             .map(|r| r.acne_pixels)
-            .sum()
+            .max()
+            .unwrap_or(0)
     };
     // The strip: robust and naive at 1e5, and where they differ. The table rendered both
     // when the chapter's reflectance and depth are its own.
@@ -355,8 +357,8 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
 
     note_geometry(&mut f, args, &smooth);
     super::common::export_obj(&mut f, args, &smooth)?;
-    f.set("robust_acne_pixels", acne_of(true))
-        .set("naive_acne_pixels", acne_of(false))
+    f.set("robust_acne_pixels_worst_render", acne_of(true))
+        .set("naive_acne_pixels_worst_render", acne_of(false))
         .set("mesh", &mesh.name)
         .set(
             "tessellation",

@@ -6,7 +6,7 @@
 
 use super::common::load_named;
 use crate::error::{Error, Result};
-use crate::geometry::adaptive::{teapot_adaptive, Rates};
+use crate::geometry::adaptive::Rates;
 use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
 use crate::io::files::{beside, write_csv, write_image};
@@ -17,9 +17,11 @@ use crate::render::surface_point::ShadingNormals;
 use crate::trace::world::Geometry;
 
 pub mod charts;
+pub mod headline;
 mod methods;
 mod sweep;
 pub use charts::{chart, criterion_ns_per_normal, points_text, triangle_chart, ErrorAxis};
+use headline::point_scene;
 pub use methods::ShadingMethod;
 pub use sweep::sweep;
 
@@ -284,33 +286,25 @@ pub fn run(
             .expect("the sweep measured this surface")
     });
     let reference = reference_scene(surface)?.seen_from(args.view);
-    let scene = if let Some(rates) = &shown.patch_rates {
-        let mut base = Scene::standard(teapot_adaptive(rates)?);
-        frame_like(&mut base, &reference);
-        method_scene(&base, ShadingMethod::adaptive())?
-    } else {
-        let method = ShadingMethod::all()
-            .into_iter()
-            .find(|m| m.name() == shown.method)
-            .expect("points name swept methods");
-        if method.geometry == Geometry::Exact {
-            reference
-        } else {
-            let mut base = Scene::standard(load_named(surface, shown.tessellation)?);
-            frame_like(&mut base, &reference);
-            method_scene(&base, method)?
-        }
-    };
+    let scene = point_scene(&shown, surface, &reference)?;
     write_image(
         &path,
         &render(&scene, args.width, args.height, args.samples).to_rgb8(),
     )?;
 
     let front: Vec<&Point> = points.iter().filter(|p| p.pareto).collect();
-    let within_1 = cheapest_within(&points, surface, 1.0)
-        .map(|p| format!("{} ({:.1} ms)", p.mesh_label(), p.render_ms));
+    let headline = headline::cheapest_within(
+        &points,
+        surface,
+        1.0,
+        &reference,
+        config.size,
+        args.samples,
+    )?;
+    let (within_1, rounds) = headline.unzip();
     f.set("surface", surface)
         .set("cheapest_within_1_deg", within_1)
+        .set("cheapest_within_1_deg_rounds", rounds)
         .set("max_error_deg", max_error_deg)
         .set("choice", &choice)
         .set("pareto_points", front.len())

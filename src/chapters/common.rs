@@ -116,9 +116,13 @@ pub fn load(args: &CommonArgs, default: (&str, u32)) -> Result<Mesh> {
 /// `load` for a chapter that smooth-shades with `weighting`: `--adaptive` plans for it, so
 /// the budget holds as the chapter measures it.
 pub fn load_shaded(args: &CommonArgs, default: (&str, u32), weighting: Weighting) -> Result<Mesh> {
-    match args.adaptive {
-        Some(deg) => Ok(adaptive_mesh(args, default.0, deg, weighting)?.0),
-        None => load_named(args.mesh_or(default.0), args.tessellation_or(default.1)),
+    match (args.adaptive, args.adaptive_px) {
+        (Some(deg), _) => Ok(adaptive_mesh(args, default.0, deg, weighting)?.0),
+        // A bound on the adaptive teapot's chords means nothing for a uniform mesh.
+        (None, Some(_)) => Err(Error::new(
+            "--adaptive-px bounds the adaptive teapot's chords: give --adaptive DEG as well",
+        )),
+        (None, None) => load_named(args.mesh_or(default.0), args.tessellation_or(default.1)),
     }
 }
 

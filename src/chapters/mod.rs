@@ -98,7 +98,7 @@ pub const CHAPTERS: &[Chapter] = &[
         number: 6,
         name: "ch06_reflective",
         run: |a| ch06_reflective::run(a, ch06_reflective::DEFAULT_REFLECTANCE, DEFAULT_DEPTH),
-        key_figure: "robust_acne_pixels",
+        key_figure: "robust_acne_pixels_worst_render",
         idea: "A mirror teapot, and secondary rays that stay stable: robust offsets, reflections bent above the surface, Hanika's terminator fix.",
         goldens: &[
             &ch06_reflective::FLAT,

@@ -34,9 +34,10 @@ pub struct CommonArgs {
     /// and this image size meets DEG degrees (0.25 or more; chapter 11).
     #[arg(long, value_name = "DEG", conflicts_with = "tessellation", value_parser = budget_deg)]
     pub adaptive: Option<f64>,
-    /// With --adaptive: also keep every patch's chords within PX pixels of the surface at the
-    /// standard camera, which bounds how far the outline moves.
-    #[arg(long, value_name = "PX", requires = "adaptive", value_parser = positive_px)]
+    /// With --adaptive (or in chapters 7, 10 and 11, which plan their own budgets): also keep
+    /// every patch's chords within PX pixels of the surface at the standard camera, which
+    /// bounds how far the outline moves.
+    #[arg(long, value_name = "PX", value_parser = positive_px)]
     pub adaptive_px: Option<f64>,
     /// Print exactly one JSON object on stdout instead of a table.
     #[arg(long)]

@@ -316,8 +316,20 @@ fn ch06_prints_acne_below_surface_and_terminator_figures() {
             out.to_str().unwrap(),
         ],
     );
-    assert_eq!(v["robust_acne_pixels"], 0);
-    assert!(v["naive_acne_pixels"].as_u64().unwrap() > 0);
+    assert_eq!(v["robust_acne_pixels_worst_render"], 0);
+    let acne: Vec<u64> = v["acne"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|r| r["offset"] == "naive")
+        .map(|r| r["acne_pixels"].as_u64().unwrap())
+        .collect();
+    assert_eq!(
+        v["naive_acne_pixels_worst_render"].as_u64(),
+        acne.iter().max().copied(),
+        "the worst naive render, not a sum over renders"
+    );
+    assert!(acne.iter().any(|&n| n > 0));
     assert_eq!(v["depth"], 2);
     assert_eq!(v["acne"].as_array().unwrap().len(), 18, "3 offsets × 2 × 3");
     for row in v["below_surface"].as_array().unwrap() {

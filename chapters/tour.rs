@@ -1,6 +1,6 @@
 //! The chapter tour: every chapter in order, each image and its figures under `out/`
 //! (`out/<chapter>.png`, `out/<chapter>.json`), then a summary table, `out/report.html` and the
-//! book with this run's figures, `out/book/index.html`. `--out DIR/` puts all of it in DIR.
+//! book with this run's figures, `out/book/index.html`. `--out DIR/tour.png` puts all of it in DIR.
 //!
 //! Run: `cargo run --release --bin tour`
 

@@ -40,6 +40,12 @@ pub struct Chapter {
     pub goldens: &'static [&'static Golden],
 }
 
+/// Half the tour's image size (320 × 240 at its default 640 × 480): where the tour measures
+/// its sweeps and plans, so that it stays quick and a smaller tour is smaller throughout.
+fn half_size(a: &CommonArgs) -> (u32, u32) {
+    ((a.width / 2).max(1), (a.height / 2).max(1))
+}
+
 /// Every chapter, in order.
 pub const CHAPTERS: &[Chapter] = &[
     Chapter {
@@ -111,10 +117,10 @@ pub const CHAPTERS: &[Chapter] = &[
     Chapter {
         number: 7,
         name: "ch07_speed_vs_accuracy",
-        // The tour times each point once at 320 × 240, so that it stays quick; the chapter
+        // The tour times each point once at half its size, so that it stays quick; the chapter
         // alone sweeps at its image size and takes the median of DEFAULT_REPS (or --reps)
         // renders. Every sweep point is kept.
-        run: |a| ch07_speed_vs_accuracy::run(a, None, 1, Some((320, 240))),
+        run: |a| ch07_speed_vs_accuracy::run(a, None, 1, Some(half_size(a))),
         key_figure: "cheapest_within_1_deg",
         idea: "Every method at every tessellation, cost against error, the Pareto front and the cheapest point within a budget.",
         goldens: &[],
@@ -139,9 +145,9 @@ pub const CHAPTERS: &[Chapter] = &[
     Chapter {
         number: 10,
         name: "ch10_curved_silhouettes",
-        // The tour measures at 320 × 240 so that it stays quick; the chapter alone measures at
+        // The tour measures at half its size so that it stays quick; the chapter alone measures at
         // its image size.
-        run: |a| ch10_curved_silhouettes::run(a, Some((320, 240))),
+        run: |a| ch10_curved_silhouettes::run(a, Some(half_size(a))),
         key_figure: "exact_ratio_to_mesh_n8",
         idea: "The exact teapot traced directly, and meshes curved by Phong tessellation and PN triangles: the outline measured against the truth.",
         goldens: &[
@@ -155,9 +161,9 @@ pub const CHAPTERS: &[Chapter] = &[
     Chapter {
         number: 11,
         name: "ch11_adaptive",
-        // The tour measures at 320 × 240 so that it stays quick; the chapter alone measures at
+        // The tour measures at half its size so that it stays quick; the chapter alone measures at
         // its image size.
-        run: |a| ch11_adaptive::run(a, Some((320, 240))),
+        run: |a| ch11_adaptive::run(a, Some(half_size(a))),
         key_figure: "min_ratio_to_best_uniform",
         idea: "Each patch at its own rates, chosen to meet a measured normal-error budget with fewer triangles than any uniform n.",
         goldens: &[&ch11_adaptive::ADAPTIVE_WIRE, &ch11_adaptive::UNIFORM_WIRE],

@@ -104,7 +104,7 @@ pub struct AngleRow {
 }
 
 /// The tutorial's error as a function of the angle at vb: for each angle, a triangle with unit
-/// legs and 210 interior points on a barycentric grid.
+/// legs and 171 interior points on a barycentric grid.
 pub fn angle_table() -> Vec<AngleRow> {
     (2..=10)
         .map(|k| {

@@ -293,14 +293,8 @@ pub fn run(
     )?;
 
     let front: Vec<&Point> = points.iter().filter(|p| p.pareto).collect();
-    let headline = headline::cheapest_within(
-        &points,
-        surface,
-        1.0,
-        &reference,
-        config.size,
-        args.samples,
-    )?;
+    let headline =
+        headline::cheapest_within(&points, surface, 1.0, &reference, config.size, args.samples)?;
     let (within_1, rounds) = headline.unzip();
     f.set("surface", surface)
         .set("cheapest_within_1_deg", within_1)

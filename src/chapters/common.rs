@@ -78,7 +78,7 @@ pub fn curved_mesh(mesh: Mesh, args: &CommonArgs, chapter: &str) -> Result<Mesh>
 
 /// Records what the mesh was traced as and from where: the geometry, the refinement (curved
 /// meshes only), the triangles traced (none on the exact surface), the adaptive budget, if
-/// any, and the view.
+/// any, the view and the image size (every figure measured at the camera is at that size).
 pub fn note_geometry(figures: &mut Figures, args: &CommonArgs, scene: &Scene) {
     let curved = args.geometry.curving().is_some();
     let traced = (!scene.world.is_exact()).then(|| scene.mesh().triangles.len());
@@ -88,7 +88,9 @@ pub fn note_geometry(figures: &mut Figures, args: &CommonArgs, scene: &Scene) {
         .set("refine", curved.then_some(args.refine))
         .set("triangles_traced", traced)
         .set("adaptive_deg", args.adaptive)
-        .set("adaptive_px", args.adaptive_px);
+        .set("adaptive_px", args.adaptive_px)
+        .set("width", args.width)
+        .set("height", args.height);
 }
 
 /// The tessellation a chapter's figures report: `--tessellation` or the default, none when

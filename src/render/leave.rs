@@ -74,12 +74,14 @@ pub fn offset_past_error(p: Vec3, n: Vec3, error: Vec3) -> Vec3 {
 }
 // ANCHOR_END: offset_past_error
 
+// ANCHOR: reflect
 /// The mirror direction of `d` about the unit normal `n` (`d` need not be unit).
 #[inline]
 pub fn reflect(d: Vec3, n: Vec3) -> Vec3 {
     crate::ray_path!();
     d - 2.0 * d.dot(n) * n
 }
+// ANCHOR_END: reflect
 
 /// The smallest cosine a bent reflection keeps with the geometric surface: just above it.
 pub const BENT_MIN_COS: f32 = 1e-3;
@@ -111,6 +113,7 @@ pub(super) fn clears_the_bend(cos: f32) -> bool {
     cos >= BENT_MIN_COS
 }
 
+// ANCHOR: terminator_point
 /// Hanika's shading point for shadow rays ("Hacking the Shadow Terminator", Ray Tracing Gems
 /// II, 2021): the flat hit `p` (barycentrics `bary` of corners `corners`) lifted towards the
 /// smooth surface the corner normals describe. Each corner's tangent plane lifts `p` if `p`
@@ -124,3 +127,4 @@ pub fn terminator_point(p: Vec3, bary: [f32; 3], corners: [Vec3; 3], normals: [V
         lifted - bary[k] * below * normals[k]
     })
 }
+// ANCHOR_END: terminator_point

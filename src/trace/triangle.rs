@@ -141,6 +141,7 @@ fn sheared<const KX: usize, const KY: usize, const KZ: usize>(
         1 => v.y,
         _ => v.z,
     };
+    // ANCHOR: watertight_edges
     // Vertices relative to the origin, sheared so that the ray runs along +z.
     let a = p0 - ray.origin;
     let b = p1 - ray.origin;
@@ -169,6 +170,7 @@ fn sheared<const KX: usize, const KY: usize, const KZ: usize>(
     if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
         return None;
     }
+    // ANCHOR_END: watertight_edges
     let det = u + v + w;
     if det == 0.0 {
         return None; // The ray lies in the triangle's plane, or the triangle has no area.

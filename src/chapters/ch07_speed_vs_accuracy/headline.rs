@@ -80,10 +80,7 @@ pub fn cheapest_within(
         .collect();
     rounds.sort_by(|a, b| a.median_ms.total_cmp(&b.median_ms));
     let best = &rounds[0];
-    let mut tied: Vec<&Contender> = rounds
-        .iter()
-        .filter(|c| c.min_ms <= best.max_ms)
-        .collect();
+    let mut tied: Vec<&Contender> = rounds.iter().filter(|c| c.min_ms <= best.max_ms).collect();
     let headline = if tied.len() == 1 {
         format!("{} ({:.1} ms)", best.point, best.median_ms)
     } else {

@@ -310,6 +310,7 @@ pub fn triangle_count(rates: &[Rates]) -> Result<usize> {
     Ok(teapot_adaptive(rates)?.triangles.len())
 }
 
+// ANCHOR: rates_alone
 /// The rates one patch gets on its own: the fewest triangles whose predicted error is within
 /// `budget_deg` at every `(u, v)` in `seen` (no allowance, no neighbours: a patch's own
 /// curvature, measured by refinement).
@@ -339,6 +340,7 @@ pub fn rates_alone(
         v: RATE_LADDER[best % l],
     })
 }
+// ANCHOR_END: rates_alone
 
 /// The standard view of the teapot (chapter 10's camera) at an image size.
 pub fn standard_view(width: u32, height: u32) -> Result<View> {

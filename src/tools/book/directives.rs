@@ -52,11 +52,12 @@ impl<'a> Page<'a> {
         while let Some(start) = rest.find("{{") {
             out.push_str(&rest[..start]);
             let after = &rest[start + 2..];
-            let end = after.find("}}").ok_or_else(|| self.error("an unclosed {{"))?;
-            let inner = after[..end].trim();
+            let end = closing(after).ok_or_else(|| self.error("an unclosed {{"))?;
+            // A caption may quote this run's numbers: directives inside are met first.
+            let inner = self.expand(after[..end].trim())?;
             let expanded = self
-                .directive(inner)
-                .map_err(|e| self.error(&format!("{{{{{}}}}}: {e}", first_line(inner))))?;
+                .directive(&inner)
+                .map_err(|e| self.error(&format!("{{{{{}}}}}: {e}", first_line(&inner))))?;
             out.push_str(&expanded);
             rest = &after[end + 2..];
         }
@@ -116,7 +117,10 @@ impl<'a> Page<'a> {
                         .ok_or_else(|| Error::new(format!("a row has no '{field}'")))?;
                 }
                 let last = field.rsplit('.').next().unwrap_or(field);
-                html.push_str(&format!("<td>{}</td>", escape(&format(value, last, *digits)?)));
+                html.push_str(&format!(
+                    "<td>{}</td>",
+                    escape(&format(value, last, *digits)?)
+                ));
             }
             html.push_str("</tr>\n");
         }
@@ -177,7 +181,10 @@ impl<'a> Page<'a> {
         self.pictures += 1;
         let number = self.number(self.pictures);
         let id = format!("figure-{}", number.replace('.', "-"));
-        (id, format!("<b>Figure {number}</b> — {}", inline_markdown(caption)))
+        (
+            id,
+            format!("<b>Figure {number}</b> — {}", inline_markdown(caption)),
+        )
     }
 
     fn picture(&mut self, parts: &[&str]) -> Result<String> {
@@ -205,10 +212,15 @@ impl<'a> Page<'a> {
             _ => {
                 let n: Vec<f32> = parts[0]
                     .split_whitespace()
-                    .map(|x| x.parse().map_err(|_| Error::new(format!("'{x}' is not a number"))))
+                    .map(|x| {
+                        x.parse()
+                            .map_err(|_| Error::new(format!("'{x}' is not a number")))
+                    })
                     .collect::<Result<_>>()?;
                 let [zoom, x, y] = n[..] else {
-                    return Err(Error::new("write {{zoom SCALE X Y | A = label | B = label | caption}}"));
+                    return Err(Error::new(
+                        "write {{zoom SCALE X Y | A = label | B = label | caption}}",
+                    ));
                 };
                 (Kind::Zoom { zoom, x, y }, &parts[1..])
             }
@@ -228,14 +240,36 @@ impl<'a> Page<'a> {
     }
 }
 
+/// Where the `}}` that closes a directive stands in `s` (the text after its `{{`), past any
+/// directives nested in it.
+pub fn closing(s: &str) -> Option<usize> {
+    let mut depth = 0;
+    let bytes = s.as_bytes();
+    let mut i = 0;
+    while i + 1 < bytes.len() {
+        match &bytes[i..i + 2] {
+            b"{{" => {
+                depth += 1;
+                i += 2;
+            }
+            b"}}" if depth == 0 => return Some(i),
+            b"}}" => {
+                depth -= 1;
+                i += 2;
+            }
+            _ => i += 1,
+        }
+    }
+    None
+}
+
 fn first_line(s: &str) -> &str {
     s.lines().next().unwrap_or(s)
 }
 
-/// A caption's markdown (`code`, *emphasis*, links) as inline HTML.
+/// A caption's markdown (`code`, *emphasis*, links between pages) as inline HTML.
 fn inline_markdown(text: &str) -> String {
-    let mut html = String::new();
-    pulldown_cmark::html::push_html(&mut html, pulldown_cmark::Parser::new(text));
+    let html = super::markdown_html(text);
     let html = html.trim();
     html.strip_prefix("<p>")
         .and_then(|h| h.strip_suffix("</p>"))

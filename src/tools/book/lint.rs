@@ -137,34 +137,68 @@ fn link_at(s: &str) -> Option<(String, usize)> {
 }
 
 /// Directives out of the prose: `fig`, `const` and `table` leave a mark, the others their
-/// caption and labels (which are prose the reader reads).
+/// labels and caption (which are prose the reader reads, links and all).
 fn strip_directives(text: Vec<(char, bool)>) -> Vec<(char, bool)> {
-    let s: String = text.iter().map(|(c, _)| *c).collect();
     let mut out = Vec::new();
-    let mut rest = s.as_str();
-    let mut at = 0;
-    while let Some(start) = rest.find("{{") {
-        let n = rest[..start].chars().count();
-        out.extend_from_slice(&text[at..at + n]);
-        let Some(end) = rest[start..].find("}}") else {
+    let mut i = 0;
+    while i < text.len() {
+        if !starts(&text[i..], "{{") {
+            out.push(text[i]);
+            i += 1;
+            continue;
+        }
+        let inner: String = text[i + 2..].iter().map(|(c, _)| *c).collect();
+        let Some(end) = super::directives::closing(&inner) else {
             break;
         };
-        let inner = &rest[start + 2..start + end];
-        let name = inner.split_whitespace().next().unwrap_or("");
-        if !matches!(name, "fig" | "const" | "table") {
-            // Everything after the sources: labels and the caption.
-            for part in inner.split('|').skip(1) {
-                let words = part.split_once('=').map_or(part, |(_, label)| label);
-                out.extend(words.chars().map(|c| (c, false)));
+        let end = inner[..end].chars().count();
+        let body = &text[i + 2..i + 2 + end];
+        let name: String = body
+            .iter()
+            .map(|(c, _)| *c)
+            .take_while(|c| !c.is_whitespace())
+            .collect();
+        if !matches!(name.as_str(), "fig" | "const" | "table") {
+            let parts = split_top(body);
+            let last = parts.len().saturating_sub(1);
+            for (k, part) in parts.into_iter().enumerate().skip(1) {
+                let eq = part.iter().position(|(c, _)| *c == '=');
+                let words = match (k == last, eq) {
+                    (false, Some(e)) => &part[e + 1..],
+                    (false, None) => continue,
+                    (true, _) => part,
+                };
+                out.extend(strip_directives(words.to_vec()));
                 out.push((' ', false));
             }
         }
         out.push(('§', false));
-        at += n + rest[start..start + end + 2].chars().count();
-        rest = &rest[start + end + 2..];
+        i += 2 + end + 2;
     }
-    out.extend_from_slice(&text[at.min(text.len())..]);
     out
+}
+
+fn starts(text: &[(char, bool)], s: &str) -> bool {
+    text.iter().map(|(c, _)| *c).take(s.len()).eq(s.chars())
+}
+
+/// A directive's body split at the `|`s outside nested directives; the first part keeps its
+/// name and sources.
+fn split_top(body: &[(char, bool)]) -> Vec<&[(char, bool)]> {
+    let mut parts = Vec::new();
+    let (mut depth, mut start) = (0i32, 0);
+    for k in 0..body.len() {
+        if starts(&body[k..], "{{") {
+            depth += 1;
+        } else if starts(&body[k..], "}}") {
+            depth -= 1;
+        } else if body[k].0 == '|' && depth == 0 {
+            parts.push(&body[start..k]);
+            start = k + 1;
+        }
+    }
+    parts.push(&body[start..]);
+    parts
 }
 
 /// The problems of one lesson page: `own` its chapter number, `terms` the glossary's.
@@ -205,7 +239,11 @@ fn first_word(text: &[char], word: &[char]) -> Option<usize> {
             return false;
         }
         let after = i + word.len();
-        let after = if text.get(after) == Some(&'s') { after + 1 } else { after };
+        let after = if text.get(after) == Some(&'s') {
+            after + 1
+        } else {
+            after
+        };
         !alnum(text.get(after))
     })
 }
@@ -241,7 +279,9 @@ fn typed_numbers(chars: &[char]) -> Vec<String> {
     let mut found = Vec::new();
     let mut i = 0;
     while i < chars.len() {
-        if !chars[i].is_ascii_digit() || (i > 0 && (chars[i - 1].is_alphanumeric() || chars[i - 1] == '.')) {
+        if !chars[i].is_ascii_digit()
+            || (i > 0 && (chars[i - 1].is_alphanumeric() || chars[i - 1] == '.'))
+        {
             i += 1;
             continue;
         }
@@ -269,7 +309,13 @@ fn typed_numbers(chars: &[char]) -> Vec<String> {
 fn find_date(chars: &[char]) -> Option<String> {
     let digit = |i: usize| chars.get(i).is_some_and(|c| c.is_ascii_digit());
     (0..chars.len()).find_map(|i| {
-        let shape = (0..10).all(|k| if k == 4 || k == 7 { chars.get(i + k) == Some(&'-') } else { digit(i + k) });
+        let shape = (0..10).all(|k| {
+            if k == 4 || k == 7 {
+                chars.get(i + k) == Some(&'-')
+            } else {
+                digit(i + k)
+            }
+        });
         shape.then(|| chars[i..i + 10].iter().collect())
     })
 }

@@ -15,15 +15,17 @@ pub struct Figures {
 impl Figures {
     /// The value a key names, and the name of its last field (which says its unit).
     pub fn lookup(&self, key: &str) -> Result<(&Value, String)> {
-        let (source, path) = key
-            .split_once('.')
-            .ok_or_else(|| Error::new(format!("'{key}': no chapter (write ch05.smooth_mean_deg)")))?;
+        let (source, path) = key.split_once('.').ok_or_else(|| {
+            Error::new(format!("'{key}': no chapter (write ch05.smooth_mean_deg)"))
+        })?;
         let mut value = self
             .sources
             .iter()
             .find(|(name, _)| name == source)
             .map(|(_, v)| v)
-            .ok_or_else(|| Error::new(format!("'{key}': no figures named '{source}' in this run")))?;
+            .ok_or_else(|| {
+                Error::new(format!("'{key}': no figures named '{source}' in this run"))
+            })?;
         let mut last = String::new();
         for step in steps(path) {
             let (field, selector) = match step.split_once('[') {
@@ -140,7 +142,11 @@ pub fn format(value: &Value, field: &str, digits: Option<usize>) -> Result<Strin
         Value::String(s) => return Ok(s.clone()),
         Value::Bool(b) => return Ok(if *b { "yes" } else { "no" }.into()),
         Value::Null => return Ok("—".into()),
-        _ => return Err(Error::new(format!("'{field}' is a list or a table, not a number"))),
+        _ => {
+            return Err(Error::new(format!(
+                "'{field}' is a list or a table, not a number"
+            )))
+        }
     };
     let integer = value.as_i64().is_some() || value.as_u64().is_some();
     let fixed = |default: usize| match (digits, integer) {
@@ -148,29 +154,31 @@ pub fn format(value: &Value, field: &str, digits: Option<usize>) -> Result<Strin
         (d, _) => format!("{x:.*}", d.unwrap_or(default)),
     };
     let unit = |suffix: &str| field.ends_with(suffix);
-    Ok(if unit("_deg") || field == "deg" {
-        format!("{}°", fixed(2))
-    } else if unit("_percent") {
-        format!("{}%", fixed(1))
-    } else if unit("_per_mille") {
-        format!("{}‰", fixed(1))
-    } else if unit("_ms") {
-        format!("{} ms", fixed(1))
-    } else if unit("_mrays_per_s") {
-        format!("{} Mrays/s", fixed(2))
-    } else if unit("ns_per_ray") || unit("ns_per_normal") || unit("_ns") {
-        format!("{} ns", fixed(0))
-    } else if unit("_bytes") {
-        format!("{:.*} MB", digits.unwrap_or(1), x / 1e6)
-    } else if field.contains("ratio") || field.contains("speedup") {
-        format!("{}×", fixed(2))
-    } else if unit("_s") || unit("seconds") {
-        format!("{} s", fixed(1))
-    } else if integer || digits.is_some() {
-        fixed(0)
-    } else {
-        significant(x, 4)
-    })
+    Ok(
+        if unit("_deg") || field.contains("_deg_") || field == "deg" {
+            format!("{}°", fixed(2))
+        } else if unit("_percent") {
+            format!("{}%", fixed(1))
+        } else if unit("_per_mille") {
+            format!("{}‰", fixed(1))
+        } else if unit("_ms") {
+            format!("{} ms", fixed(1))
+        } else if unit("_mrays_per_s") {
+            format!("{} Mrays/s", fixed(2))
+        } else if unit("ns_per_ray") || unit("ns_per_normal") || unit("_ns") {
+            format!("{} ns", fixed(0))
+        } else if unit("_bytes") {
+            format!("{:.*} MB", digits.unwrap_or(1), x / 1e6)
+        } else if field.contains("ratio") || field.contains("speedup") {
+            format!("{}×", fixed(2))
+        } else if unit("_s") || unit("seconds") {
+            format!("{} s", fixed(1))
+        } else if integer || digits.is_some() {
+            fixed(0)
+        } else {
+            significant(x, 4)
+        },
+    )
 }
 
 /// `x` to `n` significant digits, without trailing zeros: 0.99900 is 0.999, 52.537 is 52.54.

@@ -10,7 +10,7 @@ mod lookup;
 mod widgets;
 
 pub use directives::Page;
-pub use lookup::{format as format_figure, Figures};
+pub use lookup::{format as format_figure, split_digits as lookup_key, Figures};
 
 use crate::chapters::CHAPTERS;
 use crate::error::{Error, Result};
@@ -211,7 +211,8 @@ fn navigation(entries: &[Entry], current: &str) -> String {
 
 /// Previous and next page, as a book has them.
 fn pager(pages: &[(String, String)], i: usize) -> String {
-    let link = |rel: &str, j: Option<usize>, arrow: (&str, &str)| match j.and_then(|j| pages.get(j)) {
+    let link = |rel: &str, j: Option<usize>, arrow: (&str, &str)| match j.and_then(|j| pages.get(j))
+    {
         Some((title, file)) => format!(
             "<a rel=\"{rel}\" href=\"{}\">{}{}{}</a>",
             html_name(file),

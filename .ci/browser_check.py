@@ -11,7 +11,9 @@ library is needed. For every page:
   2. the console shows no error and no script throws;
   3. every flip (.flip) and slider (.slider) changes what is shown: a screenshot of it (images
      and caption; a slider's images alone) before and after a real mouse event (a click on a
-     flip's image, a click on a slider's track) differs.
+     flip's image, a click on a slider's image) differs;
+  4. a click at 20 %, 50 % and 80 % of a slider's image puts its dividing line and the edge of
+     the wiped image where it clicked, within 2 px.
 Prints one line per page and exits 1 if any check fails.
 """
 import json
@@ -119,16 +121,47 @@ LOCATE = """(() => {
   const w = document.querySelectorAll('.flip, .slider')[%d];
   w.scrollIntoView({block: 'center'});
   // A flip's whole figure, caption included: a flip between two equal images (a golden and a
-  // run that matches it) still changes its label. A slider's images only: its thumb moving
+  // run that matches it) still changes its label. A slider's images only: its line moving
   // is not the picture changing.
-  const input = w.querySelector('input');
-  const shown = (input ? w.querySelector('.wipe') : w).getBoundingClientRect();
-  const target = (input || w.querySelector('.lens') || w.querySelector('img:not([hidden])')).getBoundingClientRect();
-  return {kind: input ? 'slider' : 'flip',
+  const wipe = w.querySelector('.wipe');
+  const shown = (wipe || w).getBoundingClientRect();
+  const target = (wipe || w.querySelector('.lens') || w.querySelector('img:not([hidden])')).getBoundingClientRect();
+  return {kind: wipe ? 'slider' : 'flip',
           clip: {x: shown.x + scrollX, y: shown.y + scrollY, width: shown.width, height: shown.height},
-          // A slider's track is clicked a fifth of the way along: far from the middle it starts at.
-          at: [target.x + target.width * (input ? 0.2 : 0.5), target.y + target.height / 2]};
+          // A slider is clicked a fifth of the way along: far from the middle it starts at.
+          at: [target.x + target.width * (wipe ? 0.2 : 0.5), target.y + target.height / 2]};
 })()"""
+
+# Where a slider's line, and the edge of its clipped image, stand after a click (viewport x),
+# and the images' own left and width.
+SLIDER_STATE = """(() => {
+  const w = document.querySelectorAll('.flip, .slider')[%d];
+  const wipe = w.querySelector('.wipe'), line = w.querySelector('.line');
+  const img = wipe.querySelector('img').getBoundingClientRect();
+  const l = line.getBoundingClientRect();
+  const inset = parseFloat((w.querySelector('.over').style.clipPath.match(/inset\\(0(?:px)? ([0-9.]+)%%/) || [0, NaN])[1]);
+  return {line: l.x + l.width / 2, edge: img.x + img.width * (1 - inset / 100),
+          left: img.x, width: img.width, wipe: wipe.getBoundingClientRect().width};
+})()"""
+
+
+def check_slider_line(browser, i, y):
+    """A click at 20 %, 50 % and 80 % of a slider's image puts its line, and the edge of the
+    clipped image, where it clicked (within 2 px), and the slider is exactly as wide as its
+    image."""
+    problems = []
+    for fraction in (0.2, 0.5, 0.8):
+        state = browser.evaluate(SLIDER_STATE % i)
+        x = state["left"] + state["width"] * fraction
+        browser.click(x, y)
+        browser.evaluate("new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
+        state = browser.evaluate(SLIDER_STATE % i)
+        if abs(state["wipe"] - state["width"]) > 1:
+            problems.append(f"slider {i}: {state['wipe']:.0f} px wide, its image {state['width']:.0f}")
+        for what in ("line", "edge"):
+            if not abs(state[what] - x) <= 2:
+                problems.append(f"slider {i}: a click at {fraction:.0%} ({x:.0f} px) put the {what} at {state[what]:.0f} px")
+    return problems
 
 
 def check_page(browser, path):
@@ -157,6 +190,8 @@ def check_page(browser, path):
             problems.append(f"{where['kind']} {i}: a click did not change what it shows")
         else:
             changed += 1
+        if where["kind"] == "slider":
+            problems += check_slider_line(browser, i, where["at"][1])
     problems += [f"console: {e}" for e in browser.errors()]
     return counts, changed, problems
 

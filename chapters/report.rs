@@ -50,7 +50,11 @@ fn main() {
         }
         if args.book_only {
             let book = write_book(&book_dir(), &args.out)?;
-            println!("book: {} pages in {}", book.len(), args.out.join("book").display());
+            println!(
+                "book: {} pages in {}",
+                book.len(),
+                args.out.join("book").display()
+            );
             let problems = lint_book(&book_dir())?;
             if problems.is_empty() {
                 return Ok(());
@@ -59,7 +63,10 @@ fn main() {
             for p in &problems {
                 println!("  {p}");
             }
-            return Err(Error::new(format!("{} problems on the lesson pages", problems.len())));
+            return Err(Error::new(format!(
+                "{} problems on the lesson pages",
+                problems.len()
+            )));
         }
         let report = write_report(&args.out)?;
         let book = write_book(&book_dir(), &args.out)?;

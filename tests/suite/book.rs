@@ -1,13 +1,18 @@
-//! The book (`book/src/`) cannot drift from the code: every `{{#include path:anchor}}` names a
-//! file and an anchor that exist (the fragment at most 40 lines: the idea, not the file), every
-//! chapter has a page in `SUMMARY.md` that shows some of its code, and every link and picture a
-//! page names is there.
+//! The book (`book/src/`) cannot drift from the code, and every lesson page has the parts a
+//! learner follows: numbered listings from the source by anchor (each at most 40 lines: the
+//! idea, not the file), captioned figures, a drawing where geometry is the idea, *Try it* and
+//! *Where it fails*; no measured number typed by hand, every "chapter N" and first glossary
+//! term a link (`tools::book::lint`), and every link and picture a page names is there.
 
 use smoothray::chapters::CHAPTERS;
+use smoothray::tools::book::lint::{glossary_terms, lint_book, lint_page};
 use std::path::{Path, PathBuf};
 
 /// The most lines an included fragment may have.
 const MAX_FRAGMENT: usize = 40;
+
+/// The chapters whose idea is geometry, and so have a drawing.
+const DRAWN: [u32; 8] = [1, 3, 4, 6, 8, 9, 10, 11];
 
 fn book() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("book/src")
@@ -27,53 +32,54 @@ fn pages() -> Vec<(PathBuf, String)> {
     pages
 }
 
-/// The `{{#include path:anchor}}` directives of `text`, as (path, anchor).
-fn includes(text: &str) -> Vec<(String, String)> {
-    text.split("{{#include ")
+/// The sources of a page's `{{name …}}` directives (what stands before the first `|`).
+fn directives(text: &str, name: &str) -> Vec<String> {
+    text.split(&format!("{{{{{name} "))
         .skip(1)
         .filter_map(|rest| rest.split_once("}}"))
-        .map(|(inner, _)| match inner.trim().rsplit_once(':') {
-            Some((path, anchor)) => (path.to_owned(), anchor.to_owned()),
-            None => (inner.trim().to_owned(), String::new()),
-        })
+        .map(|(inner, _)| inner.split('|').next().unwrap_or("").trim().to_owned())
         .collect()
 }
 
-/// What is wrong with one include, relative to the page in `dir`: None when it resolves.
-fn include_problem(dir: &Path, path: &str, anchor: &str) -> Option<String> {
-    if anchor.is_empty() {
-        return Some(format!("{path}: a whole file, not an anchored fragment"));
-    }
+/// What is wrong with one listing, relative to the page in `dir`: None when it resolves.
+fn listing_problem(dir: &Path, source: &str) -> Option<String> {
+    let Some((path, anchor)) = source.rsplit_once(':') else {
+        return Some(format!("{source}: a whole file, not an anchored fragment"));
+    };
     // The book's own reader of anchors, as the tour's HTML build uses it.
     match smoothray::tools::book::fragment(&dir.join(path), anchor) {
         Err(e) => Some(e.to_string()),
-        Ok(text) if text.trim().is_empty() => Some(format!("{path}:{anchor}: empty")),
+        Ok(text) if text.trim().is_empty() => Some(format!("{source}: empty")),
         // The recorder's marks are the suite's instrumentation, not the page's idea.
         Ok(text) if text.contains("ray_path!") => {
-            Some(format!("{path}:{anchor}: shows the ray-path mark"))
+            Some(format!("{source}: shows the ray-path mark"))
         }
         Ok(text) => {
             let n = text.lines().count();
-            (n > MAX_FRAGMENT)
-                .then(|| format!("{path}:{anchor}: {n} lines (at most {MAX_FRAGMENT})"))
+            (n > MAX_FRAGMENT).then(|| format!("{source}: {n} lines (at most {MAX_FRAGMENT})"))
         }
     }
 }
 
 #[test]
-fn every_include_names_an_anchor_that_exists() {
+fn every_listing_names_an_anchor_that_exists() {
     let mut problems = Vec::new();
     let mut count = 0;
     for (page, text) in pages() {
-        for (path, anchor) in includes(&text) {
+        assert!(
+            !text.contains("{{#include"),
+            "{}: an unnumbered include",
+            page.display()
+        );
+        for source in directives(&text, "listing") {
             count += 1;
-            if let Some(p) = include_problem(page.parent().unwrap(), &path, &anchor) {
+            if let Some(p) = listing_problem(page.parent().unwrap(), &source) {
                 problems.push(format!("{}: {p}", page.display()));
             }
         }
     }
     assert!(problems.is_empty(), "\n{}", problems.join("\n"));
-    assert!(count >= CHAPTERS.len(), "{count} includes");
+    assert!(count >= CHAPTERS.len(), "{count} listings");
 }
 
 /// The check can fail: a missing anchor, a missing file and an overlong fragment are caught.
@@ -81,10 +87,10 @@ fn every_include_names_an_anchor_that_exists() {
 fn a_missing_anchor_is_caught() {
     let dir = book();
     let src = "../../src/geometry/normals.rs";
-    assert_eq!(include_problem(&dir, src, "face_normal"), None);
-    let missing = include_problem(&dir, src, "no_such_anchor").unwrap();
+    assert_eq!(listing_problem(&dir, &format!("{src}:face_normal")), None);
+    let missing = listing_problem(&dir, &format!("{src}:no_such_anchor")).unwrap();
     assert!(missing.contains("no anchor 'no_such_anchor'"), "{missing}");
-    let file = include_problem(&dir, "../../src/no_such.rs", "x").unwrap();
+    let file = listing_problem(&dir, "../../src/no_such.rs:x").unwrap();
     assert!(file.contains("cannot read"), "{file}");
     let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("book");
     std::fs::create_dir_all(&tmp).unwrap();
@@ -93,15 +99,16 @@ fn a_missing_anchor_is_caught() {
         "x\n".repeat(MAX_FRAGMENT + 1)
     );
     std::fs::write(tmp.join("long.rs"), long).unwrap();
-    let p = include_problem(&tmp, "long.rs", "long").unwrap();
+    let p = listing_problem(&tmp, "long.rs:long").unwrap();
     assert!(p.contains("41 lines"), "{p}");
 }
 
-/// Every chapter has its page, listed in SUMMARY.md, and the page includes code, says how to
-/// try it (a command that runs its own binary) and where it fails; every page SUMMARY.md lists
-/// exists, and every relative link or picture a page names is there.
+/// Every chapter has its page, listed in SUMMARY.md, with a listing of its code, a numbered
+/// figure, a drawing where its idea is geometry, *Try it* (a command that runs its own binary)
+/// and *Where it fails*; every page SUMMARY.md lists exists, and every relative link or
+/// picture a page names is there.
 #[test]
-fn every_chapter_has_a_page_and_every_link_resolves() {
+fn every_chapter_page_is_a_lesson_and_every_link_resolves() {
     let summary = std::fs::read_to_string(book().join("SUMMARY.md")).unwrap();
     for c in CHAPTERS {
         let page = format!("{}.md", c.name);
@@ -110,7 +117,29 @@ fn every_chapter_has_a_page_and_every_link_resolves() {
             "{page} not in SUMMARY.md"
         );
         let text = std::fs::read_to_string(book().join(&page)).unwrap();
-        assert!(!includes(&text).is_empty(), "{page} shows none of its code");
+        assert!(
+            !directives(&text, "listing").is_empty(),
+            "{page} shows none of its code"
+        );
+        let pictures = directives(&text, "picture");
+        assert!(
+            !pictures.is_empty() || text.contains("{{flip ") || text.contains("{{slider "),
+            "{page}: no numbered figure"
+        );
+        let drawings: Vec<&String> = pictures.iter().filter(|p| p.contains(".svg")).collect();
+        if DRAWN.contains(&c.number) {
+            assert!(
+                !drawings.is_empty(),
+                "{page}: its idea is geometry, and it has no drawing"
+            );
+        }
+        for d in drawings.iter().flat_map(|d| d.split(',')) {
+            let svg = std::fs::read_to_string(book().join(d.trim())).unwrap_or_default();
+            assert!(
+                svg.contains("<svg") && svg.trim_end().ends_with("</svg>") && svg.contains("<text"),
+                "{page}: {d} is not a labelled SVG drawing"
+            );
+        }
         let try_it = text.split("## Try it").nth(1).unwrap_or("");
         assert!(
             try_it.contains(&format!("cargo run --release --bin {} --", c.name)),
@@ -126,8 +155,7 @@ fn every_chapter_has_a_page_and_every_link_resolves() {
     for (page, text) in pages() {
         for target in text.split("](").skip(1).filter_map(|r| r.split_once(')')) {
             let link = target.0.split('#').next().unwrap();
-            // Links into out/ are the tour's own output, there after a run.
-            if link.is_empty() || link.contains("://") || link.contains("/out/") {
+            if link.is_empty() || link.contains("://") {
                 continue;
             }
             if !page.parent().unwrap().join(link).exists() {
@@ -138,132 +166,135 @@ fn every_chapter_has_a_page_and_every_link_resolves() {
     assert!(missing.is_empty(), "\n{}", missing.join("\n"));
 }
 
-/// The book builds as HTML with nothing but the crate: every page SUMMARY.md lists, its code
-/// included from the source (the text of the anchored function is in the page, the include
-/// directive is not), a chapter's figures from its JSON (every row's value is the JSON's),
-/// this run's images compared and its goldens' checks; and a missing anchor stops the build
-/// with an error that names it.
+/// The lesson pages pass the book's own check: no measured number typed by hand, every
+/// "chapter N" a link, each glossary term linked where a page first uses it, no date.
 #[test]
-fn the_book_builds_as_html_with_its_code_and_figures() {
-    use smoothray::tools::book::{book_dir, expand_includes, summary, write_book};
-    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("book_out");
-    std::fs::create_dir_all(&out).unwrap();
-    std::fs::write(
-        out.join("ch09_stability.json"),
-        r#"{"chapter": "ch09_stability", "watertight_leaks": 0, "moller_trumbore_near_leaks": 10837,
-            "near_outside_percent": 4.8165, "watertight": true}"#,
-    )
-    .unwrap();
-    // Two of this run's images and one golden's pair: chapter 5's page compares them.
-    let tiny = image::RgbImage::from_pixel(4, 3, image::Rgb([200, 60, 40]));
-    std::fs::create_dir_all(out.join("report")).unwrap();
-    for file in [
-        "ch02_flat_shading.png",
-        "ch05_smooth_shading.png",
-        "report/ch05_smooth_shading_golden.png",
-        "report/ch05_smooth_shading_current.png",
+fn the_lesson_pages_pass_the_books_check() {
+    let problems = lint_book(&book()).unwrap();
+    assert!(problems.is_empty(), "\n{}", problems.join("\n"));
+}
+
+/// The glossary defines at least the words the book uses as jargon.
+#[test]
+fn the_glossary_defines_the_books_jargon() {
+    let glossary = std::fs::read_to_string(book().join("glossary.md")).unwrap();
+    let terms: Vec<String> = glossary_terms(&glossary)
+        .iter()
+        .map(|t| t.to_lowercase())
+        .collect();
+    for word in [
+        "golden",
+        "ssim",
+        "rms",
+        "flip",
+        "p95",
+        "ulp",
+        "γ(n)",
+        "bvh",
+        "sah",
+        "packet",
+        "simd lane",
+        "watertight",
+        "leak",
+        "acne",
+        "oracle",
+        "terminator",
+        "phong tessellation",
+        "pn triangle",
+        "silhouette ‰",
+        "fold",
+        "rate class",
+        "budget",
     ] {
-        tiny.save(out.join(file)).unwrap();
+        assert!(
+            terms.iter().any(|t| t == word),
+            "the glossary has no '{word}': {terms:?}"
+        );
     }
-    let checked = smoothray::tools::report::GoldenRow {
-        name: "ch05_smooth_shading".into(),
-        metrics: Some(smoothray::measure::image_diff::Metrics {
-            ssim: 0.98765,
-            rms: 0.0,
-            max_channel_diff: 0,
-            changed_fraction: 0.0,
-            flip_mean: 0.0,
-        }),
-        passes: true,
-    };
-    let pages = write_book(&book_dir(), &out, &[checked]).unwrap();
-    assert_eq!(pages.len(), summary(&book_dir()).unwrap().len());
-    let read = |name: &str| std::fs::read_to_string(out.join("book").join(name)).unwrap();
-    let ch01 = read("ch01_cross_product.html");
-    assert!(
-        ch01.contains("pub fn face_normal"),
-        "the included code is in the page"
-    );
-    assert!(
-        !ch01.contains("{{#include") && !ch01.contains("ANCHOR"),
-        "{ch01}"
-    );
-    let ch09 = read("ch09_stability.html");
-    assert!(ch09.contains("This run's figures"), "{ch09}");
-    let shown = figure_rows(&ch09);
-    assert_eq!(
-        shown,
-        [
-            ("chapter", "ch09_stability"),
-            ("watertight_leaks", "0"),
-            ("moller_trumbore_near_leaks", "10837"),
-            ("near_outside_percent", "4.8165"),
-            ("watertight", "true"),
+}
+
+/// The check has teeth: a typed measurement, an unlinked chapter, an unlinked first use and
+/// a date are each caught; the same words written as directives and links pass.
+#[test]
+fn the_books_check_catches_what_a_learner_cannot_trust() {
+    let terms = vec!["SSIM".to_owned(), "γ(n)".to_owned()];
+    let bad = "The error is 9.64° at n = 8, 46661 px (2.5× slower), as chapter 5 showed.\n\
+               SSIM is high; γ(n) bounds it. Measured 2026-12-18.\n";
+    let problems = lint_page(bad, Some(6), &terms);
+    for needle in [
+        "'9.64°'",
+        "'2.5×'",
+        "'chapter 5'",
+        "first 'SSIM'",
+        "first 'γ(n)'",
+        "2026-12-18",
+    ] {
+        assert!(
+            problems.iter().any(|p| p.contains(needle)),
+            "{needle} not caught: {problems:?}"
+        );
+    }
+    let good = "The error is {{fig ch05.smooth_p95_deg}} at n = 8, a right angle is {{const 90°}},\n\
+                as [chapter 5](ch05_smooth_shading.md) showed; chapter 6 is this page.\n\
+                [SSIM](glossary.md#ssim) is high, [γ(n)](glossary.md#gamma-n) bounds it; SSIM again.\n\
+                `let x = 1.5;` and {{picture a.png | Figure 6.1 reads left to right}}\n";
+    assert_eq!(lint_page(good, Some(6), &terms), Vec::<String>::new());
+}
+
+/// This run's numbers are found by key and written with their unit; a key that names
+/// nothing, or a selector that matches several rows, is an error naming the key.
+#[test]
+fn figures_are_looked_up_by_key_and_written_with_their_unit() {
+    use smoothray::tools::book::{format_figure, Figures};
+    let json = serde_json::json!({
+        "smooth_p95_deg": 2.8812, "width": 640, "ratio_to_mesh_n8": 7.87,
+        "acne": [
+            {"offset": "naive", "translation": 0.0, "acne_pixels": 0},
+            {"offset": "naive", "translation": 100000.0, "acne_pixels": 21535},
+            {"offset": "robust", "translation": 100000.0, "acne_pixels": 0}
         ]
-        .map(|(k, v)| (k.to_owned(), v.to_owned())),
-        "every figure of the JSON, in its order, with its value"
+    });
+    let figures = Figures {
+        sources: vec![("ch06".into(), json)],
+    };
+    let show = |key: &str| {
+        let (key, digits) = smoothray::tools::book::lookup_key(key);
+        let (v, field) = figures.lookup(key)?;
+        format_figure(v, &field, digits)
+    };
+    assert_eq!(show("ch06.smooth_p95_deg").unwrap(), "2.88°");
+    assert_eq!(show("ch06.smooth_p95_deg:1").unwrap(), "2.9°");
+    assert_eq!(show("ch06.width").unwrap(), "640");
+    assert_eq!(show("ch06.ratio_to_mesh_n8").unwrap(), "7.87×");
+    assert_eq!(
+        show("ch06.acne[offset=naive,translation=1e5].acne_pixels").unwrap(),
+        "21535"
     );
-    let ch05 = read("ch05_smooth_shading.html");
-    assert!(
-        ch05.contains("class=\"slider\"") && ch05.contains("flat (chapter 2)"),
-        "flat against smooth, labelled: {ch05}"
-    );
-    assert!(
-        ch05.contains("Checked against its goldens")
-            && ch05.contains("0.98765")
-            && ch05.contains("data-labels=\"golden|this run\""),
-        "the golden's check, with its metrics: {ch05}"
-    );
-    assert!(
-        !read("ch04_uv_vs_barycentric.html").contains("class=\"flip\""),
-        "no flip where this run wrote no images"
-    );
-    assert!(read("index.html").contains("<nav>"));
-    let page = book_dir().join("ch01_cross_product.md");
-    let err = expand_includes("{{#include ../../src/geometry/normals.rs:gone}}", &page)
+    let several = show("ch06.acne[offset=naive].acne_pixels")
         .unwrap_err()
         .to_string();
-    assert!(
-        err.contains("no anchor 'gone'") && err.contains("normals.rs"),
-        "{err}"
-    );
+    assert!(several.contains("matches 2 rows"), "{several}");
+    let gone = show("ch06.no_such_deg").unwrap_err().to_string();
+    assert!(gone.contains("no field 'no_such_deg'"), "{gone}");
+    let chapter = show("ch05.smooth_p95_deg").unwrap_err().to_string();
+    assert!(chapter.contains("no figures named 'ch05'"), "{chapter}");
+    assert_eq!(figures.rows("ch06.acne[translation=1e5]").unwrap().len(), 2);
 }
 
-/// The (JSON key, value) of each row of a page's figures table.
-fn figure_rows(page: &str) -> Vec<(String, String)> {
-    let table = page
-        .split("<table class=\"figures\">")
-        .nth(1)
-        .and_then(|t| t.split("</table>").next())
-        .unwrap_or("");
-    table
-        .split("<tr><td>")
-        .skip(1)
-        .filter_map(|row| {
-            let cells: Vec<&str> = row.split("</td><td>").collect();
-            let key = cells
-                .get(2)?
-                .split("</code>")
-                .next()?
-                .trim_start_matches("<code>");
-            Some((key.to_owned(), cells.get(1)?.to_string()))
-        })
-        .collect()
-}
-
-/// Figures are shown by the names a person would say, with their units.
+/// The README's chapter table carries no measured number a run could contradict: the pages
+/// quote the run.
 #[test]
-fn figure_keys_become_names_with_units() {
-    use smoothray::tools::book::person_name;
-    assert_eq!(
-        person_name("smooth_p95_deg"),
-        "smooth 95th percentile, degrees"
-    );
-    assert_eq!(person_name("render_ms"), "render, ms");
-    assert_eq!(person_name("silhouette_per_mille"), "silhouette, ‰");
-    assert_eq!(
-        person_name("moller_trumbore_near_leaks"),
-        "Möller–Trumbore near leaks"
-    );
-    assert_eq!(person_name("triangles"), "triangles");
+fn the_readme_quotes_no_measured_number() {
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let table = readme
+        .split("## The chapters")
+        .nth(1)
+        .and_then(|t| t.split("\n## ").next())
+        .expect("README has a chapter table");
+    let typed: Vec<String> = lint_page(table, None, &[])
+        .into_iter()
+        .filter(|p| p.contains("typed by hand"))
+        .collect();
+    assert!(typed.is_empty(), "{typed:?}");
 }

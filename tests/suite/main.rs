@@ -10,6 +10,7 @@ mod exact;
 mod geometry;
 mod golden;
 mod heap;
+mod lessons;
 mod obj;
 mod ray_path;
 mod reflective;

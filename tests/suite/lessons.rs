@@ -158,20 +158,23 @@ fn binary(name: &str) -> Option<PathBuf> {
     path.exists().then_some(path)
 }
 
-/// Every *Try it* command of every page runs and exits 0, at the small size.
-#[test]
-fn every_try_it_command_runs() {
+/// Every *Try it* command of the pages from `first` to `last` (the contents' order) runs and
+/// exits 0 at the small size. A chapter's bare command is the lessons' tour's own run, which
+/// `tour()` already checked: it is not run twice.
+fn try_it_commands_run(first: usize, last: usize) -> usize {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("try_it");
     std::fs::create_dir_all(&dir).unwrap();
     let mut ran = 0;
-    for (file, text) in summary(&book_dir()).unwrap().into_iter().map(|(_, f)| {
-        (
-            f.clone(),
-            std::fs::read_to_string(book_dir().join(&f)).unwrap(),
-        )
-    }) {
+    let pages = summary(&book_dir()).unwrap();
+    for (_, file) in &pages[first..=last.min(pages.len() - 1)] {
+        let text = std::fs::read_to_string(book_dir().join(file)).unwrap();
         for (i, (bin, mut flags)) in try_it_commands(&text).into_iter().enumerate() {
             let path = binary(&bin).unwrap_or_else(|| panic!("{file}: no binary {bin}"));
+            if flags.is_empty() && CHAPTERS.iter().any(|c| c.name == bin) {
+                assert!(tour().join(format!("{bin}.json")).exists(), "{file}: {bin}");
+                ran += 1;
+                continue;
+            }
             for (flag, value) in SIZE.chunks(2).map(|p| (p[0], p[1])) {
                 if !flags.iter().any(|f| f == flag) {
                     flags.extend([flag.to_owned(), value.to_owned()]);
@@ -195,5 +198,29 @@ fn every_try_it_command_runs() {
             ran += 1;
         }
     }
-    assert!(ran >= CHAPTERS.len(), "only {ran} commands");
+    ran
+}
+
+/// The first half of the book's *Try it* commands (two tests, so the suite's two threads share
+/// them).
+#[test]
+fn every_try_it_command_runs_up_to_chapter_7() {
+    let ran = try_it_commands_run(0, chapter_page(7));
+    assert!(ran >= 7, "only {ran} commands");
+}
+
+#[test]
+fn every_try_it_command_runs_from_chapter_8() {
+    let ran = try_it_commands_run(chapter_page(7) + 1, usize::MAX);
+    assert!(ran >= 4, "only {ran} commands");
+}
+
+/// Where chapter `n`'s page stands in the contents.
+fn chapter_page(n: usize) -> usize {
+    let name = format!("{}.md", CHAPTERS[n - 1].name);
+    summary(&book_dir())
+        .unwrap()
+        .iter()
+        .position(|(_, f)| *f == name)
+        .unwrap_or_else(|| panic!("{name} is not in the contents"))
 }

@@ -207,3 +207,34 @@ pub fn render(scene: &Scene, width: u32, height: u32, samples: u32) -> Framebuff
         pixels,
     }
 }
+
+/// `render` with the radiance of each camera ray given by `radiance` (an exercise's picture:
+/// the scene traced with the learner's function in one step), ray by ray: where `radiance` is
+/// `Scene::trace`, the same pixels as `render`, bit for bit.
+pub fn render_rays(
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    samples: u32,
+    radiance: impl Fn(&Ray) -> Vec3 + Sync,
+) -> Framebuffer {
+    crate::ray_path!();
+    let samples = samples.max(1);
+    let weight = 1.0 / (samples * samples) as f32;
+    let pixels = par_pixels(width, height, "render", |x, y| {
+        let mut sum = Vec3::ZERO;
+        for i in 0..samples {
+            for j in 0..samples {
+                let sx = x as f32 + (j as f32 + 0.5) / samples as f32;
+                let sy = y as f32 + (i as f32 + 0.5) / samples as f32;
+                sum += radiance(&scene.camera.ray(sx, sy, width, height));
+            }
+        }
+        sum * weight
+    });
+    Framebuffer {
+        width,
+        height,
+        pixels,
+    }
+}

@@ -4,7 +4,7 @@
 //! way, leaving the surface as `leave.rs` says. `tile.rs` traces 4 × 4 tiles of camera rays
 //! as packets through the same steps.
 
-use crate::render::leave::{bend_above, clears_the_bend, reflect};
+use crate::render::leave::{bend_above, clears_the_bend};
 use crate::render::material::Phong;
 use crate::render::props::sky;
 use crate::render::scene::{Scene, Shader};
@@ -57,7 +57,7 @@ impl Scene {
     /// What `ray` shows where it meets `hit`: a colour (the sky, or a shader that is not
     /// lit), or a surface point to light and its material.
     #[inline]
-    pub(super) fn surface(&self, ray: &Ray, hit: Option<WorldHit>) -> Seen {
+    pub fn surface(&self, ray: &Ray, hit: Option<WorldHit>) -> Seen {
         crate::ray_path!();
         let Some(hit) = hit else {
             return Seen::Shown(sky(ray.direction));
@@ -80,10 +80,30 @@ impl Scene {
         Seen::Lit(sp, material)
     }
 
+    /// The radiance along camera ray `ray` given what it meets first, `hit`: `trace` with the
+    /// nearest hit found elsewhere (an exercise's own ray test).
+    pub fn trace_from_hit(&self, ray: &Ray, hit: Option<WorldHit>) -> Vec3 {
+        crate::ray_path!();
+        self.radiance_at(ray, 0, hit, &mut PathLog::default())
+    }
+
+    /// The radiance along camera ray `ray` given what it shows, `seen` (from `surface`, then
+    /// changed: an exercise's own barycentrics or shading normal).
+    pub fn trace_from_seen(&self, ray: &Ray, seen: Seen) -> Vec3 {
+        crate::ray_path!();
+        self.radiance_seen(ray, 0, seen, &mut PathLog::default())
+    }
+
     /// `radiance` once the first thing the ray meets is known.
     #[inline]
     fn radiance_at(&self, ray: &Ray, depth: u32, hit: Option<WorldHit>, log: &mut PathLog) -> Vec3 {
         let seen = self.surface(ray, hit);
+        self.radiance_seen(ray, depth, seen, log)
+    }
+
+    /// `radiance` once what the ray shows is known.
+    #[inline]
+    fn radiance_seen(&self, ray: &Ray, depth: u32, seen: Seen, log: &mut PathLog) -> Vec3 {
         let origin = match &seen {
             Seen::Lit(sp, _) => self.shadow_origin(sp),
             Seen::Shown(_) => Vec3::ZERO,
@@ -117,7 +137,7 @@ impl Scene {
         // Past the depth limit the mirror shows nothing: black, not a guess.
         let mut reflected = Vec3::ZERO;
         if depth < self.integrator.max_depth {
-            let r = reflect(d, sp.shading_normal);
+            let r = self.formulas.reflect(d, sp.shading_normal);
             let cos = r.dot(sp.geometric_normal);
             if cos <= 0.0 {
                 log.below_surface += 1;
@@ -245,9 +265,11 @@ impl Scene {
 }
 
 /// What a ray shows where it meets something: a colour already, or a surface point to light.
-#[derive(Clone, Copy)]
-pub(super) enum Seen {
+#[derive(Debug, Clone, Copy)]
+pub enum Seen {
+    /// A colour that is not lit (the sky, chapter 1's face normals).
     Shown(Vec3),
+    /// A surface point, to light with its material.
     Lit(SurfacePoint, Phong),
 }
 

@@ -67,3 +67,36 @@ impl Phong {
     }
     // ANCHOR_END: direct
 }
+
+/// The two formulas of a lit point that an exercise hands in (2: Phong's light, 6: the mirror's
+/// direction): the library's own unless the grader's picture puts the learner's in their place
+/// (`Some`). The library's stay inlined: a render's speed is unchanged.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Formulas {
+    /// In place of `Phong::direct`: `(n, to_light, to_eye, material)`.
+    pub direct: Option<fn(Vec3, Vec3, Vec3, &Phong) -> Vec3>,
+    /// In place of `reflect`: `(direction, normal)`.
+    pub reflect: Option<fn(Vec3, Vec3) -> Vec3>,
+}
+
+impl Formulas {
+    /// Light from one lamp, as `Phong::direct` or the learner's.
+    #[inline]
+    pub fn direct(&self, n: Vec3, to_light: Vec3, to_eye: Vec3, material: &Phong) -> Vec3 {
+        crate::ray_path!();
+        match self.direct {
+            None => material.direct(n, to_light, to_eye),
+            Some(f) => f(n, to_light, to_eye, material),
+        }
+    }
+
+    /// The mirror's direction, as `reflect` or the learner's.
+    #[inline]
+    pub fn reflect(&self, d: Vec3, n: Vec3) -> Vec3 {
+        crate::ray_path!();
+        match self.reflect {
+            None => crate::render::leave::reflect(d, n),
+            Some(f) => f(d, n),
+        }
+    }
+}

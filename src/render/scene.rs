@@ -8,7 +8,7 @@ use crate::geometry::curved;
 use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::Weighting;
 use crate::render::camera::Camera;
-use crate::render::material::Phong;
+use crate::render::material::{Formulas, Phong};
 use crate::render::props::{Checker, PropLooks};
 use crate::render::settings::Integrator;
 use crate::render::surface_point::{world_point, Interpolation, ShadingNormals, SurfacePoint};
@@ -56,6 +56,8 @@ pub struct Scene {
     pub looks: PropLooks,
     /// How paths are followed: depth, offsets, the terminator fix.
     pub integrator: Integrator,
+    /// Phong's light and the mirror's direction (an exercise's picture hands in its own).
+    pub formulas: Formulas,
 }
 
 /// Vertical field of view of the standard camera, in degrees.
@@ -95,6 +97,7 @@ impl Scene {
             material,
             shader: Shader::Phong,
             integrator: Integrator::default(),
+            formulas: Formulas::default(),
             normals: ShadingNormals::Flat,
             world: World::new(mesh).with_props(Props {
                 spheres: Vec::new(),

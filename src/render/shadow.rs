@@ -69,7 +69,10 @@ impl Scene {
             if occluded(i, &s) {
                 continue;
             }
-            color += m.direct(sp.shading_normal, s.to_light, to_eye) * light.intensity;
+            color += self
+                .formulas
+                .direct(sp.shading_normal, s.to_light, to_eye, m)
+                * light.intensity;
         }
         color
     }

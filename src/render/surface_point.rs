@@ -126,10 +126,7 @@ pub fn shading_normal(
         ShadingNormals::Smooth {
             corners,
             interpolation: Interpolation::Barycentric,
-        } => {
-            let [na, nb, nc] = corners[tri];
-            na * bary[0] + nb * bary[1] + nc * bary[2]
-        }
+        } => barycentric_blend(corners[tri], bary),
         ShadingNormals::Smooth {
             corners,
             interpolation: Interpolation::Article,
@@ -147,6 +144,12 @@ pub fn shading_normal(
     blend.try_normalize().unwrap_or(geometric)
 }
 // ANCHOR_END: shading_normal
+
+/// Corner normals `[na, nb, nc]` blended by the barycentric weights: not yet of unit length.
+pub fn barycentric_blend([na, nb, nc]: [Vec3; 3], weights: [f32; 3]) -> Vec3 {
+    crate::ray_path!();
+    na * weights[0] + nb * weights[1] + nc * weights[2]
+}
 
 /// What a surface point lies on.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -250,7 +250,7 @@ impl World {
 
     /// `hit`, or the prop `ray` meets in front of it (before `t_max`; never sphere `skip`).
     /// The mesh wins a tie with the ground: the teapot stands on it.
-    fn nearer_props(
+    pub fn nearer_props(
         &self,
         ray: &Ray,
         hit: Option<WorldHit>,

@@ -7,6 +7,8 @@ mod book;
 mod cli;
 mod curved;
 mod exact;
+mod exercise_cli;
+mod exercises;
 mod geometry;
 mod golden;
 mod heap;

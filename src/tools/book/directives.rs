@@ -11,6 +11,8 @@
 //!   separated, make one figure; `out:` names an image of this run): Figure N.k.
 //! - `{{flip A = label | B = label | caption}}`, `{{slider …}}`, `{{zoom 4 0.82 0.45 | A =
 //!   label | B = label | caption}}`: two images compared, as a numbered figure.
+//! - `{{exercise ex04}}`: the chapter's exercise, its task, command and checks, from the
+//!   grader itself.
 
 use super::lookup::{format, split_digits, Figures};
 use super::widgets::{pair_html, Kind, Pair};
@@ -85,6 +87,11 @@ impl<'a> Page<'a> {
             "listing" => self.listing(&parts),
             "picture" => self.picture(&parts),
             "flip" | "slider" | "zoom" => self.pair(name, &parts),
+            "exercise" => {
+                let e = crate::tools::exercise::find(args.trim())
+                    .ok_or_else(|| Error::new("no such exercise"))?;
+                crate::tools::exercise::describe(e).map_err(Error::new)
+            }
             "#include" => Err(Error::new("write {{listing path:anchor | caption}}")),
             _ => Err(Error::new("not a directive the book knows")),
         }

@@ -162,11 +162,16 @@ pub fn write_book(book: &Path, out: &Path) -> Result<Vec<PathBuf>> {
         let markdown = page.expand(&text)?;
         let mut body = markdown_html(&markdown);
         if let Some(c) = chapter {
-            body.push_str(&format!(
-                "<p class=\"goldens\">This chapter's golden images are checked against this \
-                 run in <a href=\"../report.html#{}\">the report</a>.</p>\n",
-                c.name
-            ));
+            // Before the exercise, which ends the page.
+            let at = body.find("<h2 id=\"exercise\"").unwrap_or(body.len());
+            body.insert_str(
+                at,
+                &format!(
+                    "<p class=\"goldens\">This chapter's golden images are checked against \
+                     this run in <a href=\"../report.html#{}\">the report</a>.</p>\n",
+                    c.name
+                ),
+            );
         }
         let pager = pager(&pages, i);
         let html = format!(

@@ -1,20 +1,28 @@
 //! Analytic tests: cross products, intersection, barycentrics, the teapot's patches, welding.
+//!
+//! Here the triangle: the cross product's winding and length, rays that hit and miss it (one
+//! by one, and through the BVH against brute force), barycentrics, offset origins, the
+//! four-wide test and the f64 re-check of an edge (this file's saved proptest cases are filed
+//! under its name). One part a file besides:
+//!
+//! - `teapot.rs`: the teapot's patches and mesh (limit area, extents, poles, outward faces,
+//!   welded seams, exact normals, quarters and bounds of its patches);
+//! - `shapes.rs`: the procedural shapes, closed and outward, with their exact normals.
+
+mod shapes;
+mod teapot;
 
 use glam::{Vec3, Vec4};
 use proptest::prelude::*;
-use smoothray::chapters::ch01_cross_product::inward_faces;
 use smoothray::geometry::mesh::Mesh;
 use smoothray::geometry::normals::{face_normal, face_normal_written_out};
-use smoothray::geometry::shapes;
-use smoothray::geometry::teapot::{teapot, teapot_patches};
+use smoothray::geometry::teapot::teapot;
 use smoothray::trace::bvh::Bvh;
 use smoothray::trace::ray::{offset_ray_origin, Ray};
 use smoothray::trace::triangle::TriangleTest;
 use smoothray::trace::triangle::{
     intersect_moller_trumbore, intersect_watertight, intersect_watertight4, WatertightRay,
 };
-use smoothray::trace::world::World;
-use std::collections::HashMap;
 
 #[test]
 fn cross_product_follows_the_winding_and_measures_twice_the_area() {
@@ -126,203 +134,6 @@ fn the_bvh_finds_what_brute_force_finds() {
 }
 
 #[test]
-fn the_teapot_has_32_patches_and_converges_to_its_limit_area() {
-    assert_eq!(teapot_patches().len(), 32);
-    let limit = teapot(1).unwrap().surface.exact_area().unwrap();
-    let errors: Vec<f64> = [2, 4, 8, 16]
-        .iter()
-        .map(|&n| ((teapot(n).unwrap().surface_area() - limit) / limit).abs())
-        .collect();
-    assert!(
-        errors[2] < 0.01,
-        "tessellation 8 is {:.3}% off the limit area",
-        errors[2] * 100.0
-    );
-    for k in 1..errors.len() {
-        // Chordal error is second order: halving the step should cut it by about 4.
-        assert!(
-            errors[k] < errors[k - 1] / 3.0,
-            "area error does not converge: {errors:?}"
-        );
-    }
-}
-
-#[test]
-fn the_teapot_has_the_original_extents() {
-    let e = teapot(16).unwrap().bounds().extent();
-    let mut sorted = e.to_array();
-    sorted.sort_by(f32::total_cmp);
-    for (got, want) in sorted.iter().zip([3.15f32, 4.0, 6.434]) {
-        assert!(
-            (got - want).abs() < 2e-3,
-            "extent {e} against 6.434 x 4.0 x 3.15"
-        );
-    }
-}
-
-#[test]
-fn the_teapot_poles_give_defined_normals_and_no_zero_area_triangles() {
-    for n in [1, 2, 8] {
-        let mesh = teapot(n).unwrap();
-        // At n = 1 the spout lip (patches 19, 20) also flattens into a line: 4 more triangles.
-        let flattened_lip = if n == 1 { 4 } else { 0 };
-        let normals = mesh.true_normals.as_ref().unwrap();
-        assert!(normals
-            .iter()
-            .all(|n| n.is_finite() && (n.length() - 1.0).abs() < 1e-4));
-        // Lid top and bottom centre: 4 patches each, one collapsed triangle per quad along the pole.
-        assert_eq!(
-            mesh.dropped_degenerate,
-            8 * n as usize + flattened_lip,
-            "tessellation {n}"
-        );
-        let top = mesh
-            .positions
-            .iter()
-            .position(|p| (*p - Vec3::new(0.0, 3.15, 0.0)).length() < 1e-6)
-            .unwrap();
-        let bottom = mesh
-            .positions
-            .iter()
-            .position(|p| p.length() < 1e-6)
-            .unwrap();
-        assert!(
-            normals[top].dot(Vec3::Y) > 0.9999,
-            "lid top normal {}",
-            normals[top]
-        );
-        assert!(
-            normals[bottom].dot(-Vec3::Y) > 0.9999,
-            "bottom normal {}",
-            normals[bottom]
-        );
-    }
-}
-
-#[test]
-fn teapot_faces_point_outward() {
-    let mesh = teapot(8).unwrap();
-    let mesh = World::new(mesh);
-    assert_eq!(inward_faces(&mesh).0, 0);
-    let (mesh, _) = mesh.into_parts();
-    // Independently of the patch normals: the body's faces (patches 5-12) point away from the axis.
-    let smoothray::geometry::surface::Surface::Patches { triangle_patch, .. } = &mesh.surface
-    else {
-        panic!()
-    };
-    let axis_faces = (0..mesh.triangles.len()).filter(|&i| {
-        let [a, b, c] = mesh.corners(i);
-        let centre = (a + b + c) / 3.0;
-        let radial = Vec3::new(centre.x, 0.0, centre.z);
-        (4..12).contains(&triangle_patch[i]) && face_normal(a, b, c).dot(radial) <= 0.0
-    });
-    assert_eq!(axis_faces.count(), 0, "body faces pointing at the axis");
-}
-
-/// Welding: on a closed mesh every edge is shared by exactly two triangles, in opposite order.
-fn assert_closed_and_consistent(mesh: &Mesh) {
-    let mut edges: HashMap<(u32, u32), i32> = HashMap::new();
-    for t in &mesh.triangles {
-        for k in 0..3 {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
-            *edges.entry((a.min(b), a.max(b))).or_default() += if a < b { 1 } else { -1 };
-        }
-    }
-    let open = edges.values().filter(|&&v| v != 0).count();
-    assert_eq!(
-        open, 0,
-        "{}: {open} edges not shared by two opposite half-edges",
-        mesh.name
-    );
-}
-
-#[test]
-fn procedural_meshes_are_closed_and_outward() {
-    for mesh in [
-        shapes::uv_sphere(4).unwrap(),
-        shapes::icosphere(2).unwrap(),
-        shapes::torus(4).unwrap(),
-        shapes::cube(3).unwrap(),
-    ] {
-        assert_closed_and_consistent(&mesh);
-        assert_eq!(
-            inward_faces(&World::new(mesh.clone())).0,
-            0,
-            "{}",
-            mesh.name
-        );
-        let reversed = Mesh {
-            triangles: mesh.triangles.iter().map(|t| [t[0], t[2], t[1]]).collect(),
-            ..mesh.clone()
-        };
-        assert_eq!(
-            inward_faces(&World::new(reversed)).0,
-            mesh.triangles.len(),
-            "{} reversed",
-            mesh.name
-        );
-    }
-}
-
-#[test]
-fn the_teapot_body_is_welded_across_patch_seams() {
-    // The body (patches 5-12) is a surface of revolution split in 8 patches: after welding,
-    // its only open edges are its top and bottom circles (4 patches x n edges each).
-    let mesh = teapot(4).unwrap();
-    let smoothray::geometry::surface::Surface::Patches { triangle_patch, .. } = &mesh.surface
-    else {
-        panic!()
-    };
-    let mut edges: HashMap<(u32, u32), usize> = HashMap::new();
-    for (t, &p) in mesh.triangles.iter().zip(triangle_patch) {
-        if (4..12).contains(&p) {
-            for k in 0..3 {
-                let (a, b) = (t[k], t[(k + 1) % 3]);
-                *edges.entry((a.min(b), a.max(b))).or_default() += 1;
-            }
-        }
-    }
-    let open = edges.values().filter(|&&c| c == 1).count();
-    assert_eq!(open, 2 * 4 * 4, "open body edges after welding");
-}
-
-#[test]
-fn sphere_true_normals_are_radial() {
-    let mesh = shapes::uv_sphere(6).unwrap();
-    for (p, n) in mesh
-        .positions
-        .iter()
-        .zip(mesh.true_normals.as_ref().unwrap())
-    {
-        assert!((*p - *n).length() < 1e-6);
-    }
-    let at = mesh
-        .surface
-        .normal_at(0, [0.2, 0.3, 0.5], Vec3::new(0.0, 2.0, 0.0))
-        .unwrap();
-    assert_eq!(at, Vec3::Y);
-}
-
-#[test]
-fn teapot_exact_normal_at_a_corner_is_the_vertex_normal() {
-    let mesh = teapot(4).unwrap();
-    let truth = mesh.true_normals.as_ref().unwrap();
-    for t in (0..mesh.triangles.len()).step_by(7) {
-        for k in 0..3 {
-            let mut b = [0.0; 3];
-            b[k] = 1.0;
-            let n = mesh.surface.normal_at(t, b, Vec3::ZERO).unwrap();
-            let v = mesh.triangles[t][k] as usize;
-            assert!(
-                n.dot(truth[v]) > 0.9999,
-                "triangle {t} corner {k}: {n} vs {}",
-                truth[v]
-            );
-        }
-    }
-}
-
-#[test]
 fn offset_origins_leave_the_surface_at_any_magnitude() {
     // A ray leaving a triangle from its own hit point must not hit the triangle again.
     for scale in [1e-3f32, 1.0, 1e3, 1e5] {
@@ -426,89 +237,4 @@ fn an_edge_function_that_rounds_to_zero_is_decided_once() {
     assert_eq!(hits.len(), 1, "triangles hit: {hits:?}");
     let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
     assert_eq!(bvh.count_hits(&ray), 1);
-}
-
-/// The torus's exact normal is the parametric one, ∂S/∂u × ∂S/∂v, at any point of the surface
-/// (not only at the vertices where the mesh samples it).
-#[test]
-fn the_torus_exact_normal_is_the_parametric_normal() {
-    let mesh = shapes::torus(4).unwrap();
-    let (major, minor) = (1.0f64, 0.4f64);
-    for i in 0..37 {
-        for j in 0..23 {
-            let (u, v) = (0.17 * i as f64, 0.29 * j as f64);
-            let ring = glam::DVec3::new(u.cos(), 0.0, u.sin());
-            let p = ring * (major + minor * v.cos()) + glam::DVec3::Y * minor * v.sin();
-            // Partial derivatives of S(u, v) = (R + r cos v)·ring(u) + r sin v·y.
-            let du = glam::DVec3::new(-u.sin(), 0.0, u.cos()) * (major + minor * v.cos());
-            let dv = ring * (-minor * v.sin()) + glam::DVec3::Y * minor * v.cos();
-            let truth = dv.cross(du).normalize().as_vec3();
-            let n = mesh
-                .surface
-                .normal_at(0, [1.0, 0.0, 0.0], p.as_vec3())
-                .unwrap();
-            let off = smoothray::measure::stats::angle_deg(n, truth);
-            assert!(off < 1e-3, "at u = {u}, v = {v}: {off} degrees off");
-        }
-    }
-    // And at the vertices, where the mesh recorded the exact normal itself.
-    let truth = mesh.true_normals.as_ref().unwrap();
-    for (p, t) in mesh.positions.iter().zip(truth) {
-        let n = mesh.surface.normal_at(0, [1.0, 0.0, 0.0], *p).unwrap();
-        assert!(smoothray::measure::stats::angle_deg(n, *t) < 1e-3);
-    }
-}
-
-/// A patch's quarters, split once at ½, are its restrictions to the four quarter squares.
-#[test]
-fn a_patchs_quarters_are_its_restrictions() {
-    let patch = teapot_patches()[13];
-    let halves = [[0.0, 0.5], [0.5, 1.0]];
-    let expected = [
-        patch.sub_patch(halves[0], halves[0]),
-        patch.sub_patch(halves[0], halves[1]),
-        patch.sub_patch(halves[1], halves[0]),
-        patch.sub_patch(halves[1], halves[1]),
-    ];
-    for (q, e) in patch.quarters().iter().zip(&expected) {
-        for (row, erow) in q.points.iter().zip(&e.points) {
-            for (p, ep) in row.iter().zip(erow) {
-                assert!((*p - *ep).length() < 1e-12, "{p} against {ep}");
-            }
-        }
-        // And each quarter evaluates to the patch at the matching parameters.
-        let (a, _, _) = q.evaluate(0.3, 0.7);
-        assert!(a.is_finite());
-    }
-    let (p, _, _) = patch.quarters()[3].evaluate(0.5, 0.5);
-    let (w, _, _) = patch.evaluate(0.75, 0.75);
-    assert!((p - w).length() < 1e-12);
-}
-
-/// The exact bounds of a patch surface are its own, whichever set was asked before: they are
-/// kept for the last set only, and a set moved by one unit has bounds moved by one unit.
-#[test]
-fn patch_bounds_belong_to_their_own_patches() {
-    use smoothray::geometry::surface::Surface;
-    use std::sync::Arc;
-    let surface = |patches| Surface::Patches {
-        patches,
-        triangle_patch: Vec::new(),
-        corner_uv: Vec::new(),
-    };
-    let teapot = surface(teapot_patches());
-    let mut moved = teapot_patches().as_ref().clone();
-    for patch in &mut moved {
-        patch.points = patch.points.map(|row| row.map(|p| p + glam::DVec3::X));
-    }
-    let moved = surface(Arc::new(moved));
-    let first = teapot.exact_bounds().unwrap();
-    let shifted = moved.exact_bounds().unwrap();
-    assert_eq!(
-        shifted.min - first.min,
-        Vec3::X,
-        "{first:?} and {shifted:?}"
-    );
-    assert_eq!(teapot.exact_bounds().unwrap(), first);
-    assert!(first.min.y < 0.5 && first.max.y > 3.0, "{first:?}");
 }

@@ -8,6 +8,7 @@ mod cli;
 mod curved;
 mod exact;
 mod exercise_cli;
+mod exercise_hints;
 mod exercises;
 mod geometry;
 mod golden;

@@ -1,15 +1,21 @@
-//! The house rules, checked so they hold after the next feature: small files, layers that
-//! import only the layers above them in `lib.rs`'s list, and no import cycle between files.
-//! The source is read as text: imports are the `crate::…`, `super::…` and `self::…` paths
-//! outside comments, resolved to the file of the longest module they name. A parent module
-//! naming its own children by a bare path (`sah::TRAVERSAL_COST` in `bvh/mod.rs`) is not
-//! counted: a folder's `mod.rs` declares its children and holds what they share.
+//! The house rules, checked so they hold after the next feature: small files (the library's
+//! and the tests'), layers that import only the layers above them in `lib.rs`'s list, and no
+//! import cycle between files. The source is read as text: imports are the `crate::…`,
+//! `super::…` and `self::…` paths outside comments, resolved to the file of the longest module
+//! they name. A parent module naming its own children by a bare path (`sah::TRAVERSAL_COST` in
+//! `bvh/mod.rs`) is not counted: a folder's `mod.rs` declares its children and holds what they
+//! share.
+//!
+//! How imports are read is in `imports.rs`; the rules themselves, and their checks, are here.
 
-use std::collections::{BTreeMap, BTreeSet};
+mod imports;
+
+use imports::{cycles, file_graph, layers};
+use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
-/// The most lines a source file may have: past about 300 a file is usually two ideas
-/// (STYLE.md); 400 leaves room to finish one.
+/// The most lines a source file may have, the library's or a test's: past about 300 a file is
+/// usually two ideas (STYLE.md); 400 leaves room to finish one.
 const MAX_LINES: usize = 400;
 
 /// One source file of the library: its module path (`["trace", "bvh", "traverse"]`), the
@@ -70,231 +76,36 @@ fn collect_rs(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
-/// The code of `text` without `//` comments (doc comments name paths in prose) and without
-/// string literals' contents (raw strings are not handled: the library has none).
-fn code_only(text: &str) -> String {
-    let mut out = String::new();
-    for line in text.lines() {
-        let mut in_string = false;
-        let mut prev = ' ';
-        let mut chars = line.chars().peekable();
-        while let Some(c) = chars.next() {
-            if in_string {
-                if c == '"' && prev != '\\' {
-                    in_string = false;
-                    out.push('"');
-                }
-                prev = if prev == '\\' && c == '\\' { ' ' } else { c };
-                continue;
-            }
-            if c == '/' && chars.peek() == Some(&'/') {
-                break;
-            }
-            // A quote as a character literal (`'"'`) opens no string.
-            if c == '\'' && chars.peek() == Some(&'"') {
-                out.push(c);
-                out.push(chars.next().unwrap());
-                prev = '"';
-                continue;
-            }
-            if c == '"' {
-                in_string = true;
-            }
-            out.push(c);
-            prev = c;
-        }
-        out.push('\n');
-    }
-    out
-}
-
-/// Every module path `file` imports or names: `crate::a::b::{c::D, e}` gives `a::b::c::D` and
-/// `a::b::e`; `super::` and `self::` are resolved against the file's own module.
-fn imported_paths(file: &SourceFile) -> Vec<Vec<String>> {
-    let code = code_only(&file.text);
-    let bytes: Vec<char> = code.chars().collect();
+/// Every `.rs` file below `tests/`, each by its path from the crate's root
+/// (`tests/suite/cli.rs`), with its text.
+fn test_files() -> Vec<(PathBuf, String)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut paths = Vec::new();
-    let mut i = 0;
-    while i < bytes.len() {
-        let starts_word = i == 0 || !(bytes[i - 1].is_alphanumeric() || bytes[i - 1] == '_');
-        let rest: String = bytes[i..bytes.len().min(i + 7)].iter().collect();
-        let root = if !starts_word {
-            None
-        } else if rest.starts_with("crate::") {
-            Some((Vec::new(), 7))
-        } else if rest.starts_with("super::") {
-            let mut m = file.module.clone();
-            m.pop();
-            let mut skip = 7;
-            // `super::super::`
-            while bytes[i + skip..]
-                .iter()
-                .collect::<String>()
-                .starts_with("super::")
-            {
-                m.pop();
-                skip += 7;
-            }
-            Some((m, skip))
-        } else if rest.starts_with("self::") {
-            Some((file.module.clone(), 6))
-        } else {
-            None
-        };
-        match root {
-            Some((prefix, skip)) => {
-                let (found, end) = parse_tree(&bytes, i + skip, prefix);
-                paths.extend(found);
-                i = end.max(i + 1);
-            }
-            None => i += 1,
-        }
-    }
+    collect_rs(&root.join("tests"), &mut paths);
+    paths.sort();
     paths
-}
-
-/// Parses `a::b::{c, d::e}` from `at`, each leaf path prefixed by `prefix`.
-fn parse_tree(s: &[char], mut at: usize, mut prefix: Vec<String>) -> (Vec<Vec<String>>, usize) {
-    loop {
-        if s.get(at) == Some(&'{') {
-            let mut out = Vec::new();
-            at += 1;
-            loop {
-                while s.get(at).is_some_and(|c| c.is_whitespace() || *c == ',') {
-                    at += 1;
-                }
-                match s.get(at) {
-                    Some('}') | None => return (out, at + 1),
-                    _ => {}
-                }
-                let (inner, end) = parse_tree(s, at, prefix.clone());
-                out.extend(inner);
-                at = end;
-            }
-        }
-        let start = at;
-        while s.get(at).is_some_and(|c| c.is_alphanumeric() || *c == '_') {
-            at += 1;
-        }
-        if at == start {
-            return (vec![prefix], at);
-        }
-        prefix.push(s[start..at].iter().collect());
-        if s.get(at) == Some(&':') && s.get(at + 1) == Some(&':') {
-            at += 2;
-        } else {
-            return (vec![prefix], at);
-        }
-    }
-}
-
-/// The import graph between files: for each file, the files whose modules it names (by the
-/// longest module prefix of each path), itself left out.
-fn file_graph(files: &[SourceFile]) -> Vec<BTreeSet<usize>> {
-    let by_module: BTreeMap<&[String], usize> = files
-        .iter()
-        .enumerate()
-        .map(|(k, f)| (f.module.as_slice(), k))
-        .collect();
-    files
-        .iter()
-        .enumerate()
-        .map(|(k, f)| {
-            let mut to = BTreeSet::new();
-            for path in imported_paths(f) {
-                let target = (0..=path.len())
-                    .rev()
-                    .find_map(|n| by_module.get(&path[..n]).copied());
-                if let Some(t) = target.filter(|&t| t != k && !files[t].module.is_empty()) {
-                    to.insert(t);
-                }
-            }
-            to
+        .into_iter()
+        .map(|path| {
+            let text = std::fs::read_to_string(&path).unwrap();
+            (path.strip_prefix(root).unwrap().to_path_buf(), text)
         })
         .collect()
 }
 
-/// The layers in the order `lib.rs` lists them (`//! - [`name`]: …`), checked against its
-/// `pub mod` lines so the list cannot drift from the crate.
-fn layers(lib: &str) -> Vec<String> {
-    let listed: Vec<String> = lib
-        .lines()
-        .filter_map(|l| l.strip_prefix("//! - [`"))
-        .filter_map(|l| l.split('`').next())
-        .map(str::to_owned)
-        .collect();
-    let mut declared: Vec<String> = lib
-        .lines()
-        .filter_map(|l| l.strip_prefix("pub mod "))
-        .map(|l| l.trim_end_matches(';').to_owned())
-        .collect();
-    let mut sorted = listed.clone();
-    sorted.sort();
-    declared.sort();
-    assert_eq!(
-        sorted, declared,
-        "lib.rs lists other layers than it declares"
-    );
-    listed
+/// The size rule, for any file: a line saying so when `text` has more than `MAX_LINES` lines,
+/// naming the file by `path` and saying how to split it.
+fn too_long(path: &str, text: &str, split_by: &str) -> Option<String> {
+    let lines = text.lines().count();
+    (lines > MAX_LINES)
+        .then(|| format!("{path} has {lines} lines (at most {MAX_LINES}: split it by {split_by})"))
 }
 
-/// Strongly connected components (Tarjan), each as its files, for those of two or more.
-fn cycles(graph: &[BTreeSet<usize>]) -> Vec<Vec<usize>> {
-    struct State<'g> {
-        graph: &'g [BTreeSet<usize>],
-        index: Vec<Option<usize>>,
-        low: Vec<usize>,
-        on_stack: Vec<bool>,
-        stack: Vec<usize>,
-        next: usize,
-        out: Vec<Vec<usize>>,
-    }
-    fn visit(s: &mut State, v: usize) {
-        s.index[v] = Some(s.next);
-        s.low[v] = s.next;
-        s.next += 1;
-        s.stack.push(v);
-        s.on_stack[v] = true;
-        for &w in s.graph[v].iter() {
-            match s.index[w] {
-                None => {
-                    visit(s, w);
-                    s.low[v] = s.low[v].min(s.low[w]);
-                }
-                Some(iw) if s.on_stack[w] => s.low[v] = s.low[v].min(iw),
-                _ => {}
-            }
-        }
-        if Some(s.low[v]) == s.index[v] {
-            let mut component = Vec::new();
-            while let Some(w) = s.stack.pop() {
-                s.on_stack[w] = false;
-                component.push(w);
-                if w == v {
-                    break;
-                }
-            }
-            if component.len() > 1 {
-                s.out.push(component);
-            }
-        }
-    }
-    let n = graph.len();
-    let mut s = State {
-        graph,
-        index: vec![None; n],
-        low: vec![0; n],
-        on_stack: vec![false; n],
-        stack: Vec::new(),
-        next: 0,
-        out: Vec::new(),
-    };
-    for v in 0..n {
-        if s.index[v].is_none() {
-            visit(&mut s, v);
-        }
-    }
-    s.out
+/// The test files in `files` that break the size rule, one line each.
+fn long_test_files(files: &[(PathBuf, String)]) -> Vec<String> {
+    files
+        .iter()
+        .filter_map(|(path, text)| too_long(&path.display().to_string(), text, "what it checks"))
+        .collect()
 }
 
 /// What breaks the rules in `files`, one line each.
@@ -302,13 +113,8 @@ fn violations(files: &[SourceFile]) -> Vec<String> {
     let mut found = Vec::new();
     // Small files.
     for f in files {
-        let lines = f.text.lines().count();
-        if lines > MAX_LINES {
-            found.push(format!(
-                "src/{} has {lines} lines (at most {MAX_LINES}: split it by idea)",
-                f.path.display()
-            ));
-        }
+        let path = format!("src/{}", f.path.display());
+        found.extend(too_long(&path, &f.text, "idea"));
     }
     // Layers import only the layers above them.
     let lib = files.iter().find(|f| f.module.is_empty()).expect("lib.rs");
@@ -358,6 +164,18 @@ fn violations(files: &[SourceFile]) -> Vec<String> {
 fn the_library_keeps_the_house_rules() {
     let files = library();
     let found = violations(&files);
+    assert!(found.is_empty(), "\n{}", found.join("\n"));
+}
+
+/// The tests keep the library's size rule: no file below `tests/` over `MAX_LINES`.
+#[test]
+fn the_tests_keep_the_size_rule() {
+    let files = test_files();
+    // The walk reaches the suite's root and the folders below it.
+    for file in ["tests/suite/main.rs", "tests/suite/structure/imports.rs"] {
+        assert!(files.iter().any(|(p, _)| p == Path::new(file)), "{file}");
+    }
+    let found = long_test_files(&files);
     assert!(found.is_empty(), "\n{}", found.join("\n"));
 }
 
@@ -436,5 +254,17 @@ fn each_house_rule_catches_its_breach() {
         v.iter()
             .any(|l| l.contains("geometry/mesh.rs has 401 lines")),
         "{v:?}"
+    );
+
+    // A test file too, named by its path from the crate's root: one line over the most is
+    // caught, and a file of exactly the most is not.
+    let test = |path: &str, lines: usize| (PathBuf::from(path), "#[test]\n".repeat(lines));
+    let v = long_test_files(&[
+        test("tests/suite/short.rs", MAX_LINES),
+        test("tests/suite/cli/long.rs", MAX_LINES + 1),
+    ]);
+    assert_eq!(
+        v,
+        ["tests/suite/cli/long.rs has 401 lines (at most 400: split it by what it checks)"]
     );
 }

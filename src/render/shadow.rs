@@ -123,7 +123,8 @@ impl Scene {
             }
             _ => sp.position,
         };
-        // Hanika's point is a blend of exact-ish terms; bound it like the hit itself.
+        // The hit's bound (γ₇ of its barycentric sum) is spent on the hit itself; the lift adds
+        // its own rounding, γ₃ of its size (a product and two sums a coordinate), so both count.
         self.integrator.offset.apply(
             p,
             sp.geometric_normal,

@@ -15,6 +15,7 @@ mod golden;
 mod heap;
 mod lessons;
 mod obj;
+mod pins;
 mod ray_path;
 mod reflective;
 mod smooth;

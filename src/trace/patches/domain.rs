@@ -124,21 +124,22 @@ impl Ray64 {
         }
     }
 
-    /// The entry distance into the stored box `b` if the ray meets it within `[t_min, t_max]`
-    /// (never later than the true entry).
+    /// Whether the ray meets the stored box `b` within `[t_min, t_max]`: the entry is moved
+    /// earlier by `ENTRY_SLACK` and the exit later by `FAR_WIDENING`, so that no rounding of
+    /// the f32 test culls a box the ray meets. (Only the answer is used: the whole surface's
+    /// box is tested before the patches are ordered by their own entries, `enters4`.)
     #[inline]
-    pub(super) fn enters32(&self, b: &Box32, t_min: f64, t_max: f64) -> Option<f64> {
+    pub(super) fn meets32(&self, b: &Box32, t_min: f64, t_max: f64) -> bool {
         crate::ray_path!();
         if self.axis_parallel {
-            return self.enters(&b.bounds(), t_min, t_max);
+            return self.enters(&b.bounds(), t_min, t_max).is_some();
         }
         let t0 = (b.min - self.origin32) * self.inverse32;
         let t1 = (b.max - self.origin32) * self.inverse32;
         let near = t0.min(t1).max_element();
         let far = t0.max(t1).min_element() * FAR_WIDENING;
         let (near, far) = (near as f64 * (1.0 - ENTRY_SLACK), far as f64);
-        let (near, far) = (near.max(t_min), far.min(t_max));
-        (near <= far).then_some(near)
+        near.max(t_min) <= far.min(t_max)
     }
 
     /// The entry distances into the four boxes of `b` (infinite where the ray does not meet a

@@ -28,9 +28,8 @@ const NODES: usize = (4usize.pow(LEVELS + 1) - 1) / 3;
 /// Inner nodes per patch (1 + 4 + … + 4³), each holding its four children's boxes.
 const INNER: usize = (4usize.pow(LEVELS) - 1) / 3;
 /// Further levels a leaf is split into when its Newton solve cannot be trusted. The finest
-/// pieces try Newton from nine starts, so depth buys little: on 834,816 rays grazing every
-/// patch at 0.1° to 3°, one level returned a root later than the best of 1, 2 and 4 levels
-/// 78 times, four levels 134 times; one level is also the fastest.
+/// pieces try Newton from nine starts, so depth buys little, and one level is the fastest
+/// (grazing rays counted for each depth: see the performance notes (book/src/performance.md, "What the code's comments measured")).
 const EXTRA_LEVELS: u32 = 1;
 /// Patches per group of the top level: one SIMD test of their four boxes.
 const GROUP: usize = 4;
@@ -297,7 +296,9 @@ impl ExactPatches {
         crate::ray_path!();
         let ray = Ray64::new(ray);
         self.patches.first()?;
-        ray.enters32(&self.all, t_min, t_max)?;
+        if !ray.meets32(&self.all, t_min, t_max) {
+            return None;
+        }
         // Patches nearest first, by where the ray enters their hulls.
         // On the stack for up to 32 patches (the teapot's): no allocation per ray.
         let mut on_stack = [(f64::INFINITY, 0u32); 32];

@@ -39,7 +39,7 @@ enum Verb {
     Check {
         /// The exercise: ex04 or ex04_barycentric.
         exercise: String,
-        /// Grade this file instead of book/exercises/<exercise>.rs (a student's submission).
+        /// Grade this file instead of `book/exercises/EXERCISE.rs` (a student's submission).
         #[arg(long)]
         file: Option<PathBuf>,
     },

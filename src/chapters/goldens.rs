@@ -63,12 +63,11 @@ pub fn all() -> Vec<&'static Golden> {
 }
 
 /// Rendering is deterministic, so on this platform every golden matches exactly. The tolerance
-/// is for other platforms (another libm, FMA contraction). It was bounded by re-rendering every
-/// golden scene with the camera and lights moved by 1e-5 of the scene size, a stand-in for
-/// rounding differences that flips a few silhouette and shadow-edge pixels. Worst measured
-/// (ch02): SSIM 0.99970, RMS 0.00092, 0.098% of pixels changed; mean FLIP at most 0.00044
-/// (ch09_leaks). The limits sit at about 3× that; the golden tests re-measure it on every
-/// golden and check that a moved light or flipped faces fail by a wide margin.
+/// is for other platforms (another libm, FMA contraction), bounded by re-rendering every
+/// golden scene with the camera and lights nudged (a stand-in for rounding differences) and
+/// set at a few times the worst difference that made (the figures: see the performance notes (book/src/performance.md, "What the code's comments measured"));
+/// the golden tests re-measure it on every golden and check that a moved light or flipped
+/// faces fail by a wide margin.
 pub const TOLERANCE: Tolerance = Tolerance {
     min_ssim: 0.999,
     max_rms: 0.003,
@@ -77,9 +76,8 @@ pub const TOLERANCE: Tolerance = Tolerance {
 };
 
 /// Heatmaps (chapter 4) trace one ray per pixel and have hard, high-contrast edges: a flipped
-/// silhouette pixel costs up to 200 levels where an antialiased render's costs ~30. Bounded the
-/// same way (1e-5 nudge): SSIM 0.99959, RMS 0.00355, 0.057% of pixels changed, mean FLIP
-/// 0.0012; limits at ~3×.
+/// silhouette pixel costs far more than an antialiased render's. Bounded the same way (the
+/// figures: see the performance notes (book/src/performance.md, "What the code's comments measured")).
 pub const HEATMAP_TOLERANCE: Tolerance = Tolerance {
     min_ssim: 0.9985,
     max_rms: 0.011,

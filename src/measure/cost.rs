@@ -117,8 +117,8 @@ pub fn peak_memory_bytes() -> Option<u64> {
 
 /// Median ns per evaluation of a hit's normals (the face's and the shading normal) over a
 /// fixed interior point of up to 4096 triangles, as the criterion bench `normals` measures it
-/// (one thread, `batches` of about 10⁵ evaluations: 1-3 ms each, a thousand times the
-/// clock's resolution). Chapter 7 times some 120 points, as many batches as renders.
+/// (one thread, `batches` of about 10⁵ evaluations, each long against the clock's resolution).
+/// Chapter 7 times every point of its sweep, as many batches as renders.
 pub fn ns_per_normal(mesh: &Mesh, normals: &ShadingNormals, batches: usize) -> f64 {
     let hits = sample_hits(mesh, 4096);
     let rounds = (100_000 / hits.len()).max(1);

@@ -29,7 +29,7 @@ impl Framebuffer {
 }
 
 /// The 8-bit sRGB image of row-major `pixels`, each's linear colour `linear(pixel)`: encoded
-/// in parallel over rows (three `powf` a pixel, 30 ms at 800 × 600 on one thread).
+/// in parallel over rows, as three `powf` a pixel add up on a large image.
 pub fn encode_image<T: Sync>(
     width: u32,
     height: u32,

@@ -68,15 +68,20 @@ impl Phong {
     // ANCHOR_END: direct
 }
 
+/// Phong's light from one lamp: `(n, to_light, to_eye, material)`, as `Phong::direct`.
+pub type DirectFn = fn(Vec3, Vec3, Vec3, &Phong) -> Vec3;
+/// The mirror's direction: `(direction, normal)`, as `reflect`.
+pub type ReflectFn = fn(Vec3, Vec3) -> Vec3;
+
 /// The two formulas of a lit point that an exercise hands in (2: Phong's light, 6: the mirror's
 /// direction): the library's own unless the grader's picture puts the learner's in their place
 /// (`Some`). The library's stay inlined: a render's speed is unchanged.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Formulas {
     /// In place of `Phong::direct`: `(n, to_light, to_eye, material)`.
-    pub direct: Option<fn(Vec3, Vec3, Vec3, &Phong) -> Vec3>,
+    pub direct: Option<DirectFn>,
     /// In place of `reflect`: `(direction, normal)`.
-    pub reflect: Option<fn(Vec3, Vec3) -> Vec3>,
+    pub reflect: Option<ReflectFn>,
 }
 
 impl Formulas {

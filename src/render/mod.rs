@@ -7,9 +7,11 @@
 //! - [`integrator`]: the radiance along a ray: nearest hit, direct light, mirror recursion.
 //! - [`tile`]: camera rays traced as 4 × 4 packets through the same steps, bit for bit.
 //! - [`shadow`]: shadow rays and direct light: where they start, what blocks them.
-//! - [`leave`]: where secondary rays leave a surface: offsets, bent reflections, Hanika's point.
-//! - [`surface_point`]: a hit made a surface point with two normals, and where rays leave it.
-//! - [`material`]: Phong's model with a mirror reflectance, and the mirror's direction.
+//! - [`leave`]: where secondary rays leave a surface and which way: offsets, the mirror's
+//!   direction and its bend, Hanika's point.
+//! - [`surface_point`]: a hit made a surface point with two normals (geometric and shading).
+//! - [`material`]: Phong's model with a mirror reflectance, and the formulas an exercise may
+//!   hand in (Phong's light, the mirror's direction).
 //! - [`props`]: the sphere props, the checkered ground, the sky.
 
 pub mod camera;

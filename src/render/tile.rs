@@ -107,8 +107,8 @@ impl Scene {
         }
         // Shadow rays leaving different primitives start from a patch of surface which, on a
         // fine mesh, overlaps many small leaves: bounded together, the packet would enter all
-        // of them (17.6 leaves per packet against 0.73 per ray on the teapot at n = 64, twice
-        // as slow as single rays). Rays leaving one triangle, sphere or the ground share a walk.
+        // of them (slower than single rays: see the performance notes). Rays leaving one
+        // triangle, sphere or the ground share a walk.
         let mut lit = surfaces.as_flattened().iter().filter_map(|s| match s {
             Seen::Lit(sp, _) => Some(sp.prim),
             Seen::Shown(_) => None,

@@ -88,11 +88,10 @@ impl Checksum {
 
 /// Sums `tile(x0..x1, y0..y1, sum)` over the image's 16 × 16 tiles, in parallel over bands
 /// of 16 rows. One job per band, walked tile by tile, is the shape Embree's benchmark uses:
-/// neighbouring tiles share most of their path through the tree, so a band keeps it in cache
-/// (measured 5-9% faster on 2 threads than handing out single tiles). Each thread takes the
-/// next band in order, as the Embree side does, so the threads work on neighbouring bands
-/// (rayon's splitting gave them opposite halves of the image: at 10⁶ triangles single rays
-/// ran 15.3–21.3 Mrays/s over 16 rounds, then 20.4–21.0 over 4). Bands are summed in order,
+/// neighbouring tiles share most of their path through the tree, so a band keeps it in cache.
+/// Each thread takes the next band in order, as the Embree side does, so the threads work on
+/// neighbouring bands (rayon's splitting gave them opposite halves of the image, and the rate
+/// varied; both measured: see the performance notes (book/src/performance.md, "What the code's comments measured")). Bands are summed in order,
 /// so the checksum is the same for any number of threads.
 fn by_tiles(
     width: u32,

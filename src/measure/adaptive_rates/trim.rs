@@ -54,8 +54,8 @@ impl RatePlanner {
     /// `floor`. Each move taken is the one that saves the most triangles per degree the p95
     /// grows. Lazily: a move's figure measured before the last move was taken stands for an
     /// upper bound (later moves only add error), so only the move on top is measured again.
-    /// A class whose move fails is not tried again. Measured at `high_back`, 4°, 640 × 480:
-    /// 1624 → 1498 triangles; the variants tried are in the book's performance notes.
+    /// A class whose move fails is not tried again. What it saves, and the variants tried, are
+    /// in the book's performance notes.
     // ANCHOR: trim_round
     pub(super) fn trim(&self, mut step: Step, j: usize, floor: &[usize]) -> Result<Step> {
         let budget = rung_deg(j);

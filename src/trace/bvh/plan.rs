@@ -10,10 +10,8 @@ use super::{Node, Pair};
 /// opened, and then how many of the j lanes its first child's subtree takes. One pass from the
 /// last pair to the first, `WIDTH8²` steps per node.
 ///
-/// Against opening the largest child until a node is full (as the four-wide collapse does),
-/// the 10⁶-triangle torus's eight-wide tree has 21% fewer nodes (44113 → 34927: 11.3 → 8.9
-/// bytes per triangle) and primary rays visit 4.78 nodes rather than 4.81; single rays ran
-/// 1–4% faster.
+/// It gives fewer nodes than opening the largest child until a node is full (as the four-wide
+/// collapse does), and no slower a walk: see the performance notes (book/src/performance.md, "What the code's comments measured").
 pub(super) struct Plan {
     /// Per pair, per lanes j (index j - 1): lanes its first child takes when opened with j
     /// lanes, 0 when it takes one lane unopened.

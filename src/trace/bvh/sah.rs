@@ -26,17 +26,14 @@ impl Primitive {
 
 /// SAH bins per axis; 16 is the usual quality/speed balance for binned builds.
 pub(super) const BINS: usize = 16;
-/// Cost of visiting a node, relative to one triangle test. Four, chosen by measurement on the
-/// bench torus (4k to 10⁶ triangles) once leaves were tested four triangles at a time: against
-/// 1, single rays and packets are as fast (within the noise, 2-6% slower at 4k), the build is
-/// 29% faster at 10⁶ and the hierarchy 59.5 bytes per triangle instead of 71.4 (larger leaves
-/// fill their blocks). Measured again with leaves costed by blocks (`lanes_tested`): 3 is
-/// 4-5% slower at 10⁶, 5 and 6 no faster than 4.
+/// Cost of visiting a node, relative to one triangle test: larger leaves fill their four-wide
+/// blocks, so the build is faster and the tree smaller at no cost to the walk. Chosen by
+/// measurement against other values: see the performance notes (book/src/performance.md, "What the code's comments measured").
 pub const TRAVERSAL_COST: f32 = 4.0;
 
 /// The triangle tests a leaf of `triangles` costs: a block tests its four lanes at once,
-/// filled or not, so the SAH counts whole blocks. Against counting triangles one by one, the
-/// bench torus's tree is 12% smaller and single rays 2-4% faster (4k to 10⁶ triangles).
+/// filled or not, so the SAH counts whole blocks (a smaller tree and faster rays than
+/// counting triangles one by one: see the performance notes (book/src/performance.md, "What the code's comments measured")).
 pub(super) fn lanes_tested(triangles: usize) -> usize {
     crate::ray_path!();
     triangles.div_ceil(wide::BLOCK) * wide::BLOCK

@@ -197,9 +197,8 @@ impl Bvh {
         visited: &mut usize,
         mut on_hit: impl FnMut(Hit) -> Visit,
     ) {
-        // The root first: a ray that misses all its children (28% of the bench torus's
-        // primary rays) leaves before the walk's set-up, its stack and its triangle-test
-        // data. That halves such a ray's time.
+        // The root first: a ray that misses all its children (many of a camera's rays)
+        // leaves before the walk's set-up, its stack and its triangle-test data.
         let root = &self.nodes[0];
         let (entered, near) = slabs.enter4(root, *t_max);
         *visited += 1;
@@ -318,9 +317,9 @@ impl Bvh {
 /// A ray's origin and direction as six numbers, for the walk's entry points to take as six
 /// arguments, which arrive in registers. Given a `&Ray` its caller had just built, the walk
 /// read it back with 8-byte loads that straddled the caller's stores; a load the store buffer
-/// cannot forward waits until the stores reach the cache (3-4% of a primary ray at 4k).
-/// `nearest_of` and `any_hit_of` repeat the six parameters: one generic out-of-line entry
-/// taking the query as a closure ran 1-3% slower at 10⁶ triangles.
+/// cannot forward waits until the stores reach the cache. `nearest_of` and `any_hit_of`
+/// repeat the six parameters, as one generic entry taking the query as a closure was slower
+/// (both measured: see the performance notes (book/src/performance.md, "What the code's comments measured")).
 #[inline(always)]
 fn numbers(ray: &Ray) -> [f32; 6] {
     let (o, d) = (ray.origin, ray.direction);

@@ -5,12 +5,9 @@
 //! children in the binary tree's order and test the same blocks, so they find the same hit,
 //! bit for bit.
 //!
-//! Seven levels at 10⁶ triangles where the four-wide tree has eleven. What made the eight-wide
-//! walk faster than the four-wide one rather than slower (single rays on one thread, 1M
-//! triangles): the children ordered by two AVX permutes rather than eight extracted lane
-//! numbers (8.5 → 8.8 Mrays/s); eight-byte stack entries, so the stack to clear stays under
-//! 512 bytes (→ 9.0); and one copy of the walk per octant of ray direction, whose slab planes
-//! are then constants (→ 10.0).
+//! The eight-wide tree is shallower than the four-wide one; what makes its walk the faster
+//! (children ordered by permutes, short stack entries, one copy of the walk per octant) was
+//! measured step by step: see the performance notes (book/src/performance.md, "What the code's comments measured").
 
 use super::walk::{octant, octant_planes, pop_in_front, AnyHit, NearestHit, Query, Visit};
 use super::wide::{Wide8, DEEPEST8, INDEX_BITS, WIDTH8};
@@ -23,7 +20,8 @@ use glam::Vec3;
 use pulp::x86::V3;
 
 /// A node pushes at most seven children: seven entries per level, eight bytes each, so the
-/// stack to clear per ray is 504 bytes (past 512 bytes the clear cost 6% at 4096 triangles).
+/// stack a ray clears stays under 512 bytes, past which clearing it costs (measured: see
+/// the performance notes (book/src/performance.md, "What the code's comments measured")).
 const STACK8: usize = 7 * DEEPEST8;
 
 /// A child still to visit: its code (`Wide8::code`) and where the ray enters its box.

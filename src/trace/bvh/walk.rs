@@ -10,9 +10,8 @@ use glam::{Vec3, Vec4};
 
 /// A wide node pushes at most three children, so a walk's stack holds at most three entries
 /// per level. Trees at most this many levels deep (every mesh here: the 10⁶-triangle torus
-/// has 11) walk with a short stack, which costs less to set up than the deepest tree's.
-/// Twelve rather than sixteen levels (432 bytes to clear rather than 576): single rays 2-3%
-/// faster at 4k, 100k and 10⁶ triangles.
+/// has 11) walk with a short stack, which costs less to set up than the deepest tree's (how
+/// much: see the performance notes (book/src/performance.md, "What the code's comments measured")).
 pub(super) const SHALLOW: usize = 12;
 /// The most levels a tree has: one more than the binary tree's depth limit, and a few for
 /// leaves too large for one count (split in four until they fit).

@@ -20,13 +20,20 @@ const MARK: &str = "crate::ray_path!();";
 /// The layers a ray runs through, whose functions carry the mark.
 const RECORDED_LAYERS: [&str; 3] = ["geometry", "trace", "render"];
 
-/// Each file in the order it is first entered (`src/` left out).
-fn first_entered(log: &[Entered]) -> Vec<String> {
-    let mut order: Vec<String> = Vec::new();
+/// Each file in the order it is first entered (`src/` left out), with how many times the path
+/// enters it: a call from another file into it (calls within the file are one entry).
+fn first_entered(log: &[Entered]) -> Vec<(String, usize)> {
+    let mut order: Vec<(String, usize)> = Vec::new();
+    let mut previous = "";
     for e in log {
-        let file = e.file.trim_start_matches("src/").to_owned();
-        if !order.contains(&file) {
-            order.push(file);
+        let file = e.file.trim_start_matches("src/");
+        if file == previous {
+            continue;
+        }
+        previous = file;
+        match order.iter_mut().find(|(f, _)| f == file) {
+            Some((_, n)) => *n += 1,
+            None => order.push((file.to_owned(), 1)),
         }
     }
     order
@@ -35,7 +42,7 @@ fn first_entered(log: &[Entered]) -> Vec<String> {
 /// One pixel of chapter 5's smooth teapot traced as `geometry`, as every chapter renders by
 /// default (2 × 2 samples: one packet), its camera narrowed onto the body so that all four
 /// rays meet the teapot and are lit; the files it entered.
-fn recorded_path(geometry: Geometry) -> Vec<String> {
+fn recorded_path(geometry: Geometry) -> Vec<(String, usize)> {
     let mut scene = ch05_smooth_shading::scene(
         teapot(8).unwrap(),
         Weighting::Area,
@@ -53,8 +60,9 @@ fn recorded_path(geometry: Geometry) -> Vec<String> {
 }
 
 /// The files the numbered list under `### heading` of the book's first page names, in order
-/// (the first `….rs` in backticks of each item).
-fn book_path(heading: &str) -> Vec<String> {
+/// (the first `….rs` in backticks of each item), each with the entries its item ends with
+/// ("(entered once)", "(entered 3 times)").
+fn book_path(heading: &str) -> Vec<(String, usize)> {
     let page = std::fs::read_to_string(
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("book/src/introduction.md"),
     )
@@ -71,12 +79,25 @@ fn book_path(heading: &str) -> Vec<String> {
                 .is_some_and(|(n, _)| n.parse::<u32>().is_ok())
         })
         .map(|l| {
-            l.split('`')
+            let file = l
+                .split('`')
                 .skip(1)
                 .step_by(2)
                 .find(|w| w.ends_with(".rs"))
                 .unwrap_or_else(|| panic!("no file in '{l}'"))
-                .to_owned()
+                .to_owned();
+            let entered = l
+                .rsplit_once("(entered ")
+                .map(|(_, count)| count.trim_end().trim_end_matches(')'))
+                .unwrap_or_else(|| panic!("'{l}' does not say how often it is entered"));
+            let count = match entered {
+                "once" => 1,
+                n => n
+                    .trim_end_matches(" times")
+                    .parse()
+                    .unwrap_or_else(|_| panic!("'{l}': 'entered {n}'")),
+            };
+            (file, count)
         })
         .collect()
 }

@@ -1,11 +1,11 @@
 //! The integrator: the radiance arriving along a ray (`Scene::trace`). A camera ray meets the
 //! world (the mesh, the props or the ground: one `WorldHit`); the hit becomes a surface point, lit by each
 //! light its shadow ray reaches (`shadow.rs`), blended with a mirror reflection traced the same
-//! way, leaving the surface as `leave.rs` says. `tile.rs` traces 4 × 4 tiles of camera rays
+//! way, leaving the surface past its rounding error (`trace/ray.rs`). `tile.rs` traces 4 × 4 tiles of camera rays
 //! as packets through the same steps.
 
-use crate::render::leave::{bend_above, clears_the_bend};
 use crate::render::material::Phong;
+use crate::render::material::{bend_above, clears_the_bend};
 use crate::render::props::sky;
 use crate::render::scene::{Scene, Shader};
 use crate::render::surface_point::{world_point, Prim, SurfacePoint};

@@ -1,4 +1,5 @@
-//! Materials: the chapters' Phong model, with a reflectance for chapter 6's mirrors.
+//! Materials: the chapters' Phong model, with a reflectance for chapter 6's mirrors, the
+//! mirror's direction and its bend above the surface.
 
 use glam::Vec3;
 
@@ -100,8 +101,47 @@ impl Formulas {
     pub fn reflect(&self, d: Vec3, n: Vec3) -> Vec3 {
         crate::ray_path!();
         match self.reflect {
-            None => crate::render::leave::reflect(d, n),
+            None => reflect(d, n),
             Some(f) => f(d, n),
         }
     }
+}
+
+// ANCHOR: reflect
+/// The mirror direction of `d` about the unit normal `n` (`d` need not be unit).
+#[inline]
+pub fn reflect(d: Vec3, n: Vec3) -> Vec3 {
+    crate::ray_path!();
+    d - 2.0 * d.dot(n) * n
+}
+// ANCHOR_END: reflect
+
+/// The smallest cosine a bent reflection keeps with the geometric surface: just above it.
+pub const BENT_MIN_COS: f32 = 1e-3;
+
+// ANCHOR: bend_above
+/// A reflected unit direction `r` that points below the geometric surface (unit normal `n_g`,
+/// on the side the ray came from), bent back to graze just above it; others unchanged.
+/// Bending rather than mirroring keeps the reflection continuous with neighbouring pixels
+/// (the adaptation Iray makes; Keller et al., "The Iray Light Transport Simulation and
+/// Rendering System", 2017).
+#[inline]
+pub fn bend_above(r: Vec3, n_g: Vec3) -> Vec3 {
+    crate::ray_path!();
+    let cos = r.dot(n_g);
+    if clears_the_bend(cos) {
+        return r;
+    }
+    (r + (BENT_MIN_COS - cos) * n_g)
+        .try_normalize()
+        .unwrap_or(n_g)
+}
+// ANCHOR_END: bend_above
+
+/// Whether `bend_above` keeps a reflection with cosine `cos` to the geometric normal as it is
+/// (`PathLog::grazing` counts the others).
+#[inline]
+pub(super) fn clears_the_bend(cos: f32) -> bool {
+    crate::ray_path!();
+    cos >= BENT_MIN_COS
 }

@@ -3,21 +3,20 @@
 //! - [`camera`]: the pinhole camera: rays through the image, points projected into it.
 //! - [`film`]: the framebuffer, sRGB, and the pixel and tile loops, one writer per pixel.
 //! - [`scene`]: what a render needs: the world, camera, lights, props, material, normals.
-//! - [`settings`]: the integrator's settings: depth, offsets, bending, the terminator, oracles.
+//! - [`settings`]: the integrator's settings: depth, offsets, bending, where shadow rays start,
+//!   the oracles.
 //! - [`integrator`]: the radiance along a ray: nearest hit, direct light, mirror recursion.
 //! - [`tile`]: camera rays traced as 4 × 4 packets through the same steps, bit for bit.
-//! - [`shadow`]: shadow rays and direct light: where they start, what blocks them.
-//! - [`leave`]: where secondary rays leave a surface and which way: offsets, the mirror's
-//!   direction and its bend, Hanika's point.
+//! - [`shadow`]: shadow rays and direct light: where they start (Hanika's point), what blocks
+//!   them.
 //! - [`surface_point`]: a hit made a surface point with two normals (geometric and shading).
-//! - [`material`]: Phong's model with a mirror reflectance, and the formulas an exercise may
-//!   hand in (Phong's light, the mirror's direction).
+//! - [`material`]: Phong's model with a mirror reflectance, the mirror's direction and its
+//!   bend, and the formulas an exercise may hand in.
 //! - [`props`]: the sphere props, the checkered ground, the sky.
 
 pub mod camera;
 pub mod film;
 pub mod integrator;
-pub mod leave;
 pub mod material;
 pub mod props;
 pub mod scene;

@@ -1,7 +1,7 @@
 //! How paths are followed: the integrator's settings, a value of their own apart from the
 //! scene's contents (chapter 6 varies them).
 
-use crate::render::leave::{RayOffset, Terminator};
+use crate::trace::ray::RayOffset;
 
 /// The most reflections a path follows unless told otherwise.
 pub const DEFAULT_DEPTH: u32 = 4;
@@ -38,4 +38,15 @@ impl Default for Integrator {
             count_own: false,
         }
     }
+}
+
+/// Where shadow rays from a mesh hit start.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum Terminator {
+    /// At the flat hit: coarse smooth meshes get a jagged shadow terminator.
+    #[default]
+    Flat,
+    /// At Hanika's point, lifted towards the smooth surface (Ray Tracing Gems II, 2021).
+    Hanika,
 }

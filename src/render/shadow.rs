@@ -2,9 +2,9 @@
 //! at Hanika's lifted point), whether anything blocks it, and Phong's sum over the lights.
 
 use crate::render::integrator::{PathLog, Seen};
-use crate::render::leave::{terminator_point, Terminator};
 use crate::render::material::Phong;
 use crate::render::scene::{Light, Scene};
+use crate::render::settings::Terminator;
 use crate::render::surface_point::{Prim, SurfacePoint};
 use crate::trace::float::gamma;
 use crate::trace::ray::Ray;
@@ -169,3 +169,19 @@ pub(super) struct ShadowRay {
     /// shadow ray leaves from the offset origin).
     pub(super) to_light: Vec3,
 }
+
+// ANCHOR: terminator_point
+/// Hanika's shading point for shadow rays ("Hacking the Shadow Terminator", Ray Tracing Gems
+/// II, 2021): the flat hit `p` (barycentrics `bary` of corners `corners`) lifted towards the
+/// smooth surface the corner normals describe. Each corner's tangent plane lifts `p` if `p`
+/// lies below it; the lifts are blended by the barycentrics. Convex regions move outwards, so
+/// shadow rays leave from above the neighbouring facets instead of through them.
+#[inline]
+pub fn terminator_point(p: Vec3, bary: [f32; 3], corners: [Vec3; 3], normals: [Vec3; 3]) -> Vec3 {
+    crate::ray_path!();
+    (0..3).fold(p, |lifted, k| {
+        let below = (p - corners[k]).dot(normals[k]).min(0.0);
+        lifted - bary[k] * below * normals[k]
+    })
+}
+// ANCHOR_END: terminator_point

@@ -1,5 +1,7 @@
-//! Rays, and where a secondary ray may start without hitting the surface it leaves.
+//! Rays, and where a secondary ray starts so that it does not hit the surface it leaves: the
+//! offsets chapter 6 compares (the error bound, Wächter & Binder's ulps, a fixed epsilon).
 
+use crate::trace::float::next_up;
 use glam::Vec3;
 
 /// A half-line `origin + t * direction`, `t >= 0`. The direction need not be unit length.
@@ -55,3 +57,60 @@ pub fn offset_ray_origin(p: Vec3, n: Vec3) -> Vec3 {
         offset_axis(p.z, n.z),
     )
 }
+
+/// The naive comparison's fixed offset, in scene units: right at the origin, far too small at 1e5.
+pub const NAIVE_EPSILON: f32 = 1e-4;
+
+/// How far a secondary ray's origin is moved off the surface it leaves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum RayOffset {
+    /// pbrt-v4's offset (Pharr, Jakob & Humphreys, §6.8.6): just past a bound on the hit
+    /// point's rounding error, projected on the normal. Robust, and the tightest here.
+    #[default]
+    ErrorBound,
+    /// Wächter & Binder's offset, a fixed 256 ulps of the point: robust, but 20 to 30 times
+    /// further off the surface than it needs to be (2 units at 1e5).
+    WaechterBinder,
+    /// A fixed `NAIVE_EPSILON` along the normal, as most first ray tracers (and the tutorial) do.
+    Naive,
+}
+
+impl RayOffset {
+    /// Moves `p` off its surface to the side of the unit geometric normal `n`; `error`
+    /// bounds the rounding error of each coordinate of `p` (used by `ErrorBound`).
+    #[inline]
+    pub fn apply(self, p: Vec3, n: Vec3, error: Vec3) -> Vec3 {
+        crate::ray_path!();
+        match self {
+            RayOffset::WaechterBinder => offset_ray_origin(p, n),
+            RayOffset::ErrorBound => offset_past_error(p, n, error),
+            RayOffset::Naive => p + NAIVE_EPSILON * n,
+        }
+    }
+}
+
+// ANCHOR: offset_past_error
+/// pbrt-v4's `OffsetRayOrigin`: move `p` along `n` by the error box's extent in that
+/// direction, then one more float away on each axis so the rounding of the sum cannot undo it.
+#[inline]
+pub fn offset_past_error(p: Vec3, n: Vec3, error: Vec3) -> Vec3 {
+    crate::ray_path!();
+    let offset = n * n.abs().dot(error);
+    let moved = p + offset;
+    let away = |x: f32, o: f32| -> f32 {
+        if o > 0.0 {
+            next_up(x)
+        } else if o < 0.0 {
+            -next_up(-x)
+        } else {
+            x
+        }
+    };
+    Vec3::new(
+        away(moved.x, offset.x),
+        away(moved.y, offset.y),
+        away(moved.z, offset.z),
+    )
+}
+// ANCHOR_END: offset_past_error

@@ -7,7 +7,7 @@ use smoothray::geometry::barycentric::barycentric;
 use smoothray::geometry::bounds::Bounds;
 use smoothray::geometry::mesh::Mesh;
 use smoothray::geometry::normals::{face_normal, vertex_normals, Weighting};
-use smoothray::render::leave::reflect;
+use smoothray::render::material::reflect;
 use smoothray::render::surface_point::barycentric_blend;
 use smoothray::tools::exercise::grader::{exercise_file, not_started};
 use smoothray::tools::exercise::{grade, Answer, Check, Status, EXERCISES};

@@ -23,8 +23,8 @@ use smoothray::chapters::ch06_reflective::{
     TRANSLATIONS,
 };
 use smoothray::geometry::mesh::Mesh;
-use smoothray::render::leave::RayOffset;
 use smoothray::render::settings::DEFAULT_DEPTH;
+use smoothray::trace::ray::RayOffset;
 use smoothray::trace::world::Geometry;
 
 const SIZE: (u32, u32) = (160, 120);

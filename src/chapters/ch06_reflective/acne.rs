@@ -5,9 +5,9 @@ use super::{differing_pixels, render_logged, retraced, scene, DEFAULT_REFLECTANC
 use crate::error::Result;
 use crate::geometry::mesh::Mesh;
 use crate::render::integrator::PathLog;
-use crate::render::leave::RayOffset;
 use crate::render::scene::Scene;
 use crate::render::settings::DEFAULT_DEPTH;
+use crate::trace::ray::RayOffset;
 use crate::trace::world::Geometry;
 use glam::Vec3;
 use image::RgbImage;

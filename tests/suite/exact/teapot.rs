@@ -144,7 +144,7 @@ fn aimed_and_grazing_rays_find_the_nearest_root() {
 #[test]
 fn the_exact_mirror_has_no_acne() {
     use smoothray::chapters::ch06_reflective::acne_row;
-    use smoothray::render::leave::RayOffset;
+    use smoothray::trace::ray::RayOffset;
     use smoothray::trace::world::Geometry;
     let mesh = teapot(8).unwrap();
     let row = |offset, translation| {

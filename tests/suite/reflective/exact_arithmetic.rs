@@ -3,12 +3,12 @@
 
 use glam::{DVec3, Vec3};
 use proptest::prelude::*;
-use smoothray::render::leave::{
-    bend_above, offset_past_error, reflect, terminator_point, BENT_MIN_COS,
-};
+use smoothray::render::material::{bend_above, reflect, BENT_MIN_COS};
 use smoothray::render::scene::Scene;
+use smoothray::render::shadow::terminator_point;
 use smoothray::trace::float::gamma;
 use smoothray::trace::props::Sphere;
+use smoothray::trace::ray::offset_past_error;
 use smoothray::trace::ray::Ray;
 
 /// The signed distance of `q` from the plane of (a, b, c), in f64.
@@ -126,7 +126,7 @@ fn hanikas_shadow_origin_clears_the_lifted_points_rounding() {
     use glam::{DVec3, Vec3};
     use smoothray::geometry::normals::Weighting;
     use smoothray::geometry::shapes::uv_sphere;
-    use smoothray::render::leave::Terminator;
+    use smoothray::render::settings::Terminator;
     use smoothray::render::surface_point::{Interpolation, Prim};
     use smoothray::trace::ray::Ray;
     // A coarse sphere moved so that the centre of a front triangle, where the lift is largest,

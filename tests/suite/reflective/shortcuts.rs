@@ -9,11 +9,12 @@ use smoothray::chapters::ch06_reflective::{
 };
 use smoothray::render::film::render;
 use smoothray::render::integrator::PathLog;
-use smoothray::render::leave::{RayOffset, BENT_MIN_COS};
 use smoothray::render::material::Phong;
+use smoothray::render::material::BENT_MIN_COS;
 use smoothray::render::scene::Scene;
 use smoothray::render::settings::DEFAULT_DEPTH;
 use smoothray::trace::ray::Ray;
+use smoothray::trace::ray::RayOffset;
 
 /// The acne oracle re-traces only the pixels where a secondary ray met what it left; every
 /// other pixel must be what the whole oracle render gives. Checked on every offset, shading

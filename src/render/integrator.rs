@@ -4,9 +4,9 @@
 //! way, leaving the surface past its rounding error (`trace/ray.rs`). `tile.rs` traces 4 × 4 tiles of camera rays
 //! as packets through the same steps.
 
+use crate::render::looks::sky;
 use crate::render::material::Phong;
 use crate::render::material::{bend_above, clears_the_bend};
-use crate::render::props::sky;
 use crate::render::scene::{Scene, Shader};
 use crate::render::surface_point::{world_point, Prim, SurfacePoint};
 use crate::trace::ray::Ray;

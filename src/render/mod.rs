@@ -12,13 +12,13 @@
 //! - [`surface_point`]: a hit made a surface point with two normals (geometric and shading).
 //! - [`material`]: Phong's model with a mirror reflectance, the mirror's direction and its
 //!   bend, and the formulas an exercise may hand in.
-//! - [`props`]: the sphere props, the checkered ground, the sky.
+//! - [`looks`]: how the props look: the spheres' materials, the checkered ground, the sky.
 
 pub mod camera;
 pub mod film;
 pub mod integrator;
+pub mod looks;
 pub mod material;
-pub mod props;
 pub mod scene;
 pub mod settings;
 pub mod shadow;

@@ -1,6 +1,6 @@
 //! The props around the mesh: exact spheres for the mirror to show (chapter 6) and the ground
 //! it stands on, as shapes a ray meets. How they look (their materials, the ground's checker,
-//! the sky behind everything) is the renderer's: `render::props`.
+//! the sky behind everything) is the renderer's: `render::looks`.
 
 use crate::trace::ray::Ray;
 use glam::Vec3;
@@ -71,10 +71,10 @@ pub struct Ground {
 }
 
 impl Ground {
-    /// Ray parameter where `ray` meets the ground, if it does in front of its origin.
-    pub fn distance(&self, ray: &Ray) -> Option<f32> {
+    /// Ray parameter where `ray` meets the ground, if it does with `0 < t < t_max`.
+    pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<f32> {
         crate::ray_path!();
         let t = (self.height - ray.origin.y) / ray.direction.y;
-        (t.is_finite() && t > 0.0).then_some(t)
+        (t.is_finite() && t > 0.0 && t < t_max).then_some(t)
     }
 }

@@ -268,10 +268,12 @@ impl World {
                 best = Some(WorldHit::Sphere { index, t });
             }
         }
-        if let Some(t) = self.props.ground.and_then(|g| g.distance(ray)) {
-            if t < limit(&best) {
-                best = Some(WorldHit::Ground { t });
-            }
+        if let Some(t) = self
+            .props
+            .ground
+            .and_then(|g| g.intersect(ray, limit(&best)))
+        {
+            best = Some(WorldHit::Ground { t });
         }
         best
     }
@@ -279,9 +281,10 @@ impl World {
     /// Whether the ground or a prop sphere (never sphere `skip`) blocks `ray` before `distance`.
     pub fn props_block(&self, ray: &Ray, distance: f32, skip: Option<usize>) -> bool {
         crate::ray_path!();
-        let ground = self.props.ground.is_some_and(|g| {
-            ray.origin.y > g.height && g.distance(ray).is_some_and(|t| t < distance)
-        });
+        let ground = self
+            .props
+            .ground
+            .is_some_and(|g| ray.origin.y > g.height && g.intersect(ray, distance).is_some());
         ground
             || self
                 .props

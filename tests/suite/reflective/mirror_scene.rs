@@ -69,7 +69,7 @@ fn reflectance_blends_phong_and_mirror() {
     let ray = Ray::new(Vec3::new(0.0, 10.0, 0.0), Vec3::NEG_Y);
     // Straight down onto the lid's knob: a perfect mirror sends the ray straight up, to the sky.
     let c = s.trace(&ray);
-    let sky = smoothray::render::props::sky(Vec3::Y);
+    let sky = smoothray::render::looks::sky(Vec3::Y);
     assert!((c - sky).abs().max_element() < 0.05, "{c} vs sky {sky}");
 }
 

@@ -114,10 +114,10 @@ impl Bvh {
     }
 }
 
-/// Whether single rays on this CPU walk an eight-wide tree (AVX2, `traverse8.rs`).
+/// Whether single rays on this CPU walk an eight-wide tree (AVX2, `walk8.rs`).
 fn eight_wide() -> bool {
     #[cfg(target_arch = "x86_64")]
-    return super::traverse8::available();
+    return super::walk8::available();
     #[cfg(not(target_arch = "x86_64"))]
     return false;
 }

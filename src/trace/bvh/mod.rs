@@ -5,9 +5,9 @@
 //! - `collapse.rs` and `plan.rs`: the binary tree collapsed four-wide, and eight-wide by an
 //!   SAH-optimal plan; `wide.rs`: the two node layouts;
 //! - `walk.rs`: what every walk shares (the stack, the children's order, the slab tests);
-//! - [`traverse`]: single rays on the four-wide tree, and every query; `traverse8.rs`: single
-//!   rays on the eight-wide tree in AVX2;
-//! - [`packet`] and `lanes.rs`: coherent rays walking together in SIMD lanes.
+//! - [`walk4`]: single rays on the four-wide tree, and every query;
+//! - `walk8.rs`: single rays on the eight-wide tree in AVX2;
+//! - [`walk_packet`] and `packet_lanes.rs`: coherent rays walking together in SIMD lanes.
 //!
 //! The tutorial tests every triangle for every ray; chapter 8 shows why that cannot scale.
 //! A traversal step tests a node's four child boxes in one SIMD step, and a leaf's triangles,
@@ -18,14 +18,14 @@
 
 pub mod build;
 mod collapse;
-mod lanes;
-pub mod packet;
+mod packet_lanes;
 mod plan;
 mod sah;
-pub mod traverse;
-#[cfg(target_arch = "x86_64")]
-mod traverse8;
 mod walk;
+pub mod walk4;
+#[cfg(target_arch = "x86_64")]
+mod walk8;
+pub mod walk_packet;
 mod wide;
 
 use crate::trace::triangle::Corners4;
@@ -93,7 +93,7 @@ pub struct Bvh {
     /// Levels of wide nodes on the longest path: a walk's stack holds at most three
     /// children per level.
     depth: usize,
-    /// The eight-wide nodes single rays walk where the CPU has AVX2 (`traverse8.rs`), over
+    /// The eight-wide nodes single rays walk where the CPU has AVX2 (`walk8.rs`), over
     /// the same blocks; none elsewhere, or for a tree deeper than that walk's stack.
     nodes8: Vec<wide::Wide8>,
 }

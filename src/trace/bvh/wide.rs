@@ -1,7 +1,7 @@
 //! The wide hierarchies the traversal walks: the binary tree of the build collapsed so that
 //! each node holds the boxes of up to four children ([`Wide`], `Vec4` lanes, 128 bytes) or
 //! eight ([`Wide8`], 256 bytes), tested for a ray in one SIMD step. Packets walk the four-wide
-//! tree; single rays walk the eight-wide one where the CPU has AVX2 (`traverse8.rs`), the
+//! tree; single rays walk the eight-wide one where the CPU has AVX2 (`walk8.rs`), the
 //! four-wide one elsewhere. Both trees point into the same leaf blocks.
 //!
 //! A subtree of at most four triangles becomes one leaf, its triangles one [`Block`] tested

@@ -1,7 +1,7 @@
 //! Single rays where the CPU has AVX2: the walk of the eight-wide tree ([`Wide8`]), a node's
 //! eight boxes in one AVX step. `pulp` checks the CPU once and runs this code compiled for
 //! AVX2 behind a safe call, so the crate keeps `forbid(unsafe_code)`; without AVX2, and for
-//! rays parallel to an axis, the four-wide walk (`traverse.rs`) answers instead. Both take
+//! rays parallel to an axis, the four-wide walk (`walk4.rs`) answers instead. Both take
 //! children in the binary tree's order and test the same blocks, so they find the same hit,
 //! bit for bit.
 //!
@@ -92,7 +92,7 @@ impl Bvh {
 /// What every query hands the AVX2 code: the tree, the token, and the ray's numbers, two
 /// f32 bit patterns to a word. `pulp` passes its argument in machine words; f32 fields would
 /// be written one by one and read back by loads straddling them, which the store buffer
-/// cannot forward (the stall that `numbers` in `traverse.rs` avoids).
+/// cannot forward (the stall that `numbers` in `walk4.rs` avoids).
 struct Walk8<'a> {
     bvh: &'a Bvh,
     v3: V3,

@@ -15,8 +15,8 @@
 //! taken in the same order (the binary tree's for the rays' octant, which the packet must
 //! share, else its rays are traced one by one), and the leaf test is the single ray's.
 
-pub use super::lanes::PACKET;
-use super::lanes::{Interval, Lanes};
+pub use super::packet_lanes::PACKET;
+use super::packet_lanes::{Interval, Lanes};
 use super::walk::{in_order, Entry, Visit, DEEPEST, SHALLOW};
 use super::wide::Wide;
 use super::Bvh;
@@ -178,7 +178,7 @@ impl Bvh {
             octant,
         } = packet;
         // The root first: a packet that misses all its children leaves before the walk's
-        // set-up (as a single ray does, see `Bvh::walk_on`).
+        // set-up (as a single ray does, see `Bvh::walk4_on`).
         let mut t_far = farthest(t);
         let (entered, near) = interval.enter4(&self.nodes[0], t_far);
         if entered == 0 {

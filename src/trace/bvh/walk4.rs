@@ -72,7 +72,7 @@ impl Bvh {
         }
         let ray = &Ray::new(Vec3::new(ox, oy, oz), Vec3::new(dx, dy, dz));
         let mut query = NearestHit { skip, best: None };
-        self.traverse(ray, &mut { t_max }, test, |hit| query.visit(hit));
+        self.walk4(ray, &mut { t_max }, test, |hit| query.visit(hit));
         query.answer()
     }
 
@@ -103,7 +103,7 @@ impl Bvh {
         let ray = &Ray::new(Vec3::new(ox, oy, oz), Vec3::new(dx, dy, dz));
         let mut query = AnyHit { skip, found: false };
         let test = TriangleTest::Watertight;
-        self.traverse(ray, &mut { t_max }, test, |hit| query.visit(hit));
+        self.walk4(ray, &mut { t_max }, test, |hit| query.visit(hit));
         query.answer()
     }
 
@@ -113,7 +113,7 @@ impl Bvh {
         crate::ray_path!();
         let mut n = 0;
         let mut t_max = f32::INFINITY;
-        self.traverse(ray, &mut t_max, TriangleTest::Watertight, |_| {
+        self.walk4(ray, &mut t_max, TriangleTest::Watertight, |_| {
             n += 1;
             Visit::Continue
         });
@@ -126,7 +126,7 @@ impl Bvh {
         crate::ray_path!();
         let mut t_max = f32::INFINITY;
         let mut visited = 0;
-        self.walk(
+        self.walk4_counted(
             ray,
             &mut t_max,
             TriangleTest::Watertight,
@@ -137,7 +137,7 @@ impl Bvh {
     }
 
     /// How many eight-wide nodes and leaves the nearest-hit walk of `ray` enters, when single
-    /// rays take the eight-wide walk (`traverse8.rs`); None when they take the four-wide one,
+    /// rays take the eight-wide walk (`walk8.rs`); None when they take the four-wide one,
     /// whose visits `nodes_visited` counts.
     pub fn eight_wide_nodes_visited(&self, ray: &Ray) -> Option<usize> {
         crate::ray_path!();
@@ -154,7 +154,7 @@ impl Bvh {
     /// Cost per node: four boxes in one SIMD slab test (see `Slabs`); per leaf block, four
     /// triangles in one SIMD watertight test.
     #[inline]
-    fn traverse(
+    fn walk4(
         &self,
         ray: &Ray,
         t_max: &mut f32,
@@ -162,12 +162,12 @@ impl Bvh {
         on_hit: impl FnMut(Hit) -> Visit,
     ) {
         // Counting visits costs nothing measurable: one add per node, on a register.
-        self.walk(ray, t_max, test, &mut 0, on_hit);
+        self.walk4_counted(ray, t_max, test, &mut 0, on_hit);
     }
 
-    /// `traverse`, adding the number of nodes and leaves it enters to `visited`.
+    /// `walk4`, adding the number of nodes and leaves it enters to `visited`.
     #[inline]
-    fn walk(
+    fn walk4_counted(
         &self,
         ray: &Ray,
         t_max: &mut f32,
@@ -180,16 +180,16 @@ impl Bvh {
         }
         let slabs = Slabs::new(ray);
         if self.depth <= SHALLOW {
-            self.walk_on::<{ 3 * SHALLOW }>(&slabs, t_max, test, visited, on_hit);
+            self.walk4_on::<{ 3 * SHALLOW }>(&slabs, t_max, test, visited, on_hit);
         } else {
-            self.walk_on::<{ 3 * DEEPEST }>(&slabs, t_max, test, visited, on_hit);
+            self.walk4_on::<{ 3 * DEEPEST }>(&slabs, t_max, test, visited, on_hit);
         }
     }
 
-    /// `walk` for the ray of `slabs`, with a stack of `N` entries (at least three per level)
+    /// `walk4_counted` for the ray of `slabs`, with a stack of `N` entries (at least three per level)
     /// for the children to come.
     #[inline(always)]
-    fn walk_on<const N: usize>(
+    fn walk4_on<const N: usize>(
         &self,
         slabs: &Slabs,
         t_max: &mut f32,

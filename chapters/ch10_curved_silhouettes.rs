@@ -11,7 +11,7 @@ use clap::Parser;
 use smoothray::chapters::ch10_curved_silhouettes::run;
 use smoothray::error::Error;
 use smoothray::io::cli::{self, CommonArgs};
-use smoothray::trace::world::Geometry;
+use smoothray::trace::world::TracedAs;
 
 /// Silhouette, position, normal and terminator errors of every rung against the exact teapot.
 #[derive(Parser)]
@@ -25,7 +25,7 @@ fn main() {
     let args: Args = cli::parse();
     cli::run(|| {
         let c = &args.common;
-        if c.geometry != Geometry::Mesh || c.mesh.is_some() || c.tessellation.is_some() {
+        if c.geometry != TracedAs::Mesh || c.mesh.is_some() || c.tessellation.is_some() {
             return Err(Error::new(
                 "chapter 10 measures every geometry of the teapot at n = 1 to 16 itself: \
                  --geometry, --mesh and --tessellation do not apply (--refine does)",

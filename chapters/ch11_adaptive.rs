@@ -9,7 +9,7 @@ use clap::Parser;
 use smoothray::chapters::ch11_adaptive::run;
 use smoothray::error::Error;
 use smoothray::io::cli::{self, CommonArgs};
-use smoothray::trace::world::Geometry;
+use smoothray::trace::world::TracedAs;
 
 /// Adaptive against uniform tessellation at budgets of 4°, 2°, 1° and 0.5°.
 #[derive(Parser)]
@@ -23,7 +23,7 @@ fn main() {
     let args: Args = cli::parse();
     cli::run(|| {
         let c = &args.common;
-        if c.geometry != Geometry::Mesh
+        if c.geometry != TracedAs::Mesh
             || c.mesh.is_some()
             || c.tessellation.is_some()
             || c.adaptive.is_some()

@@ -1,6 +1,8 @@
 //! Chapter 1 — the cross product: face normals, the mesh's figures, normals as colours.
 
-use super::common::{as_asked, load, note_geometry, render_and_write, DEFAULT_MESH};
+use super::common::{
+    load, note_geometry, render_and_write, with_flags_geometry_and_view, DEFAULT_MESH,
+};
 use super::goldens::{golden_render, golden_teapot, Golden, TOLERANCE};
 use crate::error::Result;
 use crate::geometry::normals::{face_normal, face_normal_written_out, face_normals};
@@ -69,7 +71,7 @@ pub const GOLDEN: Golden = Golden {
 
 /// Runs chapter 1: figures of the mesh, and its image.
 pub fn run(args: &CommonArgs) -> Result<Figures> {
-    let scene = as_asked(scene(load(args, DEFAULT_MESH)?), args)?;
+    let scene = with_flags_geometry_and_view(scene(load(args, DEFAULT_MESH)?), args)?;
     let mut f = figures(&scene.world);
     f.set(
         "tessellation",

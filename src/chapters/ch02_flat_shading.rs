@@ -1,6 +1,8 @@
 //! Chapter 2 — flat shading: one normal per triangle, Phong lighting, hard shadows.
 
-use super::common::{as_asked, load, note_color, note_geometry, render_and_write, DEFAULT_MESH};
+use super::common::{
+    load, note_color, note_geometry, render_and_write, with_flags_geometry_and_view, DEFAULT_MESH,
+};
 use super::goldens::{golden_render, golden_teapot, Golden, TOLERANCE};
 use crate::error::Result;
 use crate::geometry::mesh::Mesh;
@@ -27,7 +29,7 @@ pub const GOLDEN: Golden = Golden {
 pub fn run(args: &CommonArgs) -> Result<Figures> {
     let mesh = load(args, DEFAULT_MESH)?;
     let start = Instant::now();
-    let scene = as_asked(scene(mesh), args)?;
+    let scene = with_flags_geometry_and_view(scene(mesh), args)?;
     let build_ms = elapsed_ms(start);
     let mut f = Figures::new("ch02_flat_shading");
     f.set("mesh", &scene.mesh().name)

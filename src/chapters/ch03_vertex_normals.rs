@@ -1,7 +1,7 @@
 //! Chapter 3 — vertex normals by accumulation: four weightings measured against exact normals,
 //! the fallback where face normals cancel, and the crease angle that keeps a cube's edges.
 
-use super::common::{as_asked, load_named, note_geometry};
+use super::common::{load_named, note_geometry, with_flags_geometry_and_view};
 use super::goldens::{golden_render, Golden, TOLERANCE};
 use crate::error::Result;
 use crate::geometry::mesh::Mesh;
@@ -169,7 +169,10 @@ pub fn run(args: &CommonArgs, crease_deg: f32) -> Result<Figures> {
             max_corner_deviation(&sharp),
         );
     // Rendered as --geometry asks: the crease keeps a curved cube's edges straight too.
-    let (blob, sharp) = (as_asked(blob, args)?, as_asked(sharp, args)?);
+    let (blob, sharp) = (
+        with_flags_geometry_and_view(blob, args)?,
+        with_flags_geometry_and_view(sharp, args)?,
+    );
     note_geometry(&mut f, args, &sharp);
     super::common::export_obj(&mut f, args, &sharp)?;
     // Each half keeps the image's aspect ratio (the camera frames for it): half width, half height.

@@ -1,7 +1,9 @@
 //! Chapter 5 — smooth shading: interpolated vertex normals, compared with flat shading and
 //! measured against the exact surface normal at every hit.
 
-use super::common::{as_asked, load_shaded, note_color, note_geometry, DEFAULT_MESH};
+use super::common::{
+    load_shaded, note_color, note_geometry, with_flags_geometry_and_view, DEFAULT_MESH,
+};
 use super::goldens::{golden_render, golden_teapot, Golden, TOLERANCE};
 use crate::error::{Error, Result};
 use crate::geometry::mesh::Mesh;
@@ -113,7 +115,7 @@ pub fn run(
     }
     // The plan assumes this chapter's weighting, so the budget holds in its own figures.
     let mesh = load_shaded(args, DEFAULT_MESH, weighting)?;
-    let smooth = as_asked(scene(mesh, weighting, interpolation), args)?;
+    let smooth = with_flags_geometry_and_view(scene(mesh, weighting, interpolation), args)?;
     // The flat scene is the same scene (and hierarchy) without the corner normals: chapter 2's.
     let flat = Scene {
         normals: ShadingNormals::Flat,

@@ -3,7 +3,7 @@
 //! counted and fixed: acne (rays that hit the triangle they leave), reflections that point
 //! into the surface, and the shadow terminator of coarse smooth meshes.
 
-use super::common::{as_asked, load, note_geometry, DEFAULT_MESH};
+use super::common::{load, note_geometry, with_flags_geometry_and_view, DEFAULT_MESH};
 use super::goldens::{golden_render, golden_teapot, Golden, TOLERANCE};
 use crate::error::Result;
 use crate::geometry::bounds::Bounds;
@@ -16,11 +16,9 @@ use crate::io::files::{beside, write_image};
 use crate::io::picture::{difference_heatmap, side_by_side};
 use crate::render::film::{encode_image, encode_srgb, par_pixels, par_tiles, render, tile_rays};
 use crate::render::integrator::PathLog;
-use crate::render::material::Phong;
-use crate::render::material::{bend_above, reflect};
+use crate::render::material::{bend_above, reflect, Phong};
 use crate::render::scene::{framing_camera, Light, Scene};
-use crate::render::settings::Terminator;
-use crate::render::settings::DEFAULT_DEPTH;
+use crate::render::settings::{Terminator, DEFAULT_DEPTH};
 use crate::render::surface_point::Interpolation;
 use crate::trace::props::Sphere;
 use crate::trace::ray::{RayOffset, NAIVE_EPSILON};
@@ -286,8 +284,8 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
     let (w, h) = (args.width, args.height);
     let path = args.out_path("ch06_reflective");
 
-    let smooth = as_asked(scene(mesh.clone(), true, reflectance, depth), args)?;
-    let flat = as_asked(scene(mesh.clone(), false, reflectance, depth), args)?;
+    let smooth = with_flags_geometry_and_view(scene(mesh.clone(), true, reflectance, depth), args)?;
+    let flat = with_flags_geometry_and_view(scene(mesh.clone(), false, reflectance, depth), args)?;
     write_image(&path, &render(&smooth, w, h, args.samples).to_rgb8())?;
     let flat_path = beside(&path, "flat", "png");
     write_image(&flat_path, &render(&flat, w, h, args.samples).to_rgb8())?;
@@ -312,7 +310,8 @@ pub fn run(args: &CommonArgs, reflectance: f32, depth: u32) -> Result<Figures> {
         }
         _ => {
             let far = mesh.transformed(1.0, Vec3::splat(TRANSLATIONS[2]));
-            let mut far_scene = as_asked(scene(far, true, reflectance, depth), args)?;
+            let mut far_scene =
+                with_flags_geometry_and_view(scene(far, true, reflectance, depth), args)?;
             let (robust_far, _) = render_logged(&far_scene, w, h);
             far_scene.integrator.offset = RayOffset::Naive;
             let (naive_far, _) = render_logged(&far_scene, w, h);

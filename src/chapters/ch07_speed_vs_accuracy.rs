@@ -14,7 +14,7 @@ use crate::measure::adaptive_rates::RatePlanner;
 use crate::render::film::render;
 use crate::render::scene::{Scene, Viewpoint};
 use crate::render::surface_point::ShadingNormals;
-use crate::trace::world::Geometry;
+use crate::trace::world::TracedAs;
 
 pub mod charts;
 pub mod headline;
@@ -158,7 +158,7 @@ pub fn reference_scene(surface: &str) -> Result<Scene> {
         normals: ShadingNormals::Exact,
         ..Scene::standard(load_named(surface, REFERENCE_TESSELLATION)?)
     }
-    .with_geometry(Geometry::Exact, 1)
+    .with_geometry(TracedAs::Exact, 1)
 }
 
 /// Gives `scene` the camera, lights and props (the ground) of `reference`, so images of one surface at
@@ -211,7 +211,7 @@ pub fn run(
         "chapter 7",
         "export one with chapter 5 and the same flags",
     )?;
-    if args.geometry != Geometry::Mesh {
+    if args.geometry != TracedAs::Mesh {
         return Err(Error::new(
             "--geometry: chapter 7 sweeps every geometry (mesh, phong, pn, exact) itself",
         ));

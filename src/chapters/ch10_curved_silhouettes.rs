@@ -23,7 +23,7 @@ use crate::measure::position_error::max_distance_to_patches;
 use crate::measure::silhouette::{silhouette_error, world_mask, Mask};
 use crate::render::scene::Scene;
 use crate::render::surface_point::Interpolation;
-use crate::trace::world::Geometry;
+use crate::trace::world::TracedAs;
 use image::RgbImage;
 use std::time::Instant;
 
@@ -53,7 +53,7 @@ pub const STABILITY_OFFSETS: [f64; 2] = [0.0, 1e3];
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Rung {
     /// mesh, phong, pn or exact.
-    pub geometry: Geometry,
+    pub geometry: TracedAs,
     /// Flat (face normals) or smooth (corner normals blended); the exact surface has its own.
     pub smooth: bool,
 }
@@ -61,19 +61,19 @@ pub struct Rung {
 /// The rungs, coarsest idea first.
 pub const RUNGS: [Rung; 4] = [
     Rung {
-        geometry: Geometry::Mesh,
+        geometry: TracedAs::Mesh,
         smooth: false,
     },
     Rung {
-        geometry: Geometry::Mesh,
+        geometry: TracedAs::Mesh,
         smooth: true,
     },
     Rung {
-        geometry: Geometry::Phong,
+        geometry: TracedAs::Phong,
         smooth: true,
     },
     Rung {
-        geometry: Geometry::Pn,
+        geometry: TracedAs::Pn,
         smooth: true,
     },
 ];
@@ -81,24 +81,24 @@ pub const RUNGS: [Rung; 4] = [
 impl Rung {
     /// The exact surface.
     pub const EXACT: Rung = Rung {
-        geometry: Geometry::Exact,
+        geometry: TracedAs::Exact,
         smooth: true,
     };
 
     /// What a picture's panel says it is: "flat, n = 2", "Phong, n = 2", "exact".
     pub fn label(&self, n: u32) -> String {
         match (self.geometry, self.smooth) {
-            (Geometry::Exact, _) => "exact".into(),
-            (Geometry::Phong, _) => format!("Phong, n = {n}"),
-            (Geometry::Pn, _) => format!("PN, n = {n}"),
-            (Geometry::Mesh, _) => format!("{}, n = {n}", self.shading()),
+            (TracedAs::Exact, _) => "exact".into(),
+            (TracedAs::Phong, _) => format!("Phong, n = {n}"),
+            (TracedAs::Pn, _) => format!("PN, n = {n}"),
+            (TracedAs::Mesh, _) => format!("{}, n = {n}", self.shading()),
         }
     }
 
     /// flat, smooth or exact.
     pub fn shading(&self) -> &'static str {
         match (self.geometry, self.smooth) {
-            (Geometry::Exact, _) => "exact",
+            (TracedAs::Exact, _) => "exact",
             (_, true) => "smooth",
             (_, false) => "flat",
         }
@@ -110,7 +110,7 @@ impl Rung {
 pub fn reference_scene() -> Result<Scene> {
     let framing = teapot(FRAMING_TESSELLATION)?;
     Scene::smooth(framing, Weighting::Area, None, Interpolation::Barycentric)
-        .with_geometry(Geometry::Exact, 1)
+        .with_geometry(TracedAs::Exact, 1)
 }
 
 /// The teapot at tessellation `n` traced as `rung` (curved meshes refined `refine` times), in
@@ -147,7 +147,7 @@ fn rung_scene_on(
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Row {
     /// mesh, phong, pn or exact.
-    pub geometry: Geometry,
+    pub geometry: TracedAs,
     /// flat, smooth or exact.
     pub shading: &'static str,
     /// Teapot tessellation (none for the exact surface and the adaptive teapot).

@@ -14,7 +14,7 @@ use crate::measure::adaptive_rates::{adaptive_teapot, standard_view, RatePlanner
 use crate::measure::cost::elapsed_ms;
 use crate::render::film::render;
 use crate::render::scene::Scene;
-use crate::trace::world::Geometry;
+use crate::trace::world::TracedAs;
 use std::time::Instant;
 
 /// Renders `scene` as `args` ask, writes the image to `args.out_path(chapter)`, and records the
@@ -54,7 +54,7 @@ pub fn note_color(figures: &mut Figures, scene: &Scene) {
 
 /// `scene` as `args` ask: its mesh traced as `--geometry` (and `--refine`) say, seen from
 /// `--view`.
-pub fn as_asked(scene: Scene, args: &CommonArgs) -> Result<Scene> {
+pub fn with_flags_geometry_and_view(scene: Scene, args: &CommonArgs) -> Result<Scene> {
     Ok(scene
         .with_geometry(args.geometry, args.refine)?
         .seen_from(args.view))
@@ -64,7 +64,7 @@ pub fn as_asked(scene: Scene, args: &CommonArgs) -> Result<Scene> {
 /// curved (by its angle-weighted vertex normals) for phong and pn; exact is an error naming
 /// `chapter`, whose measurement needs triangles.
 pub fn curved_mesh(mesh: Mesh, args: &CommonArgs, chapter: &str) -> Result<Mesh> {
-    if args.geometry == Geometry::Exact {
+    if args.geometry == TracedAs::Exact {
         return Err(Error::new(format!(
             "--geometry exact: {chapter} measures triangles, and the exact surface has none \
              (use mesh, phong or pn; chapter 10 measures the exact surface)"

@@ -4,7 +4,7 @@ use crate::error::Result;
 use crate::io::files::image_format;
 use crate::measure::adaptive_rates::MIN_BUDGET_DEG;
 use crate::render::scene::Viewpoint;
-use crate::trace::world::Geometry;
+use crate::trace::world::TracedAs;
 use clap::Parser;
 use std::path::PathBuf;
 
@@ -48,8 +48,8 @@ pub struct CommonArgs {
     /// What the mesh is traced as: its triangles (mesh), refined and curved by Phong
     /// tessellation (phong) or PN triangles (pn), or the exact surface behind it (exact: teapot,
     /// sphere and torus only).
-    #[arg(long, value_enum, default_value_t = Geometry::Mesh)]
-    pub geometry: Geometry,
+    #[arg(long, value_enum, default_value_t = TracedAs::Mesh)]
+    pub geometry: TracedAs,
     /// With --geometry phong or pn: each triangle becomes refine × refine curved sub-triangles
     /// (1 to 64).
     #[arg(long, default_value_t = DEFAULT_REFINE, value_parser = clap::value_parser!(u32).range(1..=64))]

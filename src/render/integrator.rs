@@ -60,7 +60,7 @@ impl Scene {
     pub fn surface(&self, ray: &Ray, hit: Option<WorldHit>) -> Seen {
         crate::ray_path!();
         let Some(hit) = hit else {
-            return Seen::Shown(sky(ray.direction));
+            return Seen::Colour(sky(ray.direction));
         };
         let sp = world_point(&self.world, &hit, ray, &self.normals);
         let material = match hit {
@@ -75,9 +75,9 @@ impl Scene {
             } else {
                 -sp.geometric_normal
             };
-            return Seen::Shown((n + Vec3::ONE) * 0.5);
+            return Seen::Colour((n + Vec3::ONE) * 0.5);
         }
-        Seen::Lit(sp, material)
+        Seen::Surface(sp, material)
     }
 
     /// The radiance along camera ray `ray` given what it meets first, `hit`: `trace` with the
@@ -105,8 +105,8 @@ impl Scene {
     #[inline]
     fn radiance_seen(&self, ray: &Ray, depth: u32, seen: Seen, log: &mut PathLog) -> Vec3 {
         let origin = match &seen {
-            Seen::Lit(sp, _) => self.shadow_origin(sp),
-            Seen::Shown(_) => Vec3::ZERO,
+            Seen::Surface(sp, _) => self.shadow_origin(sp),
+            Seen::Colour(_) => Vec3::ZERO,
         };
         self.radiance_of(
             ray,
@@ -268,9 +268,9 @@ impl Scene {
 #[derive(Debug, Clone, Copy)]
 pub enum Seen {
     /// A colour that is not lit (the sky, chapter 1's face normals).
-    Shown(Vec3),
+    Colour(Vec3),
     /// A surface point, to light with its material.
-    Lit(SurfacePoint, Phong),
+    Surface(SurfacePoint, Phong),
 }
 
 /// The acne oracle's neighbourhood of a point on the exact surface, as a fraction of the

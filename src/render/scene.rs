@@ -14,7 +14,7 @@ use crate::render::settings::Integrator;
 use crate::render::surface_point::{world_point, Interpolation, ShadingNormals, SurfacePoint};
 use crate::trace::props::{Ground, Props, Sphere};
 use crate::trace::ray::Ray;
-use crate::trace::world::{Geometry, World, WorldHit};
+use crate::trace::world::{TracedAs, World, WorldHit};
 use glam::Vec3;
 use std::sync::Arc;
 
@@ -164,9 +164,9 @@ impl Scene {
     /// into `refine × refine` sub-triangles per triangle and curved by Phong tessellation or
     /// PN triangles, from the scene's own corner normals (a flat scene curves by its
     /// angle-weighted vertex normals, and stays flat-shaded); or the exact surface behind it.
-    pub fn with_geometry(self, geometry: Geometry, refine: u32) -> Result<Scene> {
+    pub fn with_geometry(self, geometry: TracedAs, refine: u32) -> Result<Scene> {
         crate::ray_path!();
-        if geometry == Geometry::Exact {
+        if geometry == TracedAs::Exact {
             let (mesh, props) = self.world.into_parts();
             let world = World::exact(mesh)?.with_props(props);
             return Ok(Scene { world, ..self });

@@ -28,8 +28,8 @@ impl Scene {
     ) -> Vec3 {
         crate::ray_path!();
         match seen {
-            Seen::Shown(colour) => *colour,
-            Seen::Lit(sp, material) => {
+            Seen::Colour(colour) => *colour,
+            Seen::Surface(sp, material) => {
                 let d = ray.direction.normalize();
                 let local = self.shade_given(
                     sp,

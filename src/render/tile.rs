@@ -47,7 +47,7 @@ impl Scene {
         // Plain loops over the tile: nested array closures were left as calls (see
         // `tile_rays`).
         let mut out = [[(Vec3::ZERO, PathLog::default()); 4]; G];
-        let mut surfaces = [[Seen::Shown(Vec3::ZERO); 4]; G];
+        let mut surfaces = [[Seen::Colour(Vec3::ZERO); 4]; G];
         let mut origins = [[Vec3::ZERO; 4]; G];
         // Each lit hit's shadow rays, made once for the packets and the lighting alike (with
         // more lights than that, made where they are used).
@@ -59,7 +59,7 @@ impl Scene {
                 // A camera ray leaves nothing, so nothing is excluded: `nearest`'s hit.
                 let hit = self.logged(ray, None, log, hits[g][r]);
                 surfaces[g][r] = self.surface(ray, hit);
-                if let Seen::Lit(sp, _) = &surfaces[g][r] {
+                if let Seen::Surface(sp, _) = &surfaces[g][r] {
                     let origin = self.shadow_origin(sp);
                     origins[g][r] = origin;
                     if packed {
@@ -110,8 +110,8 @@ impl Scene {
         // of them (slower than single rays: see the performance notes). Rays leaving one
         // triangle, sphere or the ground share a walk.
         let mut lit = surfaces.as_flattened().iter().filter_map(|s| match s {
-            Seen::Lit(sp, _) => Some(sp.prim),
-            Seen::Shown(_) => None,
+            Seen::Surface(sp, _) => Some(sp.prim),
+            Seen::Colour(_) => None,
         });
         let first = lit.next()?;
         if !lit.all(|p| same_primitive(&p, &first)) {

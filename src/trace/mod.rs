@@ -8,7 +8,7 @@
 //! - [`patches`]: the exact Bézier patches, traced directly: hull quadtrees and Newton.
 //! - [`props`]: the spheres and the ground around the mesh, as shapes.
 //! - [`world`]: a mesh and what traces it (its hierarchy, or the exact surface behind it), built
-//!   together so they can never disagree, among the props; one `WorldHit` per ray; `Geometry`,
+//!   together so they can never disagree, among the props; one `WorldHit` per ray; `TracedAs`,
 //!   the `--geometry` choice.
 
 pub mod bvh;

@@ -19,7 +19,7 @@ use crate::trace::triangle::Hit;
 /// What a mesh is traced as: `--geometry` on every chapter that renders a mesh.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
-pub enum Geometry {
+pub enum TracedAs {
     /// Its triangles as they are.
     #[default]
     Mesh,
@@ -31,16 +31,16 @@ pub enum Geometry {
     Exact,
 }
 
-impl Geometry {
+impl TracedAs {
     /// The curved patch each triangle becomes, for phong and pn.
     pub fn curving(self) -> Option<Curving> {
         crate::ray_path!();
         match self {
-            Geometry::Phong => Some(Curving::Phong {
+            TracedAs::Phong => Some(Curving::Phong {
                 alpha: DEFAULT_ALPHA,
             }),
-            Geometry::Pn => Some(Curving::PnTriangles),
-            Geometry::Mesh | Geometry::Exact => None,
+            TracedAs::Pn => Some(Curving::PnTriangles),
+            TracedAs::Mesh | TracedAs::Exact => None,
         }
     }
 }

@@ -12,7 +12,7 @@ use smoothray::ray_path::{record, Entered};
 use smoothray::render::camera::Camera;
 use smoothray::render::film::render;
 use smoothray::render::surface_point::Interpolation;
-use smoothray::trace::world::Geometry;
+use smoothray::trace::world::TracedAs;
 
 /// The mark every function another file can call opens with.
 const MARK: &str = "crate::ray_path!();";
@@ -42,7 +42,7 @@ fn first_entered(log: &[Entered]) -> Vec<(String, usize)> {
 /// One pixel of chapter 5's smooth teapot traced as `geometry`, as every chapter renders by
 /// default (2 × 2 samples: one packet), its camera narrowed onto the body so that all four
 /// rays meet the teapot and are lit; the files it entered.
-fn recorded_path(geometry: Geometry) -> Vec<(String, usize)> {
+fn recorded_path(geometry: TracedAs) -> Vec<(String, usize)> {
     let mut scene = ch05_smooth_shading::scene(
         teapot(8).unwrap(),
         Weighting::Area,
@@ -105,8 +105,8 @@ fn book_path(heading: &str) -> Vec<(String, usize)> {
 #[test]
 fn the_books_ray_path_is_the_recorded_one() {
     for (geometry, heading) in [
-        (Geometry::Mesh, "The default render"),
-        (Geometry::Exact, "With `--geometry exact`"),
+        (TracedAs::Mesh, "The default render"),
+        (TracedAs::Exact, "With `--geometry exact`"),
     ] {
         let recorded = recorded_path(geometry);
         let told = book_path(heading);

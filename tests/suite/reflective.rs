@@ -25,7 +25,7 @@ use smoothray::chapters::ch06_reflective::{
 use smoothray::geometry::mesh::Mesh;
 use smoothray::render::settings::DEFAULT_DEPTH;
 use smoothray::trace::ray::RayOffset;
-use smoothray::trace::world::Geometry;
+use smoothray::trace::world::TracedAs;
 
 const SIZE: (u32, u32) = (160, 120);
 
@@ -48,7 +48,7 @@ fn sheet() -> Mesh {
 /// the origin (so the oracle comparison can fail), and none at the origin.
 #[test]
 fn robust_offsets_have_no_acne_and_the_naive_one_does() {
-    let rows = acne_table(&teapot(), (Geometry::Mesh, 1), SIZE).unwrap();
+    let rows = acne_table(&teapot(), (TracedAs::Mesh, 1), SIZE).unwrap();
     assert_eq!(rows.len(), 3 * 2 * TRANSLATIONS.len());
     for r in &rows {
         match (r.offset, r.translation) {

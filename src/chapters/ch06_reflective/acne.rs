@@ -8,7 +8,7 @@ use crate::render::integrator::PathLog;
 use crate::render::scene::Scene;
 use crate::render::settings::DEFAULT_DEPTH;
 use crate::trace::ray::RayOffset;
-use crate::trace::world::Geometry;
+use crate::trace::world::TracedAs;
 use glam::Vec3;
 use image::RgbImage;
 use rayon::prelude::*;
@@ -39,7 +39,7 @@ pub struct AcneRow {
 pub fn acne_row(
     mesh: &Mesh,
     smooth: bool,
-    (geometry, refine): (Geometry, u32),
+    (geometry, refine): (TracedAs, u32),
     offset: RayOffset,
     translation: f32,
     size: (u32, u32),
@@ -56,7 +56,7 @@ pub fn acne_row(
     let row = AcneRow {
         offset,
         shading: match (geometry, smooth) {
-            (Geometry::Exact, _) => "exact",
+            (TracedAs::Exact, _) => "exact",
             (_, true) => "smooth",
             (_, false) => "flat",
         },
@@ -103,7 +103,7 @@ fn mean_offset(logs: &[PathLog]) -> f64 {
 /// translation.
 pub fn acne_table(
     mesh: &Mesh,
-    geometry: (Geometry, u32),
+    geometry: (TracedAs, u32),
     size: (u32, u32),
 ) -> Result<Vec<AcneRow>> {
     Ok(acne_table_and_strip(mesh, geometry, size)?.0)
@@ -114,10 +114,10 @@ pub fn acne_table(
 /// depth.
 pub fn acne_table_and_strip(
     mesh: &Mesh,
-    geometry: (Geometry, u32),
+    geometry: (TracedAs, u32),
     size: (u32, u32),
 ) -> Result<(Vec<AcneRow>, [Option<RgbImage>; 2])> {
-    let shadings: &[bool] = if geometry.0 == Geometry::Exact {
+    let shadings: &[bool] = if geometry.0 == TracedAs::Exact {
         &[true]
     } else {
         &[false, true]

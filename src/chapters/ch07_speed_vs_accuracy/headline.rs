@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 use crate::geometry::adaptive::teapot_adaptive;
 use crate::render::film::render;
 use crate::render::scene::Scene;
-use crate::trace::world::Geometry;
+use crate::trace::world::TracedAs;
 use std::time::Instant;
 
 /// Interleaved timing rounds of each contender.
@@ -103,7 +103,7 @@ pub fn point_scene(point: &Point, surface: &str, reference: &Scene) -> Result<Sc
         .into_iter()
         .find(|m| m.name() == point.method)
         .ok_or_else(|| Error::new(format!("no swept method is called {}", point.method)))?;
-    if method.geometry == Geometry::Exact {
+    if method.geometry == TracedAs::Exact {
         return Ok(reference.clone());
     }
     let mut base = Scene::standard(load_named(surface, point.tessellation)?);

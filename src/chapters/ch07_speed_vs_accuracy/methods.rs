@@ -4,14 +4,14 @@ use super::CURVED_MAX_TESSELLATION;
 use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::Weighting;
 use crate::render::surface_point::{Interpolation, ShadingNormals};
-use crate::trace::world::Geometry;
+use crate::trace::world::TracedAs;
 
 /// A recipe for a scene: its geometry (the mesh, a curved mesh, the exact surface) and its
 /// shading normals (flat, or corner normals by a weighting blended by an interpolation).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ShadingMethod {
     /// What the mesh is traced as.
-    pub geometry: Geometry,
+    pub geometry: TracedAs,
     /// How corner normals are summed; `None` is flat shading.
     pub weighting: Option<Weighting>,
     /// How they are blended across a triangle.
@@ -24,7 +24,7 @@ impl ShadingMethod {
     /// tessellation and PN triangles (area weights, barycentrics), and the exact surface.
     pub fn all() -> Vec<ShadingMethod> {
         let mesh = |weighting, interpolation| ShadingMethod {
-            geometry: Geometry::Mesh,
+            geometry: TracedAs::Mesh,
             weighting,
             interpolation,
         };
@@ -40,7 +40,7 @@ impl ShadingMethod {
         ] {
             methods.push(mesh(Some(w), Interpolation::Barycentric));
         }
-        for geometry in [Geometry::Phong, Geometry::Pn, Geometry::Exact] {
+        for geometry in [TracedAs::Phong, TracedAs::Pn, TracedAs::Exact] {
             methods.push(ShadingMethod {
                 geometry,
                 weighting: Some(Weighting::Area),
@@ -54,7 +54,7 @@ impl ShadingMethod {
     /// barycentrics, on the mesh.
     pub fn adaptive() -> ShadingMethod {
         ShadingMethod {
-            geometry: Geometry::Mesh,
+            geometry: TracedAs::Mesh,
             weighting: Some(crate::measure::adaptive_rates::ADAPTIVE_WEIGHTING),
             interpolation: Interpolation::Barycentric,
         }
@@ -64,19 +64,19 @@ impl ShadingMethod {
     /// measured once per surface, apart from the tessellations).
     pub fn swept_at(&self, n: u32) -> bool {
         match self.geometry {
-            Geometry::Mesh => true,
-            Geometry::Phong | Geometry::Pn => n <= CURVED_MAX_TESSELLATION,
-            Geometry::Exact => false,
+            TracedAs::Mesh => true,
+            TracedAs::Phong | TracedAs::Pn => n <= CURVED_MAX_TESSELLATION,
+            TracedAs::Exact => false,
         }
     }
 
     /// A stable name: `flat`, `article_uv_area`, `barycentric_angle`, …, `phong`, `pn`, `exact`.
     pub fn name(&self) -> String {
         match self.geometry {
-            Geometry::Mesh => {}
-            Geometry::Phong => return "phong".into(),
-            Geometry::Pn => return "pn".into(),
-            Geometry::Exact => return "exact".into(),
+            TracedAs::Mesh => {}
+            TracedAs::Phong => return "phong".into(),
+            TracedAs::Pn => return "pn".into(),
+            TracedAs::Exact => return "exact".into(),
         }
         let Some(w) = self.weighting else {
             return "flat".into();

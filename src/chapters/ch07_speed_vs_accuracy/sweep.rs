@@ -17,7 +17,7 @@ use crate::progress::Progress;
 use crate::render::film::render;
 use crate::render::scene::Scene;
 use crate::render::surface_point::ShadingNormals;
-use crate::trace::world::Geometry;
+use crate::trace::world::TracedAs;
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -92,7 +92,7 @@ pub fn sweep(config: &SweepConfig) -> Result<Vec<Point>> {
         // adaptive teapots.
         let exact_method = *all
             .iter()
-            .find(|m| m.geometry == Geometry::Exact)
+            .find(|m| m.geometry == TracedAs::Exact)
             .expect("the exact surface is a method");
         let mut rounds: Vec<Vec<Entry>> = vec![vec![Entry {
             method: exact_method.name(),

@@ -144,7 +144,7 @@ pub fn render_answer(answer: Answer, golden: &Golden) -> Result<RgbImage> {
         }),
         Answer::ShadingNormal(f) => rays(&scene, &|ray| {
             let mut seen = scene.surface(ray, first_hit(&scene, ray));
-            if let (Seen::Lit(sp, _), Some(corners)) = (&mut seen, scene.normals.corners()) {
+            if let (Seen::Surface(sp, _), Some(corners)) = (&mut seen, scene.normals.corners()) {
                 if let Prim::Triangle { index, barycentric } = sp.prim {
                     let side = if sp.front_face { 1.0 } else { -1.0 };
                     sp.shading_normal = f(corners[index as usize], barycentric) * side;

@@ -47,7 +47,7 @@ impl Bvh {
 
     #[inline(always)]
     fn nearest(&self, ray: &Ray, t_max: f32, test: TriangleTest, skip: u32) -> Option<Hit> {
-        let [ox, oy, oz, dx, dy, dz] = numbers(ray);
+        let [ox, oy, oz, dx, dy, dz] = origin_and_direction(ray);
         self.nearest_of(ox, oy, oz, dx, dy, dz, t_max, test, skip)
     }
 
@@ -78,7 +78,7 @@ impl Bvh {
 
     #[inline(always)]
     fn any_hit(&self, ray: &Ray, t_max: f32, skip: u32) -> bool {
-        let [ox, oy, oz, dx, dy, dz] = numbers(ray);
+        let [ox, oy, oz, dx, dy, dz] = origin_and_direction(ray);
         self.any_hit_of(ox, oy, oz, dx, dy, dz, t_max, skip)
     }
 
@@ -321,7 +321,7 @@ impl Bvh {
 /// repeat the six parameters, as one generic entry taking the query as a closure was slower
 /// (both measured: see the performance notes (book/src/performance.md, "What the code's comments measured")).
 #[inline(always)]
-fn numbers(ray: &Ray) -> [f32; 6] {
+fn origin_and_direction(ray: &Ray) -> [f32; 6] {
     let (o, d) = (ray.origin, ray.direction);
     [o.x, o.y, o.z, d.x, d.y, d.z]
 }

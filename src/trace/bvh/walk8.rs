@@ -92,7 +92,7 @@ impl Bvh {
 /// What every query hands the AVX2 code: the tree, the token, and the ray's numbers, two
 /// f32 bit patterns to a word. `pulp` passes its argument in machine words; f32 fields would
 /// be written one by one and read back by loads straddling them, which the store buffer
-/// cannot forward (the stall that `numbers` in `walk4.rs` avoids).
+/// cannot forward (the stall that `origin_and_direction` in `walk4.rs` avoids).
 struct Walk8<'a> {
     bvh: &'a Bvh,
     v3: V3,

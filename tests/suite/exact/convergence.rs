@@ -69,22 +69,22 @@ fn meshes_approach_the_exact_surface() {
 #[test]
 fn chapter_10_rungs_converge_to_the_exact_outline() {
     use smoothray::chapters::ch10_curved_silhouettes::{reference_scene, table};
-    use smoothray::trace::world::Geometry;
+    use smoothray::trace::world::TracedAs;
     let rows = table(&reference_scene().unwrap(), &[2, 4, 8], 4, (160, 120)).unwrap();
-    let find = |g: Geometry, shading: &str, n: u32| {
+    let find = |g: TracedAs, shading: &str, n: u32| {
         rows.iter()
             .find(|r| r.geometry == g && r.shading == shading && r.tessellation == Some(n))
             .unwrap()
     };
     let exact = rows.last().unwrap();
-    assert_eq!(exact.geometry, Geometry::Exact);
+    assert_eq!(exact.geometry, TracedAs::Exact);
     assert_eq!(exact.silhouette_pixels, 0);
     assert!(exact.max_position_error < 1e-5, "{exact:?}");
     assert!(exact.max_deg < 1e-3, "{exact:?}");
     for (g, shading) in [
-        (Geometry::Mesh, "smooth"),
-        (Geometry::Phong, "smooth"),
-        (Geometry::Pn, "smooth"),
+        (TracedAs::Mesh, "smooth"),
+        (TracedAs::Phong, "smooth"),
+        (TracedAs::Pn, "smooth"),
     ] {
         let [a, b, c] = [2, 4, 8].map(|n| find(g, shading, n));
         assert!(
@@ -97,12 +97,12 @@ fn chapter_10_rungs_converge_to_the_exact_outline() {
         assert!(a.max_position_error > c.max_position_error, "{g:?}");
     }
     for n in [2, 4, 8] {
-        let mesh = find(Geometry::Mesh, "smooth", n);
+        let mesh = find(TracedAs::Mesh, "smooth", n);
         assert_eq!(
             mesh.silhouette_pixels,
-            find(Geometry::Mesh, "flat", n).silhouette_pixels
+            find(TracedAs::Mesh, "flat", n).silhouette_pixels
         );
-        for g in [Geometry::Phong, Geometry::Pn] {
+        for g in [TracedAs::Phong, TracedAs::Pn] {
             let curved = find(g, "smooth", n);
             assert!(
                 curved.silhouette_pixels < mesh.silhouette_pixels,
@@ -115,7 +115,7 @@ fn chapter_10_rungs_converge_to_the_exact_outline() {
     }
     // The coarse smooth mesh's terminator shows on lit samples; the exact surface keeps only
     // real contact shadows.
-    assert!(find(Geometry::Mesh, "smooth", 2).terminator_percent > exact.terminator_percent + 1.0);
+    assert!(find(TracedAs::Mesh, "smooth", 2).terminator_percent > exact.terminator_percent + 1.0);
 }
 
 /// `silhouette_per_mille` is the disagreeing pixels per thousand of the reference object's.

@@ -145,13 +145,13 @@ fn aimed_and_grazing_rays_find_the_nearest_root() {
 fn the_exact_mirror_has_no_acne() {
     use smoothray::chapters::ch06_reflective::acne_row;
     use smoothray::trace::ray::RayOffset;
-    use smoothray::trace::world::Geometry;
+    use smoothray::trace::world::TracedAs;
     let mesh = teapot(8).unwrap();
     let row = |offset, translation| {
         acne_row(
             &mesh,
             true,
-            (Geometry::Exact, 1),
+            (TracedAs::Exact, 1),
             offset,
             translation,
             (96, 72),

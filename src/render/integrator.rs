@@ -20,7 +20,7 @@ pub struct PathLog {
     pub below_surface: u32,
     /// Reflection rays whose first hit was the triangle they left.
     pub self_hits: u32,
-    /// With `Integrator::count_own`, on a triangle mesh: reflection rays whose nearest mesh
+    /// With `PathSettings::count_own`, on a triangle mesh: reflection rays whose nearest mesh
     /// hit is the triangle they left or that hit the sphere they left, and shadow rays the
     /// triangle or sphere they leave blocks. Where it is 0, `exclude_own` changes nothing: a
     /// nearest hit or a blocker that is not the excluded one stays the answer.
@@ -28,7 +28,7 @@ pub struct PathLog {
     /// Reflections within `BENT_MIN_COS` of the geometric surface or below it, bent or not:
     /// the ones `bend_reflections` changes. Where it is 0 the path is the same either way.
     pub grazing: u32,
-    /// With `Integrator::count_own`: how far the offset moves the origin of secondary rays
+    /// With `PathSettings::count_own`: how far the offset moves the origin of secondary rays
     /// off the camera ray's hit on the world (mesh or exact surface; `None` where it misses the
     /// world), measured along the geometric normal. Chapter 6's `mean_offset`.
     pub primary_offset: Option<f32>,

@@ -10,7 +10,7 @@ use crate::geometry::normals::Weighting;
 use crate::render::camera::Camera;
 use crate::render::looks::{Checker, PropLooks};
 use crate::render::material::{Formulas, Phong};
-use crate::render::settings::Integrator;
+use crate::render::settings::PathSettings;
 use crate::render::surface_point::{world_point, Interpolation, ShadingNormals, SurfacePoint};
 use crate::trace::props::{Ground, Props, Sphere};
 use crate::trace::ray::Ray;
@@ -55,7 +55,7 @@ pub struct Scene {
     /// How the world's spheres and ground look.
     pub looks: PropLooks,
     /// How paths are followed: depth, offsets, the terminator fix.
-    pub integrator: Integrator,
+    pub integrator: PathSettings,
     /// Phong's light and the mirror's direction (an exercise's picture hands in its own).
     pub formulas: Formulas,
 }
@@ -96,7 +96,7 @@ impl Scene {
             },
             material,
             shader: Shader::Phong,
-            integrator: Integrator::default(),
+            integrator: PathSettings::default(),
             formulas: Formulas::default(),
             normals: ShadingNormals::Flat,
             world: World::new(mesh).with_props(Props {

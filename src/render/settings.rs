@@ -8,7 +8,7 @@ pub const DEFAULT_DEPTH: u32 = 4;
 
 /// How paths are followed: the integrator's settings, apart from the scene's contents.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Integrator {
+pub struct PathSettings {
     /// The most reflections a path follows (`--depth`).
     pub max_depth: u32,
     /// How secondary rays leave a surface.
@@ -26,10 +26,10 @@ pub struct Integrator {
     pub count_own: bool,
 }
 
-impl Default for Integrator {
+impl Default for PathSettings {
     fn default() -> Self {
         crate::ray_path!();
-        Integrator {
+        PathSettings {
             max_depth: DEFAULT_DEPTH,
             offset: RayOffset::ErrorBound,
             bend_reflections: true,

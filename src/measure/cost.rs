@@ -5,7 +5,7 @@
 use crate::error::{Error, Result};
 use crate::geometry::mesh::Mesh;
 use crate::render::surface_point::{hit_position, normals_at, ShadingNormals};
-use crate::trace::triangle::Hit;
+use crate::trace::triangle::TriangleHit;
 use std::hint::black_box;
 use std::sync::{mpsc, Mutex};
 use std::time::Instant;
@@ -136,12 +136,12 @@ pub fn ns_per_normal(mesh: &Mesh, normals: &ShadingNormals, batches: usize) -> f
 
 /// Hits at a fixed interior point (barycentrics 0.2, 0.3, 0.5) of up to `most` triangles spread
 /// evenly over `mesh`, with their positions: what the normal timings evaluate.
-pub fn sample_hits(mesh: &Mesh, most: usize) -> Vec<(Hit, glam::Vec3)> {
+pub fn sample_hits(mesh: &Mesh, most: usize) -> Vec<(TriangleHit, glam::Vec3)> {
     let step = (mesh.triangles.len() / most.max(1)).max(1);
     (0..mesh.triangles.len())
         .step_by(step)
         .map(|t| {
-            let hit = Hit {
+            let hit = TriangleHit {
                 triangle: t as u32,
                 t: 1.0,
                 barycentric: [0.2, 0.3, 0.5],

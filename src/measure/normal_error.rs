@@ -6,7 +6,7 @@ use crate::measure::stats::{angle_deg, AngleStats};
 use crate::render::film::par_pixels;
 use crate::render::scene::Scene;
 use crate::render::surface_point::{hit_corners, hit_position, normals_at, ShadingNormals};
-use crate::trace::triangle::Hit;
+use crate::trace::triangle::TriangleHit;
 use crate::trace::world::WorldHit;
 use glam::Vec3;
 
@@ -18,7 +18,7 @@ pub fn per_hit_pixel<T: Send + Clone>(
     width: u32,
     height: u32,
     label: &str,
-    f: impl Fn(&Hit, Vec3) -> Option<T> + Sync,
+    f: impl Fn(&TriangleHit, Vec3) -> Option<T> + Sync,
 ) -> Vec<Option<T>> {
     let mesh = scene.mesh();
     par_pixels(width, height, label, |x, y| {
@@ -37,7 +37,7 @@ pub fn per_hit_pixel<T: Send + Clone>(
 /// The unit shading normal `normals` give at a hit (on the face normal's side).
 pub fn shading_normal_at(
     scene: &Scene,
-    hit: &Hit,
+    hit: &TriangleHit,
     position: Vec3,
     normals: &ShadingNormals,
 ) -> Vec3 {

@@ -9,7 +9,7 @@ use crate::trace::float::gamma;
 use crate::trace::patches::PatchHit;
 use crate::trace::props::Sphere;
 use crate::trace::ray::Ray;
-use crate::trace::triangle::Hit;
+use crate::trace::triangle::TriangleHit;
 use crate::trace::world::{World, WorldHit};
 use glam::{DVec3, Vec3};
 use std::sync::Arc;
@@ -82,14 +82,14 @@ impl ShadingNormals {
 }
 
 /// The three corners of the triangle `hit` names.
-pub fn hit_corners(mesh: &Mesh, hit: &Hit) -> [Vec3; 3] {
+pub fn hit_corners(mesh: &Mesh, hit: &TriangleHit) -> [Vec3; 3] {
     crate::ray_path!();
     mesh.triangles[hit.triangle as usize].map(|v| mesh.positions[v as usize])
 }
 
 /// The hit point rebuilt from the barycentrics: exact on the triangle's plane, unlike
 /// origin + t·d.
-pub fn hit_position(corners: [Vec3; 3], hit: &Hit) -> Vec3 {
+pub fn hit_position(corners: [Vec3; 3], hit: &TriangleHit) -> Vec3 {
     crate::ray_path!();
     let b = hit.barycentric;
     corners[0] * b[0] + corners[1] * b[1] + corners[2] * b[2]
@@ -98,7 +98,12 @@ pub fn hit_position(corners: [Vec3; 3], hit: &Hit) -> Vec3 {
 /// The unit geometric normal (chapter 1's face normal, normalised) and the unit shading normal
 /// at `position` on the triangle `hit` names, both on the side the face normal points to.
 /// Cost: one cross product and one normalisation, plus the blend.
-pub fn normals_at(mesh: &Mesh, hit: &Hit, position: Vec3, normals: &ShadingNormals) -> [Vec3; 2] {
+pub fn normals_at(
+    mesh: &Mesh,
+    hit: &TriangleHit,
+    position: Vec3,
+    normals: &ShadingNormals,
+) -> [Vec3; 2] {
     crate::ray_path!();
     let [a, b, c] = hit_corners(mesh, hit);
     // A triangle too small for f32 still gets a direction rather than NaN.
@@ -114,7 +119,7 @@ pub fn normals_at(mesh: &Mesh, hit: &Hit, position: Vec3, normals: &ShadingNorma
 /// face normal `geometric` points to.
 pub fn shading_normal(
     mesh: &Mesh,
-    hit: &Hit,
+    hit: &TriangleHit,
     position: Vec3,
     geometric: Vec3,
     normals: &ShadingNormals,
@@ -220,7 +225,12 @@ impl SurfacePoint {
 }
 
 /// Builds the surface point for `hit` on `mesh`, seen along `ray`.
-pub fn surface_point(mesh: &Mesh, hit: &Hit, ray: &Ray, normals: &ShadingNormals) -> SurfacePoint {
+pub fn surface_point(
+    mesh: &Mesh,
+    hit: &TriangleHit,
+    ray: &Ray,
+    normals: &ShadingNormals,
+) -> SurfacePoint {
     crate::ray_path!();
     let corners = hit_corners(mesh, hit);
     let position = hit_position(corners, hit);

@@ -11,7 +11,7 @@ use glam::{Vec3, Vec4};
 /// barycentric coordinates, so that the hit point is `b[0] * p0 + b[1] * p1 + b[2] * p2`.
 /// The tests below and the hierarchy return this one record.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Hit {
+pub struct TriangleHit {
     /// The triangle's index in its mesh.
     pub triangle: u32,
     /// Ray parameter of the hit.
@@ -51,7 +51,7 @@ impl TriangleTest {
         triangle: u32,
         [p0, p1, p2]: [Vec3; 3],
         t_max: f32,
-    ) -> Option<Hit> {
+    ) -> Option<TriangleHit> {
         crate::ray_path!();
         match self {
             TriangleTest::Watertight => intersect_watertight(prepared, triangle, p0, p1, p2, t_max),
@@ -111,7 +111,7 @@ pub fn intersect_watertight(
     p1: Vec3,
     p2: Vec3,
     t_max: f32,
-) -> Option<Hit> {
+) -> Option<TriangleHit> {
     crate::ray_path!();
     // The axis order is fixed per ray; naming it at compile time keeps the vertices in
     // registers (an indexed Vec3 would go through memory). The branch is always predicted.
@@ -135,7 +135,7 @@ fn sheared<const KX: usize, const KY: usize, const KZ: usize>(
     p1: Vec3,
     p2: Vec3,
     t_max: f32,
-) -> Option<Hit> {
+) -> Option<TriangleHit> {
     let axis = |v: Vec3, k: usize| match k {
         0 => v.x,
         1 => v.y,
@@ -183,7 +183,7 @@ fn sheared<const KX: usize, const KY: usize, const KZ: usize>(
     if !(t > 0.0 && t < t_max) {
         return None;
     }
-    Some(Hit {
+    Some(TriangleHit {
         triangle,
         t,
         barycentric: [u * inv_det, v * inv_det, w * inv_det],
@@ -289,7 +289,7 @@ pub fn intersect_moller_trumbore(
     p1: Vec3,
     p2: Vec3,
     t_max: f32,
-) -> Option<Hit> {
+) -> Option<TriangleHit> {
     crate::ray_path!();
     /// Determinants below this are treated as a ray parallel to the triangle.
     const PARALLEL_EPSILON: f32 = 1e-12;
@@ -315,7 +315,7 @@ pub fn intersect_moller_trumbore(
     if !(t > 0.0 && t < t_max) {
         return None;
     }
-    Some(Hit {
+    Some(TriangleHit {
         triangle,
         t,
         barycentric: [1.0 - b1 - b2, b1, b2],

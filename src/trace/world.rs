@@ -14,7 +14,7 @@ use crate::trace::exact_shapes::{self, ShapeHit};
 use crate::trace::patches::{ExactPatches, PatchHit};
 use crate::trace::props::Props;
 use crate::trace::ray::Ray;
-use crate::trace::triangle::Hit;
+use crate::trace::triangle::TriangleHit;
 
 /// What a mesh is traced as: `--geometry` on every chapter that renders a mesh.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, clap::ValueEnum)]
@@ -60,7 +60,7 @@ enum Tracer {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum WorldHit {
     /// A mesh triangle.
-    Triangle(Hit),
+    Triangle(TriangleHit),
     /// A Bézier patch.
     Patch(PatchHit),
     /// The exact sphere or torus.

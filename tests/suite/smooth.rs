@@ -10,12 +10,12 @@ use smoothray::geometry::mesh::Mesh;
 use smoothray::geometry::normals::{corner_normals, vertex_normals, Weighting};
 use smoothray::render::surface_point::Interpolation;
 use smoothray::render::surface_point::{normals_at, ShadingNormals};
-use smoothray::trace::triangle::Hit;
+use smoothray::trace::triangle::TriangleHit;
 use std::sync::Arc;
 
 /// The unit shading normal `normals` give at `p`, barycentrics `bary`, on triangle `t`.
 fn shade(mesh: &Mesh, t: usize, bary: [f32; 3], p: Vec3, normals: &ShadingNormals) -> Vec3 {
-    let hit = Hit {
+    let hit = TriangleHit {
         triangle: t as u32,
         t: 1.0,
         barycentric: bary,

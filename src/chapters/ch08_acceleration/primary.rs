@@ -63,7 +63,7 @@ pub struct Checksum {
 
 impl Checksum {
     /// Counts one ray and, if it hit, its triangle and distance.
-    fn record(&mut self, hit: Option<crate::trace::triangle::Hit>) {
+    fn record(&mut self, hit: Option<crate::trace::triangle::TriangleHit>) {
         self.rays += 1;
         if let Some(h) = hit {
             self.hits += 1;

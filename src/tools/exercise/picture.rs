@@ -20,7 +20,7 @@ use crate::render::scene::Scene;
 use crate::render::surface_point::{Interpolation, Prim, ShadingNormals};
 use crate::tools::golden::golden_path;
 use crate::trace::ray::Ray;
-use crate::trace::triangle::{intersect_watertight, Hit, WatertightRay};
+use crate::trace::triangle::{intersect_watertight, TriangleHit, WatertightRay};
 use crate::trace::world::{Exclude, WorldHit};
 use glam::Vec3;
 use image::RgbImage;
@@ -203,7 +203,7 @@ impl Chunks {
         let mesh = scene.mesh();
         let watertight = WatertightRay::new(ray);
         let inverse = ray.direction.recip();
-        let mut best: Option<Hit> = None;
+        let mut best: Option<TriangleHit> = None;
         for (bounds, range) in &self.0 {
             let t_max = best.map_or(f32::INFINITY, |h| h.t);
             if enters(ray.origin, inverse, bounds, t_max).is_none() {
@@ -216,7 +216,7 @@ impl Chunks {
                     None => intersect_watertight(&watertight, i as u32, a, b, c, t_max),
                     Some(f) => f(ray.origin, ray.direction, a, b, c)
                         .filter(|(t, _)| *t > 0.0 && *t < t_max)
-                        .map(|(t, barycentric)| Hit {
+                        .map(|(t, barycentric)| TriangleHit {
                             triangle: i as u32,
                             t,
                             barycentric,

@@ -5,7 +5,7 @@
 use super::wide::{Wide, WIDTH};
 use crate::trace::float::FAR_WIDENING;
 use crate::trace::ray::Ray;
-use crate::trace::triangle::Hit;
+use crate::trace::triangle::TriangleHit;
 use glam::{Vec3, Vec4};
 
 /// A wide node pushes at most three children, so a walk's stack holds at most three entries
@@ -248,20 +248,20 @@ pub(super) enum Visit {
 /// the triangle `skip` (a ray's own, for the acne oracle; `u32::MAX` skips none).
 pub(super) trait Query {
     type Answer;
-    fn visit(&mut self, hit: Hit) -> Visit;
+    fn visit(&mut self, hit: TriangleHit) -> Visit;
     fn answer(self) -> Self::Answer;
 }
 
 /// The nearest hit: every hit shrinks the ray.
 pub(super) struct NearestHit {
     pub skip: u32,
-    pub best: Option<Hit>,
+    pub best: Option<TriangleHit>,
 }
 
 impl Query for NearestHit {
-    type Answer = Option<Hit>;
+    type Answer = Option<TriangleHit>;
     #[inline(always)]
-    fn visit(&mut self, hit: Hit) -> Visit {
+    fn visit(&mut self, hit: TriangleHit) -> Visit {
         crate::ray_path!();
         if hit.triangle == self.skip {
             return Visit::Continue;
@@ -270,7 +270,7 @@ impl Query for NearestHit {
         Visit::Shrink
     }
     #[inline(always)]
-    fn answer(self) -> Option<Hit> {
+    fn answer(self) -> Option<TriangleHit> {
         crate::ray_path!();
         self.best
     }
@@ -285,7 +285,7 @@ pub(super) struct AnyHit {
 impl Query for AnyHit {
     type Answer = bool;
     #[inline(always)]
-    fn visit(&mut self, hit: Hit) -> Visit {
+    fn visit(&mut self, hit: TriangleHit) -> Visit {
         crate::ray_path!();
         if hit.triangle == self.skip {
             return Visit::Continue;

@@ -7,7 +7,7 @@ use super::walk::{
 use super::wide::{Wide, BLOCK, WIDTH};
 use super::{Block, Bvh};
 use crate::trace::ray::Ray;
-use crate::trace::triangle::{intersect_watertight4, Hit, TriangleTest, WatertightRay};
+use crate::trace::triangle::{intersect_watertight4, TriangleHit, TriangleTest, WatertightRay};
 use glam::Vec3;
 
 /// No triangle has this id: `skip` for traversals that skip none.
@@ -15,13 +15,13 @@ const NO_TRIANGLE: u32 = u32::MAX;
 
 impl Bvh {
     /// The nearest hit with `t < t_max`, using the watertight test.
-    pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
+    pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<TriangleHit> {
         crate::ray_path!();
         self.intersect_with(ray, t_max, TriangleTest::Watertight)
     }
 
     /// The nearest hit with `t < t_max`, using the given triangle test.
-    pub fn intersect_with(&self, ray: &Ray, t_max: f32, test: TriangleTest) -> Option<Hit> {
+    pub fn intersect_with(&self, ray: &Ray, t_max: f32, test: TriangleTest) -> Option<TriangleHit> {
         crate::ray_path!();
         self.nearest(ray, t_max, test, NO_TRIANGLE)
     }
@@ -34,7 +34,7 @@ impl Bvh {
 
     /// The nearest hit on any triangle but `skip`: chapter 6's acne oracle (a ray leaving a
     /// flat triangle cannot truly meet it again).
-    pub fn intersect_excluding(&self, ray: &Ray, t_max: f32, skip: u32) -> Option<Hit> {
+    pub fn intersect_excluding(&self, ray: &Ray, t_max: f32, skip: u32) -> Option<TriangleHit> {
         crate::ray_path!();
         self.nearest(ray, t_max, TriangleTest::Watertight, skip)
     }
@@ -46,7 +46,7 @@ impl Bvh {
     }
 
     #[inline(always)]
-    fn nearest(&self, ray: &Ray, t_max: f32, test: TriangleTest, skip: u32) -> Option<Hit> {
+    fn nearest(&self, ray: &Ray, t_max: f32, test: TriangleTest, skip: u32) -> Option<TriangleHit> {
         let [ox, oy, oz, dx, dy, dz] = origin_and_direction(ray);
         self.nearest_of(ox, oy, oz, dx, dy, dz, t_max, test, skip)
     }
@@ -65,7 +65,7 @@ impl Bvh {
         t_max: f32,
         test: TriangleTest,
         skip: u32,
-    ) -> Option<Hit> {
+    ) -> Option<TriangleHit> {
         #[cfg(target_arch = "x86_64")]
         if let Some(v3) = self.eight_wide(Vec3::new(dx, dy, dz)) {
             return self.nearest8(v3, [ox, oy, oz, dx, dy, dz], t_max, test, skip);
@@ -159,7 +159,7 @@ impl Bvh {
         ray: &Ray,
         t_max: &mut f32,
         test: TriangleTest,
-        on_hit: impl FnMut(Hit) -> Visit,
+        on_hit: impl FnMut(TriangleHit) -> Visit,
     ) {
         // Counting visits costs nothing measurable: one add per node, on a register.
         self.walk4_counted(ray, t_max, test, &mut 0, on_hit);
@@ -173,7 +173,7 @@ impl Bvh {
         t_max: &mut f32,
         test: TriangleTest,
         visited: &mut usize,
-        on_hit: impl FnMut(Hit) -> Visit,
+        on_hit: impl FnMut(TriangleHit) -> Visit,
     ) {
         if self.nodes.is_empty() {
             return;
@@ -195,7 +195,7 @@ impl Bvh {
         t_max: &mut f32,
         test: TriangleTest,
         visited: &mut usize,
-        mut on_hit: impl FnMut(Hit) -> Visit,
+        mut on_hit: impl FnMut(TriangleHit) -> Visit,
     ) {
         // The root first: a ray that misses all its children (many of a camera's rays)
         // leaves before the walk's set-up, its stack and its triangle-test data.
@@ -248,7 +248,7 @@ impl Bvh {
         blocks: std::ops::Range<usize>,
         test: TriangleTest,
         t_max: &mut f32,
-        on_hit: &mut impl FnMut(Hit) -> Visit,
+        on_hit: &mut impl FnMut(TriangleHit) -> Visit,
     ) -> bool {
         crate::ray_path!();
         for block in &self.blocks[blocks] {
@@ -269,10 +269,10 @@ impl Bvh {
         block: &Block,
         test: TriangleTest,
         t_max: &mut f32,
-        on_hit: &mut impl FnMut(Hit) -> Visit,
+        on_hit: &mut impl FnMut(TriangleHit) -> Visit,
     ) -> bool {
         crate::ray_path!();
-        let mut answer = |hit: Hit, t_max: &mut f32| match on_hit(hit) {
+        let mut answer = |hit: TriangleHit, t_max: &mut f32| match on_hit(hit) {
             Visit::Stop => true,
             Visit::Shrink => {
                 *t_max = hit.t;
@@ -290,7 +290,7 @@ impl Bvh {
                 let t = hits.t[lane];
                 if t < *t_max {
                     let b = &hits.barycentric;
-                    let hit = Hit {
+                    let hit = TriangleHit {
                         triangle: block.ids[lane],
                         t,
                         barycentric: [b[0][lane], b[1][lane], b[2][lane]],

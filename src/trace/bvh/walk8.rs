@@ -14,7 +14,7 @@ use super::wide::{Wide8, DEEPEST8, INDEX_BITS, WIDTH8};
 use super::Bvh;
 use crate::trace::float::FAR_WIDENING;
 use crate::trace::ray::Ray;
-use crate::trace::triangle::{Hit, TriangleTest, WatertightRay};
+use crate::trace::triangle::{TriangleHit, TriangleTest, WatertightRay};
 use core::arch::x86_64::{__m256, __m256i, _CMP_LE_OQ};
 use glam::Vec3;
 use pulp::x86::V3;
@@ -65,7 +65,7 @@ impl Bvh {
         t_max: f32,
         test: TriangleTest,
         skip: u32,
-    ) -> Option<Hit> {
+    ) -> Option<TriangleHit> {
         crate::ray_path!();
         v3.vectorize(Nearest8 {
             walk: Walk8::new(self, v3, [ox, oy, oz, dx, dy, dz], t_max, skip),
@@ -136,7 +136,7 @@ impl<'a> Walk8<'a> {
         t_max: &mut f32,
         test: TriangleTest,
         visited: &mut usize,
-        on_hit: impl FnMut(Hit) -> Visit,
+        on_hit: impl FnMut(TriangleHit) -> Visit,
     ) {
         let (bvh, v3) = (self.bvh, self.v3);
         let d = ray.direction;
@@ -159,9 +159,9 @@ struct Nearest8<'a> {
 }
 
 impl pulp::NullaryFnOnce for Nearest8<'_> {
-    type Output = Option<Hit>;
+    type Output = Option<TriangleHit>;
     #[inline(always)]
-    fn call(self) -> Option<Hit> {
+    fn call(self) -> Option<TriangleHit> {
         crate::ray_path!();
         let (ray, mut t_max, skip) = self.walk.unpack();
         let mut query = NearestHit { skip, best: None };
@@ -218,7 +218,7 @@ impl Bvh {
         t_max: &mut f32,
         test: TriangleTest,
         visited: &mut usize,
-        mut on_hit: impl FnMut(Hit) -> Visit,
+        mut on_hit: impl FnMut(TriangleHit) -> Visit,
     ) {
         let a = v3.avx;
         let (o, inv) = (ray.origin, Vec3::ONE / ray.direction);

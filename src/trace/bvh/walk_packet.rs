@@ -22,7 +22,7 @@ use super::wide::Wide;
 use super::Bvh;
 use crate::trace::float::FAR_WIDENING;
 use crate::trace::ray::Ray;
-use crate::trace::triangle::{Hit, TriangleTest, WatertightRay};
+use crate::trace::triangle::{TriangleHit, TriangleTest, WatertightRay};
 use glam::Vec4;
 
 /// A child still to visit, and for a leaf the node above it and the leaf's lane there (whose
@@ -46,7 +46,7 @@ impl Bvh {
     /// The nearest hit of each of four rays with `t < t_max` (watertight test), the same as
     /// four calls of `intersect`. Rays that do not agree on the sign of every direction
     /// component, or run parallel to an axis, are traced one by one.
-    pub fn intersect4(&self, rays: &[Ray; PACKET], t_max: f32) -> [Option<Hit>; PACKET] {
+    pub fn intersect4(&self, rays: &[Ray; PACKET], t_max: f32) -> [Option<TriangleHit>; PACKET] {
         crate::ray_path!();
         let [hits] = self.intersect_rows(std::array::from_ref(rays), t_max);
         hits
@@ -57,7 +57,7 @@ impl Bvh {
         &self,
         rows: &[[Ray; PACKET]; PACKET],
         t_max: f32,
-    ) -> [[Option<Hit>; PACKET]; PACKET] {
+    ) -> [[Option<TriangleHit>; PACKET]; PACKET] {
         crate::ray_path!();
         self.intersect_rows(rows, t_max)
     }
@@ -67,7 +67,7 @@ impl Bvh {
         &self,
         rows: &[[Ray; PACKET]; G],
         t_max: f32,
-    ) -> [[Option<Hit>; PACKET]; G] {
+    ) -> [[Option<TriangleHit>; PACKET]; G] {
         crate::ray_path!();
         let mut best = [[None; PACKET]; G];
         let mut t = [[t_max; PACKET]; G];
@@ -139,7 +139,7 @@ impl Bvh {
         &self,
         rows: &[[Ray; PACKET]; G],
         t: &mut [[f32; PACKET]; G],
-        on_hit: impl FnMut(usize, usize, Hit) -> Visit,
+        on_hit: impl FnMut(usize, usize, TriangleHit) -> Visit,
     ) -> bool {
         let mut lanes = [Lanes::new(&rows[0]); G];
         for (lanes, rays) in lanes.iter_mut().zip(rows).skip(1) {
@@ -169,7 +169,7 @@ impl Bvh {
         &self,
         packet: &Packet<G>,
         t: &mut [[f32; PACKET]; G],
-        mut on_hit: impl FnMut(usize, usize, Hit) -> Visit,
+        mut on_hit: impl FnMut(usize, usize, TriangleHit) -> Visit,
     ) {
         let Packet {
             rows,

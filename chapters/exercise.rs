@@ -77,8 +77,8 @@ fn print_report(r: &Report) {
             p.golden, p.ssim, p.min_ssim, p.rms, p.max_rms, p.flip_mean, p.max_flip_mean
         );
         println!(
-            "        yours: {}\n        difference: {}",
-            p.image, p.difference
+            "        yours: {}\n        where it differs from golden/{}.png: {}",
+            p.image, p.golden, p.difference
         );
     }
     if let Some(m) = &r.message {
@@ -124,7 +124,7 @@ fn main() {
                 if !file.is_file() {
                     return Err(Error::new(format!("{}: no such file", file.display())));
                 }
-                let report = check(e, &file, &out, limit)?;
+                let report = check(e, &file, &out, limit, args.json)?;
                 if args.json {
                     let json = serde_json::to_string_pretty(&report)
                         .map_err(|e| Error::new(e.to_string()))?;
@@ -133,7 +133,7 @@ fn main() {
                     print_report(&report);
                 }
                 if args.json && report.status == Status::DoesNotCompile {
-                    eprintln!("{}: {}", e.id, report.message.clone().unwrap_or_default());
+                    eprintln!("{}: {} does not compile", e.id, file.display());
                 }
                 passed = report.passed;
             }

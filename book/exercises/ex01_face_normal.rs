@@ -13,7 +13,7 @@ use glam::Vec3;
 /// - A triangle with no area (its corners on one line) has no side: give `Vec3::ZERO`, never
 ///   NaN.
 ///
-/// Hint: chapter 1, "The idea": the normal is the cross product of two edges leaving one
+/// Hint: chapter 1, its opening (the drawing of the winding and Listing 1.1): the normal is the cross product of two edges leaving one
 /// corner, and the order of the product decides the side.
 pub fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
     todo!()

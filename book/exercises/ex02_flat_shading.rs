@@ -16,7 +16,7 @@ use smoothray::render::material::Phong;
 ///   r = 2 (n · l) n − l is the light's mirror direction and r · e is clamped at 0.
 /// - A lamp below the horizon (n · l ≤ 0) sends nothing: give `Vec3::ZERO`.
 ///
-/// Hint: chapter 2, "The idea" and its listing of `Phong::direct`.
+/// Hint: chapter 2, its opening and its listing of `Phong::direct`.
 pub fn phong(normal: Vec3, to_light: Vec3, to_eye: Vec3, material: &Phong) -> Vec3 {
     todo!()
 }

@@ -14,7 +14,7 @@ use glam::Vec3;
 /// - The answer has one normal per position, in the same order.
 /// - The grader's meshes have no vertex whose faces cancel.
 ///
-/// Hint: chapter 3, "The idea": a vertex's fan and its weights.
+/// Hint: chapter 3, its opening: the drawing of a vertex's fan and its weights.
 pub fn vertex_normals(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
     todo!()
 }

@@ -14,7 +14,7 @@ use glam::Vec3;
 /// - Outside the triangle a weight is negative; keep it so (don't clamp).
 /// - The grader's triangles all have an area.
 ///
-/// Hint: chapter 4, "The idea": the weight of a corner is the area of the sub-triangle
+/// Hint: chapter 4, "The two methods in code": the weight of a corner is the area of the sub-triangle
 /// opposite it, over the whole triangle's. The tutorial's u/v projection is not this.
 pub fn barycentric(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> [f32; 3] {
     todo!()

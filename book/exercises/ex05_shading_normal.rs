@@ -13,7 +13,7 @@ use glam::Vec3;
 /// - `barycentric[k]` weighs `corners[k]`.
 /// - The grader's corner normals never cancel.
 ///
-/// Hint: chapter 5, "The idea" and its listing of `shading_normal`.
+/// Hint: chapter 5, "The shading normal in code".
 pub fn shading_normal(corners: [Vec3; 3], barycentric: [f32; 3]) -> Vec3 {
     todo!()
 }

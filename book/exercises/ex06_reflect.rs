@@ -12,7 +12,7 @@ use glam::Vec3;
 ///
 /// - The answer is a unit vector, on the side of the surface the ray came from.
 ///
-/// Hint: chapter 6, "The idea" and its drawing of the mirror.
+/// Hint: chapter 6, "Reflections into the surface" and its drawing of the mirror.
 pub fn reflect(direction: Vec3, normal: Vec3) -> Vec3 {
     todo!()
 }

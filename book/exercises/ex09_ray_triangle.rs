@@ -15,7 +15,8 @@ use glam::Vec3;
 ///   grader shoots such rays through a sheet of triangles and counts the ones that slip
 ///   through (chapter 9's leaks).
 ///
-/// Hint: chapter 9, "The idea": the watertight test moves to the ray's frame first.
+/// Hint: chapter 9, "Why the classic test leaks" and "The watertight test": it moves to the
+/// ray's frame first.
 pub fn ray_triangle(origin: Vec3, direction: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Option<(f32, [f32; 3])> {
     todo!()
 }

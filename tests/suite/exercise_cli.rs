@@ -56,6 +56,11 @@ fn a_submission_is_graded_and_each_failure_is_said_in_one_line() {
     assert_eq!(json["exercise"], "ex06_reflect");
     assert_eq!(json["chapter"], 6);
     assert_eq!(json["passed"], true);
+    assert_eq!(
+        json["file"],
+        good.as_str(),
+        "the report names the file it graded"
+    );
     assert!(json["checks"].as_array().unwrap().len() >= 3);
     assert!(json["picture"]["ssim"].as_f64().unwrap() > 0.9999);
     assert!(PathBuf::from(json["picture"]["image"].as_str().unwrap()).exists());

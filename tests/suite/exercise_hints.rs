@@ -205,6 +205,19 @@ fn wrong_barycentrics_fail_with_their_hint() {
         "outside",
         "don't clamp",
     );
+    fails_with(
+        Answer::Barycentric(|p, a, b, c| right(p, a, b, c).map(f32::abs)),
+        "outside",
+        "signed areas",
+    );
+    fails_with(
+        Answer::Barycentric(|p, a, b, c| {
+            let w = right(p, a, b, c);
+            [w[1], w[2], w[0]]
+        }),
+        "weight 1 at itself",
+        "a's weight sits at c, b's weight sits at a, c's weight sits at b",
+    );
 }
 
 #[test]

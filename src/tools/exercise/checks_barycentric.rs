@@ -37,6 +37,12 @@ fn diagnose_weights(got: [f32; 3], want: [f32; 3], p: Vec3, t: [Vec3; 3]) -> Str
             );
         }
     }
+    if (0..3).all(|k| (got[k] - want[k].abs()).abs() < 1e-3) {
+        return "the weights are the sizes of the sub-triangles' areas, with no sign: outside \
+                the triangle a weight is negative, so take signed areas (the cross product \
+                dotted with the triangle's normal, not its length)"
+            .to_owned();
+    }
     if want.iter().any(|w| *w < 0.0) && got.iter().all(|w| *w >= 0.0) {
         return "outside the triangle a weight is negative, and it must stay so (the tracer \
                 rebuilds the point from them): don't clamp to [0, 1]"
@@ -92,12 +98,41 @@ pub fn barycentric_checks(f: BarycentricFn) -> Vec<Check> {
         }
         Ok(())
     };
-    let corners = triangles(4, 16)
-        .into_iter()
-        .flat_map(|t| t.map(|p| (p, t)))
-        .collect();
+    let corners = || {
+        let names = ["a", "b", "c"];
+        for t in triangles(4, 16) {
+            // Where each corner's weight of 1 lands, read from all three corners at once.
+            let lands: Vec<Option<usize>> = (0..3)
+                .map(|j| {
+                    let got = f(t[j], t[0], t[1], t[2]);
+                    (0..3).find(|&k| (got[k] - 1.0).abs() < 1e-3)
+                })
+                .collect();
+            let moved: Vec<String> = (0..3)
+                .filter_map(|j| match lands[j] {
+                    Some(k) if k != j => {
+                        Some(format!("{}'s weight sits at {}", names[j], names[k]))
+                    }
+                    _ => None,
+                })
+                .collect();
+            if !moved.is_empty() {
+                return Err(format!(
+                    "the weights are in the wrong corners ({}): the answer is [w_a, w_b, w_c], \
+                     in that order, and at p = a it is [1, 0, 0]",
+                    moved.join(", ")
+                ));
+            }
+        }
+        test(
+            triangles(4, 16)
+                .into_iter()
+                .flat_map(|t| t.map(|p| (p, t)))
+                .collect(),
+        )
+    };
     vec![
-        check("gives each corner weight 1 at itself", || test(corners)),
+        check("gives each corner weight 1 at itself", corners),
         check("rebuilds points inside the triangle", || {
             test(plane_points(5, true))
         }),

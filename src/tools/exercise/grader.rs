@@ -64,20 +64,28 @@ pub fn statuses(out: &Path, time_limit: Duration) -> Result<Vec<(&'static Exerci
                 .filter(|m| m.file == file.display().to_string() && m.hash == hash(&text));
             match memory {
                 Some(m) => Ok((e, m.status)),
-                None => Ok((e, check(e, &file, out, time_limit)?.status)),
+                None => Ok((e, check(e, &file, out, time_limit, true)?.status)),
             }
         })
         .collect()
 }
 
-/// Grades `file` as the answer to `exercise`: builds the grader with it (cargo's messages go
-/// to stderr as cargo writes them), runs it for at most `time_limit`, and returns its report.
-/// The pictures go under `out`.
-pub fn check(exercise: &Exercise, file: &Path, out: &Path, time_limit: Duration) -> Result<Report> {
-    let file =
-        std::path::absolute(file).map_err(|e| Error::new(format!("{}: {e}", file.display())))?;
+/// Grades `file` as the answer to `exercise`: builds the grader with it, runs it for at most
+/// `time_limit`, and returns its report. Cargo's messages go to stderr as cargo writes them,
+/// or, with `capture`, into the report's message (for `--json` and `list`). The pictures go
+/// under `out`.
+pub fn check(
+    exercise: &Exercise,
+    file: &Path,
+    out: &Path,
+    time_limit: Duration,
+    capture: bool,
+) -> Result<Report> {
+    let absolute =
+        |p: &Path| std::path::absolute(p).map_err(|e| Error::new(format!("{}: {e}", p.display())));
+    let (file, out) = (absolute(file)?, absolute(out)?);
     let text = std::fs::read(&file).map_err(|e| Error::new(format!("{}: {e}", file.display())))?;
-    std::fs::create_dir_all(out).map_err(|e| Error::new(format!("{}: {e}", out.display())))?;
+    std::fs::create_dir_all(&out).map_err(|e| Error::new(format!("{}: {e}", out.display())))?;
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let built = Command::new(cargo)
         .current_dir(repository())
@@ -91,20 +99,27 @@ pub fn check(exercise: &Exercise, file: &Path, out: &Path, time_limit: Duration)
         .args(["--features", exercise.id])
         .env("SMOOTHRAY_EXERCISE_FILE", &file)
         .stdout(Stdio::null())
-        .status()
+        .stderr(if capture {
+            Stdio::piped()
+        } else {
+            Stdio::inherit()
+        })
+        .output()
         .map_err(|e| Error::new(format!("could not run cargo: {e}")))?;
-    let report = if !built.success() {
-        Report::stopped(
-            exercise,
-            Status::DoesNotCompile,
-            format!(
+    let mut report = if !built.status.success() {
+        let messages = String::from_utf8_lossy(&built.stderr);
+        let message = match capture {
+            true => format!("{} does not compile:\n{messages}", file.display()),
+            false => format!(
                 "{} does not compile: cargo's messages are above",
                 file.display()
             ),
-        )
+        };
+        Report::stopped(exercise, Status::DoesNotCompile, message)
     } else {
-        run_grader(exercise, out, time_limit)?
+        run_grader(exercise, &out, time_limit)?
     };
+    report.file = Some(file.display().to_string());
     let memory = Remembered {
         file: file.display().to_string(),
         hash: hash(&text),

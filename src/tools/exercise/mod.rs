@@ -209,6 +209,9 @@ pub struct Report {
     pub picture: Option<picture::PictureReport>,
     /// What stopped the grading, if anything (a compile error, the time limit).
     pub message: Option<String>,
+    /// The file graded (set by the grader's command; the library's `grade` leaves it out).
+    #[serde(default)]
+    pub file: Option<String>,
 }
 
 impl Report {
@@ -222,6 +225,7 @@ impl Report {
             checks: Vec::new(),
             picture: None,
             message: Some(message),
+            file: None,
         }
     }
 }
@@ -369,5 +373,6 @@ pub fn grade(answer: Answer, out: &Path) -> Report {
         checks,
         picture,
         message,
+        file: None,
     }
 }

@@ -18,19 +18,30 @@ pub struct Entered {
     pub line: u32,
 }
 
+/// One step of a recording, in the order they ran.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Step {
+    /// A marked function was entered.
+    Enter(Entered),
+    /// The function entered last and not yet left returned.
+    Leave,
+    /// The integrator starts on its shadow rays (`ray_path!(shadow_rays)`).
+    ShadowRays,
+}
+
 /// Whether a recording is under way anywhere (checked first, so that nothing else is touched
 /// otherwise).
 static RECORDING: AtomicUsize = AtomicUsize::new(0);
 
 thread_local! {
-    /// This thread's recording, when it is the one recorded: the entries in the order they ran.
-    static LOG: RefCell<Option<Vec<Entered>>> = const { RefCell::new(None) };
+    /// This thread's recording, when it is the one recorded: the steps in the order they ran.
+    static LOG: RefCell<Option<Vec<Step>>> = const { RefCell::new(None) };
 }
 
 /// Runs `work` on a thread pool of its own, one thread wide (so its parallel loops run there
-/// too, in order), and returns what it returned with every recorded function it entered.
-/// Other work running at the same moment, on other threads, is not recorded.
-pub fn record<R: Send>(work: impl FnOnce() -> R + Send) -> (R, Vec<Entered>) {
+/// too, in order), and returns what it returned with every step of the recorded functions it
+/// entered. Other work running at the same moment, on other threads, is not recorded.
+pub fn record<R: Send>(work: impl FnOnce() -> R + Send) -> (R, Vec<Step>) {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
@@ -53,27 +64,63 @@ pub fn recording() -> bool {
     RECORDING.load(Ordering::Relaxed) != 0
 }
 
-/// Notes that the function whose body starts at `line` of `file` was entered, if this thread
-/// is the one recorded (what [`ray_path!`] calls while a recording is under way).
-#[doc(hidden)]
+/// Notes `step` if this thread is the one recorded; whether it was noted.
 #[cold]
 #[inline(never)]
-pub fn enter(file: &'static str, line: u32) {
-    LOG.with(|log| {
-        if let Some(log) = log.borrow_mut().as_mut() {
-            log.push(Entered { file, line });
+fn note(step: Step) -> bool {
+    LOG.with(|log| match log.borrow_mut().as_mut() {
+        Some(log) => {
+            log.push(step);
+            true
         }
-    });
+        None => false,
+    })
+}
+
+/// A marked function while it runs: made by [`ray_path!`], it notes the function's entry, and
+/// its return when dropped, so the suite can tell which file called which.
+#[doc(hidden)]
+pub struct Frame(bool);
+
+impl Frame {
+    /// Notes that the function whose body starts at `line` of `file` was entered, if this
+    /// thread is the one recorded.
+    #[doc(hidden)]
+    #[inline(always)]
+    pub fn enter(file: &'static str, line: u32) -> Frame {
+        Frame(recording() && note(Step::Enter(Entered { file, line })))
+    }
+}
+
+impl Drop for Frame {
+    #[inline(always)]
+    fn drop(&mut self) {
+        if self.0 {
+            note(Step::Leave);
+        }
+    }
+}
+
+/// Notes that the integrator starts on its shadow rays, if this thread is the one recorded.
+#[doc(hidden)]
+#[inline(always)]
+pub fn shadow_rays() {
+    if recording() {
+        note(Step::ShadowRays);
+    }
 }
 
 /// Opens every function other files call in `geometry`, `trace` and `render`: with the
-/// `ray-path` feature it records the function's file for [`record`]; without, it is nothing.
+/// `ray-path` feature it records the function's file, and its return, for [`record`]; without,
+/// it is nothing. `ray_path!(shadow_rays)` marks where the integrator's shadow rays begin.
 #[macro_export]
 macro_rules! ray_path {
     () => {
         #[cfg(feature = "ray-path")]
-        if $crate::ray_path::recording() {
-            $crate::ray_path::enter(file!(), line!());
-        }
+        let _entered = $crate::ray_path::Frame::enter(file!(), line!());
+    };
+    (shadow_rays) => {
+        #[cfg(feature = "ray-path")]
+        $crate::ray_path::shadow_rays();
     };
 }

@@ -11,7 +11,7 @@ use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
 use crate::io::picture::side_by_side;
 use crate::measure::stats::{angle_deg, AngleStats};
-use crate::render::film::render;
+use crate::render::camera::render;
 use crate::render::scene::Scene;
 use crate::render::surface_point::Interpolation;
 use glam::Vec3;

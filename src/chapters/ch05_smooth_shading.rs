@@ -15,7 +15,7 @@ use crate::io::picture::{difference_heatmap, side_by_side};
 use crate::measure::image_diff::compare;
 use crate::measure::normal_error::normal_errors;
 use crate::measure::stats::AngleStats;
-use crate::render::film::render;
+use crate::render::camera::render;
 use crate::render::scene::Scene;
 use crate::render::surface_point::{Interpolation, ShadingNormals};
 

@@ -11,7 +11,7 @@ use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
 use crate::io::files::{beside, write_csv, write_image};
 use crate::measure::adaptive_rates::RatePlanner;
-use crate::render::film::render;
+use crate::render::camera::render;
 use crate::render::scene::{Scene, Viewpoint};
 use crate::render::surface_point::ShadingNormals;
 use crate::trace::world::TracedAs;

@@ -32,7 +32,7 @@ use crate::measure::adaptive_rates::{
 use crate::measure::cost::elapsed_ms;
 use crate::measure::silhouette::{exact_mask, mesh_mask, silhouette_error};
 use crate::measure::stats::{angle_deg, AngleStats};
-use crate::render::film::render;
+use crate::render::camera::render;
 use crate::render::scene::{framing_camera_from, Scene, STANDARD_DIRECTION};
 use crate::trace::patches::ExactPatches;
 use crate::trace::triangle::TriangleTest;

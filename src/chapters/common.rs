@@ -12,7 +12,7 @@ use crate::io::figures::Figures;
 use crate::io::files::write_image;
 use crate::measure::adaptive_rates::{adaptive_teapot, standard_view, RatePlanner, View};
 use crate::measure::cost::elapsed_ms;
-use crate::render::film::render;
+use crate::render::camera::render;
 use crate::render::scene::Scene;
 use crate::trace::world::TracedAs;
 use std::time::Instant;

@@ -7,7 +7,7 @@ use crate::chapters::CHAPTERS;
 use crate::error::Result;
 use crate::geometry::mesh::Mesh;
 use crate::measure::image_diff::Tolerance;
-use crate::render::film::render;
+use crate::render::camera::render;
 use crate::render::scene::Scene;
 use image::RgbImage;
 

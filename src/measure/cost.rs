@@ -44,10 +44,8 @@ pub fn with_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> Re
 /// Thread pools of any size made in turn on the same OS threads: worker k of every pool is
 /// thread k. A bench that times one thread, then all, in pools of fresh threads reports the
 /// allocator's high-water mark, not its own: glibc keeps freed memory in the arena of the
-/// thread that allocated it, and a fresh thread takes a fresh arena. Chapter 8 at 10⁶
-/// triangles peaked at 148-195 MB that way, and at 137-151 MB on these threads; its data is
-/// about 80 MB, and glibc with a fixed mmap threshold peaks at 97. Embree's side runs on one
-/// pool throughout.
+/// thread that allocated it, and a fresh thread takes a fresh arena (the peaks either way:
+/// see the performance notes (book/src/performance.md, "What the code's comments measured")). Embree's side runs on one pool throughout.
 pub struct Threads {
     /// Per thread, where its next pool's worker is sent; dropping it ends the thread.
     workers: Mutex<Vec<mpsc::Sender<rayon::ThreadBuilder>>>,

@@ -3,7 +3,7 @@
 //! through each pixel centre; props and ground are ignored.
 
 use crate::measure::stats::{angle_deg, AngleStats};
-use crate::render::film::par_pixels;
+use crate::render::camera::par_pixels;
 use crate::render::scene::Scene;
 use crate::render::surface_point::{hit_corners, hit_position, normals_at, ShadingNormals};
 use crate::trace::triangle::TriangleHit;

@@ -2,8 +2,8 @@
 //! meet the object, for a mesh or for the exact surface, and how many pixels two such masks
 //! disagree on, absolute and per 1000 object pixels of the reference.
 
+use crate::render::camera::par_pixels;
 use crate::render::camera::Camera;
-use crate::render::film::par_pixels;
 use crate::trace::bvh::Bvh;
 use crate::trace::patches::ExactPatches;
 use crate::trace::world::World;

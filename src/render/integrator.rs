@@ -1,41 +1,24 @@
-//! The integrator: the radiance arriving along a ray (`Scene::trace`). A camera ray meets the
-//! world (the mesh, the props or the ground: one `WorldHit`); the hit becomes a surface point, lit by each
-//! light its shadow ray reaches (`shadow.rs`), blended with a mirror reflection traced the same
-//! way, leaving the surface past its rounding error (`trace/ray.rs`). `tile.rs` traces 4 × 4 tiles of camera rays
-//! as packets through the same steps.
+//! The integrator: the radiance arriving along a camera ray, in the order its path runs. The
+//! ray meets the world (the mesh, a prop or the ground: one `WorldHit`); the hit becomes a
+//! surface point; each light adds what its shadow ray reaches; a mirror's reflection is traced
+//! the same way. A tile of camera rays (`trace_rows`) takes the same steps with its hits and
+//! shadow rays found as packets, to the same colours bit for bit. What chapter 6 counts, and
+//! its acne oracle, are `path_log.rs`'s, entered only when a chapter asks.
 
+use crate::render::camera::{Camera, Radiance};
 use crate::render::looks::sky;
-use crate::render::material::Phong;
-use crate::render::material::{bend_above, clears_the_bend};
-use crate::render::scene::{Scene, Shader};
-use crate::render::surface_point::{world_point, Prim, SurfacePoint};
-use crate::trace::ray::Ray;
+use crate::render::material::{bend_above, clears_the_bend, Phong};
+use crate::render::path_log::{own_exclusion, PathLog};
+use crate::render::scene::{Light, Scene, Shader};
+use crate::render::settings::Terminator;
+use crate::render::surface_point::{terminator_point, world_point, Prim, SurfacePoint};
+use crate::trace::bvh::Bvh;
+use crate::trace::ray::{gamma, Ray};
 use crate::trace::world::{Exclude, WorldHit};
 use glam::Vec3;
 
-/// What a path's secondary rays did: chapter 6 counts pixels by these.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct PathLog {
-    /// Reflections whose mirror direction pointed below the geometric surface.
-    pub below_surface: u32,
-    /// Reflection rays whose first hit was the triangle they left.
-    pub self_hits: u32,
-    /// With `PathSettings::count_own`, on a triangle mesh: reflection rays whose nearest mesh
-    /// hit is the triangle they left or that hit the sphere they left, and shadow rays the
-    /// triangle or sphere they leave blocks. Where it is 0, `exclude_own` changes nothing: a
-    /// nearest hit or a blocker that is not the excluded one stays the answer.
-    pub own_met: u32,
-    /// Reflections within `BENT_MIN_COS` of the geometric surface or below it, bent or not:
-    /// the ones `bend_reflections` changes. Where it is 0 the path is the same either way.
-    pub grazing: u32,
-    /// With `PathSettings::count_own`: how far the offset moves the origin of secondary rays
-    /// off the camera ray's hit on the world (mesh or exact surface; `None` where it misses the
-    /// world), measured along the geometric normal. Chapter 6's `mean_offset`.
-    pub primary_offset: Option<f32>,
-}
-
 impl Scene {
-    /// The radiance (linear RGB) arriving along `ray`.
+    /// The radiance (linear RGB) arriving along camera ray `ray`.
     pub fn trace(&self, ray: &Ray) -> Vec3 {
         crate::ray_path!();
         self.trace_logged(ray, &mut PathLog::default())
@@ -47,11 +30,110 @@ impl Scene {
         self.radiance(ray, 0, None, log)
     }
 
-    /// The radiance along `ray`, which leaves `leaving` (`None`: the camera) after `depth`
-    /// reflections.
+    /// `trace` for `G` rows of four camera rays (a 4 × 4 tile: `G` = 4), bit for bit: one
+    /// packet walk for all their hits, and one per light for their shadow rays where they
+    /// leave one primitive (`shadow_packets`). A world that is not a triangle mesh is traced
+    /// ray by ray.
+    pub fn trace_rows<const G: usize>(&self, rows: &[[Ray; 4]; G]) -> [[Vec3; 4]; G] {
+        crate::ray_path!();
+        self.trace_rows_logged(rows)
+            .map(|row| row.map(|(colour, _)| colour))
+    }
+
+    /// `trace_rows`, with what each ray's secondary rays did: as `trace_logged`.
+    pub fn trace_rows_logged<const G: usize>(
+        &self,
+        rows: &[[Ray; 4]; G],
+    ) -> [[(Vec3, PathLog); 4]; G] {
+        crate::ray_path!();
+        let (Some(bvh), Some(hits)) = (self.world.bvh(), self.world.intersect_rows(rows)) else {
+            return rows.each_ref().map(|row| {
+                row.each_ref().map(|r| {
+                    let mut log = PathLog::default();
+                    (self.trace_logged(r, &mut log), log)
+                })
+            });
+        };
+        // Plain loops over the tile: nested array closures were left as calls.
+        let mut out = [[(Vec3::ZERO, PathLog::default()); 4]; G];
+        let mut seen = [[Seen::Colour(Vec3::ZERO); 4]; G];
+        let mut origins = [[Vec3::ZERO; 4]; G];
+        // Each lit hit's shadow rays, made once for the packets and the lighting alike (with
+        // more lights than that, made where they are used).
+        let packed = self.lights.len() <= MAX_PACKED_LIGHTS;
+        let mut shadows = [[[None; MAX_PACKED_LIGHTS]; 4]; G];
+        for g in 0..G {
+            for r in 0..4 {
+                let (ray, log) = (&rows[g][r], &mut out[g][r].1);
+                if self.integrator.count_own {
+                    log.note_hit(self, ray, None, hits[g][r]);
+                }
+                seen[g][r] = self.surface(ray, hits[g][r]);
+                if let Seen::Surface(sp, _) = &seen[g][r] {
+                    origins[g][r] = self.shadow_origin(sp);
+                    if packed {
+                        for (light, shadow) in self.lights.iter().zip(&mut shadows[g][r]) {
+                            *shadow = self.shadow_ray(sp, origins[g][r], light);
+                        }
+                    }
+                }
+            }
+        }
+        let blocked = self.shadow_packets(bvh, &seen, &shadows);
+        for g in 0..G {
+            for r in 0..4 {
+                let (ray, (colour, log)) = (&rows[g][r], &mut out[g][r]);
+                let shadow = |sp: &SurfacePoint, light: usize| match packed {
+                    true => shadows[g][r][light],
+                    false => self.shadow_ray(sp, origins[g][r], &self.lights[light]),
+                };
+                let occluded = |sp: &SurfacePoint, light: usize, s: &ShadowRay| match &blocked {
+                    // The oracle's exclusions never reach here: no sphere is skipped.
+                    Some(blocked) => {
+                        self.world.props_block(&s.ray, s.distance, None)
+                            || blocked[light][g] & (1 << r) != 0
+                    }
+                    None => self.occluded(&s.ray, s.distance, sp.prim),
+                };
+                *colour = self.lit(ray, 0, &seen[g][r], log, shadow, occluded);
+            }
+        }
+        out
+    }
+
+    /// The radiance along camera ray `ray` given what it meets first, `hit`: `trace` with the
+    /// nearest hit found elsewhere (an exercise's own ray test).
+    pub fn trace_from_hit(&self, ray: &Ray, hit: Option<WorldHit>) -> Vec3 {
+        crate::ray_path!();
+        self.trace_from_seen(ray, self.surface(ray, hit))
+    }
+
+    /// The radiance along camera ray `ray` given what it shows, `seen` (from `surface`, then
+    /// changed: an exercise's own barycentrics or shading normal).
+    pub fn trace_from_seen(&self, ray: &Ray, seen: Seen) -> Vec3 {
+        crate::ray_path!();
+        self.radiance_seen(ray, 0, seen, &mut PathLog::default())
+    }
+
+    /// The radiance along `ray`, leaving `leaving` (`None`: the camera) after `depth` bounces.
     fn radiance(&self, ray: &Ray, depth: u32, leaving: Option<Prim>, log: &mut PathLog) -> Vec3 {
-        let nearest = self.nearest(ray, leaving, log);
-        self.radiance_at(ray, depth, nearest, log)
+        let hit = self.nearest(ray, leaving, log);
+        let seen = self.surface(ray, hit);
+        self.radiance_seen(ray, depth, seen, log)
+    }
+
+    /// The first thing `ray` meets. With `exclude_own`, never `leaving` itself (the acne oracle).
+    #[inline]
+    fn nearest(&self, ray: &Ray, leaving: Option<Prim>, log: &mut PathLog) -> Option<WorldHit> {
+        let (t_min, exclude) = match self.integrator.exclude_own {
+            true => own_exclusion(self, ray.origin, leaving),
+            false => (0.0, Exclude::default()),
+        };
+        let hit = self.world.intersect(ray, t_min, f32::INFINITY, exclude);
+        if self.integrator.count_own {
+            log.note_hit(self, ray, leaving, hit);
+        }
+        hit
     }
 
     /// What `ray` shows where it meets `hit`: a colour (the sky, or a shader that is not
@@ -62,7 +144,7 @@ impl Scene {
         let Some(hit) = hit else {
             return Seen::Colour(sky(ray.direction));
         };
-        let sp = world_point(&self.world, &hit, ray, &self.normals);
+        let sp = world_point(self.world.mesh_and_props(), &hit, ray, &self.normals);
         let material = match hit {
             WorldHit::Sphere { index, .. } => self.looks.sphere_materials[index],
             WorldHit::Ground { .. } => self.looks.checker.material_at(sp.position),
@@ -70,45 +152,20 @@ impl Scene {
         };
         if self.shader == Shader::FaceNormalColor {
             // The raw face normal, unflipped: inward faces show their true colour.
-            let n = if sp.front_face {
-                sp.geometric_normal
-            } else {
-                -sp.geometric_normal
-            };
+            let n = sp.geometric_normal * if sp.front_face { 1.0 } else { -1.0 };
             return Seen::Colour((n + Vec3::ONE) * 0.5);
         }
         Seen::Surface(sp, material)
     }
 
-    /// The radiance along camera ray `ray` given what it meets first, `hit`: `trace` with the
-    /// nearest hit found elsewhere (an exercise's own ray test).
-    pub fn trace_from_hit(&self, ray: &Ray, hit: Option<WorldHit>) -> Vec3 {
-        crate::ray_path!();
-        self.radiance_at(ray, 0, hit, &mut PathLog::default())
-    }
-
-    /// The radiance along camera ray `ray` given what it shows, `seen` (from `surface`, then
-    /// changed: an exercise's own barycentrics or shading normal).
-    pub fn trace_from_seen(&self, ray: &Ray, seen: Seen) -> Vec3 {
-        crate::ray_path!();
-        self.radiance_seen(ray, 0, seen, &mut PathLog::default())
-    }
-
-    /// `radiance` once the first thing the ray meets is known.
-    #[inline]
-    fn radiance_at(&self, ray: &Ray, depth: u32, hit: Option<WorldHit>, log: &mut PathLog) -> Vec3 {
-        let seen = self.surface(ray, hit);
-        self.radiance_seen(ray, depth, seen, log)
-    }
-
-    /// `radiance` once what the ray shows is known.
+    /// `radiance` once what the ray shows is known: each light's shadow ray traced on its own.
     #[inline]
     fn radiance_seen(&self, ray: &Ray, depth: u32, seen: Seen, log: &mut PathLog) -> Vec3 {
         let origin = match &seen {
             Seen::Surface(sp, _) => self.shadow_origin(sp),
             Seen::Colour(_) => Vec3::ZERO,
         };
-        self.radiance_of(
+        self.lit(
             ray,
             depth,
             &seen,
@@ -118,10 +175,108 @@ impl Scene {
         )
     }
 
+    /// What `seen` shows along `ray` at `depth`: its colour, or its lit colour (each light's
+    /// shadow ray from `shadow(sp, light)`, blocked where `occluded(sp, light, shadow ray)`)
+    /// blended with what its mirror sees. Ray by ray and in tiles, which give it the shadow
+    /// rays their packets traced.
+    #[inline]
+    fn lit(
+        &self,
+        ray: &Ray,
+        depth: u32,
+        seen: &Seen,
+        log: &mut PathLog,
+        shadow: impl Fn(&SurfacePoint, usize) -> Option<ShadowRay>,
+        occluded: impl Fn(&SurfacePoint, usize, &ShadowRay) -> bool,
+    ) -> Vec3 {
+        let (sp, m) = match seen {
+            Seen::Colour(colour) => return *colour,
+            Seen::Surface(sp, material) => (sp, material),
+        };
+        // Phong: ambient, plus each light the point sees.
+        let d = ray.direction.normalize();
+        let mut local = m.ambient * m.color;
+        for (i, light) in self.lights.iter().enumerate() {
+            let Some(s) = shadow(sp, i) else {
+                continue;
+            };
+            if self.integrator.count_own {
+                log.note_shadow_ray(self, &s.ray, s.distance, sp.prim);
+            }
+            if occluded(sp, i, &s) {
+                continue;
+            }
+            local += self.formulas.direct(sp.shading_normal, s.to_light, -d, m) * light.intensity;
+        }
+        self.mirrored(d, depth, sp, m, local, log)
+    }
+
+    /// Where shadow rays from `sp` start: just above the geometric surface (never the shading
+    /// one), at the flat hit or, with `Terminator::Hanika`, at the point lifted towards the
+    /// smooth surface.
+    #[inline]
+    pub fn shadow_origin(&self, sp: &SurfacePoint) -> Vec3 {
+        crate::ray_path!();
+        crate::ray_path!(shadow_rays);
+        let p = match (self.integrator.terminator, self.normals.corners(), sp.prim) {
+            (Terminator::Hanika, Some(corners), Prim::Triangle { index, barycentric }) => {
+                let side = if sp.front_face { 1.0 } else { -1.0 };
+                let normals = corners[index as usize].map(|n| n * side);
+                let triangle = self.mesh().corners(index as usize);
+                terminator_point(sp.position, barycentric, triangle, normals)
+            }
+            _ => sp.position,
+        };
+        // The hit's bound (γ₇ of its barycentric sum) is spent on the hit itself; the lift adds
+        // its own rounding, γ₃ of its size (a product and two sums a coordinate), so both count.
+        self.integrator.offset.apply(
+            p,
+            sp.geometric_normal,
+            sp.position_error + gamma(3) * (p - sp.position).abs(),
+        )
+    }
+
+    /// The shadow ray from `origin` (`shadow_origin(sp)`) to `light`; `None` where the surface
+    /// faces away from the light, which then adds nothing.
+    #[inline]
+    fn shadow_ray(&self, sp: &SurfacePoint, origin: Vec3, light: &Light) -> Option<ShadowRay> {
+        let l = (light.position - sp.position).normalize();
+        if sp.shading_normal.dot(l) <= 0.0 || self.self_shadowed(sp, l) {
+            return None;
+        }
+        let to_light = light.position - origin;
+        let distance = to_light.length();
+        Some(ShadowRay {
+            ray: Ray::new(origin, to_light / distance),
+            distance,
+            to_light: l,
+        })
+    }
+
+    /// Whether the flat facet itself faces away from the light `l`: then a shadow ray from
+    /// the facet cannot reach it. Hanika's lifted point is above the facet, so it is traced.
+    #[inline]
+    pub fn self_shadowed(&self, sp: &SurfacePoint, l: Vec3) -> bool {
+        crate::ray_path!();
+        self.integrator.terminator == Terminator::Flat && sp.geometric_normal.dot(l) <= 0.0
+    }
+
+    /// Whether the mesh, a sphere or the ground blocks `ray` (leaving `leaving`) before
+    /// `distance`. With `exclude_own`, `leaving` itself never does.
+    #[inline]
+    pub fn occluded(&self, ray: &Ray, distance: f32, leaving: Prim) -> bool {
+        crate::ray_path!();
+        let (t_min, exclude) = match self.integrator.exclude_own {
+            true => own_exclusion(self, ray.origin, Some(leaving)),
+            false => (0.0, Exclude::default()),
+        };
+        self.world.occluded(ray, t_min, distance, exclude)
+    }
+
     /// The lit colour `local` at `sp`, seen along the unit direction `d`, blended with what
     /// the mirror reflection sees.
     #[inline]
-    pub(super) fn mirrored(
+    fn mirrored(
         &self,
         d: Vec3,
         depth: u32,
@@ -130,7 +285,6 @@ impl Scene {
         local: Vec3,
         log: &mut PathLog,
     ) -> Vec3 {
-        crate::ray_path!();
         if material.reflectance <= 0.0 {
             return local;
         }
@@ -139,23 +293,15 @@ impl Scene {
         if depth < self.integrator.max_depth {
             let r = self.formulas.reflect(d, sp.shading_normal);
             let cos = r.dot(sp.geometric_normal);
-            if cos <= 0.0 {
-                log.below_surface += 1;
-            }
-            if !clears_the_bend(cos) {
-                log.grazing += 1;
-            }
-            let r = if self.integrator.bend_reflections {
-                bend_above(r, sp.geometric_normal)
-            } else {
-                r
+            log.below_surface += (cos <= 0.0) as u32;
+            log.grazing += !clears_the_bend(cos) as u32;
+            let r = match self.integrator.bend_reflections {
+                true => bend_above(r, sp.geometric_normal),
+                false => r,
             };
             // An unbent ray that points into the surface leaves from its other side.
-            let side = if r.dot(sp.geometric_normal) >= 0.0 {
-                sp.geometric_normal
-            } else {
-                -sp.geometric_normal
-            };
+            let above = r.dot(sp.geometric_normal) >= 0.0;
+            let side = sp.geometric_normal * if above { 1.0 } else { -1.0 };
             let origin = self
                 .integrator
                 .offset
@@ -165,104 +311,51 @@ impl Scene {
         local.lerp(reflected, material.reflectance)
     }
 
-    /// The first thing `ray` meets. With `exclude_own`, never `leaving` itself (the acne oracle).
-    #[inline]
-    fn nearest(&self, ray: &Ray, leaving: Option<Prim>, log: &mut PathLog) -> Option<WorldHit> {
-        let (t_min, exclude) = self.own_exclusion(ray.origin, leaving);
-        let hit = self.world.intersect(ray, t_min, f32::INFINITY, exclude);
-        self.logged(ray, leaving, log, hit)
-    }
-
-    /// `hit`, what `ray` (leaving `leaving`) met first, noted in `log`: a return to the
-    /// triangle or sphere it leaves, and for a camera ray how far its secondary rays' origins
-    /// move off the mesh.
-    #[inline]
-    pub(super) fn logged(
+    /// For each light (bit `r` of row `g`), whether the mesh blocks the shadow ray from
+    /// `seen[g][r]` to it, the rays toward one light traced as one packet; `None` where shadow
+    /// rays are not traced this way (more lights than `MAX_PACKED_LIGHTS`, the acne oracle's
+    /// exclusions, or lit hits on more than one primitive).
+    fn shadow_packets<const G: usize>(
         &self,
-        ray: &Ray,
-        leaving: Option<Prim>,
-        log: &mut PathLog,
-        hit: Option<WorldHit>,
-    ) -> Option<WorldHit> {
-        crate::ray_path!();
-        if leaving.is_none() && self.integrator.count_own {
-            log.primary_offset = hit
-                .filter(WorldHit::on_mesh)
-                .map(|hit| self.primary_offset(ray, &hit));
+        bvh: &Bvh,
+        seen: &[[Seen; 4]; G],
+        shadows: &[[[Option<ShadowRay>; MAX_PACKED_LIGHTS]; 4]; G],
+    ) -> Option<[[u32; G]; MAX_PACKED_LIGHTS]> {
+        if self.lights.len() > MAX_PACKED_LIGHTS || self.integrator.exclude_own {
+            return None;
         }
-        match (hit, leaving) {
-            (Some(WorldHit::Triangle(h)), Some(Prim::Triangle { index, .. }))
-                if h.triangle == index =>
-            {
-                log.self_hits += 1;
-                log.own_met += self.integrator.count_own as u32;
+        // Shadow rays from one primitive share a walk; from several, they start from a patch
+        // of surface that, on a fine mesh, overlaps many small leaves, all of which the packet
+        // would enter (see the performance notes).
+        let mut lit = seen.as_flattened().iter().filter_map(|s| match s {
+            Seen::Surface(sp, _) => Some(sp.prim),
+            Seen::Colour(_) => None,
+        });
+        let first = lit.next()?;
+        if !lit.all(|p| p.same_primitive(&first)) {
+            return None;
+        }
+        let mut blocked = [[0; G]; MAX_PACKED_LIGHTS];
+        for (light, blocked) in blocked.iter_mut().enumerate().take(self.lights.len()) {
+            let mut rays = [[Ray::new(Vec3::ZERO, Vec3::Z); 4]; G];
+            let mut distances = [[0.0; 4]; G];
+            let mut active = [0; G];
+            for g in 0..G {
+                for r in 0..4 {
+                    if let Some(s) = &shadows[g][r][light] {
+                        (rays[g][r], distances[g][r]) = (s.ray, s.distance);
+                        active[g] |= 1 << r;
+                    }
+                }
             }
-            (Some(WorldHit::Sphere { index, .. }), Some(Prim::Sphere(i))) if index == i => {
-                log.own_met += self.integrator.count_own as u32;
-            }
-            _ => {}
+            *blocked = bvh.occluded_rows(&rays, &distances, active);
         }
-        hit
-    }
-
-    /// How far the offset moves a secondary ray's origin off `hit`, the world hit of camera
-    /// ray `ray` (`PathLog::primary_offset`).
-    fn primary_offset(&self, ray: &Ray, hit: &WorldHit) -> f32 {
-        let sp = world_point(&self.world, hit, ray, &self.normals);
-        let moved =
-            self.integrator
-                .offset
-                .apply(sp.position, sp.geometric_normal, sp.position_error);
-        (moved - sp.position).length()
-    }
-
-    /// What the acne oracle keeps a ray from `origin`, leaving `leaving`, from hitting: the
-    /// nearest distance it may hit the world at, and a triangle or sphere it may not hit. A flat triangle
-    /// cannot truly be met again, so it is excluded whole; a curved exact surface can (a
-    /// concave patch, the spout where it meets the body), so only the start's own
-    /// neighbourhood on its own patch is: `OWN_NEIGHBOURHOOD` of the object's size, plus a
-    /// few ulps of the start (other patches are never excluded).
-    #[inline]
-    pub(super) fn own_exclusion(&self, origin: Vec3, leaving: Option<Prim>) -> (f32, Exclude) {
-        crate::ray_path!();
-        let none = Exclude::default();
-        if !self.integrator.exclude_own {
-            return (0.0, none);
-        }
-        match leaving {
-            Some(Prim::Triangle { index, .. }) => (
-                0.0,
-                Exclude {
-                    mesh: Some(index),
-                    ..none
-                },
-            ),
-            Some(Prim::Sphere(index)) => (
-                0.0,
-                Exclude {
-                    sphere: Some(index),
-                    ..none
-                },
-            ),
-            Some(prim @ (Prim::Patch { .. } | Prim::Shape)) => {
-                let size = self.world.size();
-                let ulps = 2.0 * f32::EPSILON * origin.abs().max_element();
-                let patch = match prim {
-                    Prim::Patch { index, .. } => Some(index),
-                    _ => None,
-                };
-                (
-                    OWN_NEIGHBOURHOOD * size + ulps,
-                    Exclude {
-                        mesh: patch,
-                        ..none
-                    },
-                )
-            }
-            _ => (0.0, none),
-        }
+        Some(blocked)
     }
 }
+
+/// The most lights whose shadow rays a tile traces as packets (scenes here have one or two).
+const MAX_PACKED_LIGHTS: usize = 4;
 
 /// What a ray shows where it meets something: a colour already, or a surface point to light.
 #[derive(Debug, Clone, Copy)]
@@ -273,8 +366,31 @@ pub enum Seen {
     Surface(SurfacePoint, Phong),
 }
 
-/// The acne oracle's neighbourhood of a point on the exact surface, as a fraction of the
-/// object's size: secondary rays that hit the world nearer than this to where they start are
-/// ignored. Far above the rounding of a point near the origin (1e-7); a real second crossing
-/// this near (where the spout meets the body, a ray leaving within 1e-5 of the seam) is rare.
-pub const OWN_NEIGHBOURHOOD: f32 = 1e-5;
+/// A shadow ray toward one light (`Scene::shadow_ray`).
+#[derive(Clone, Copy)]
+struct ShadowRay {
+    /// From the shadow origin toward the light.
+    ray: Ray,
+    /// From the origin to the light.
+    distance: f32,
+    /// The unit direction from the hit itself (not the shadow origin) to the light.
+    to_light: Vec3,
+}
+
+/// What the film asks of a scene (`camera.rs`): its camera, and the radiance above.
+impl Radiance for Scene {
+    fn camera(&self) -> &Camera {
+        crate::ray_path!();
+        &self.camera
+    }
+
+    fn trace(&self, ray: &Ray) -> Vec3 {
+        crate::ray_path!();
+        Scene::trace(self, ray)
+    }
+
+    fn trace_rows<const G: usize>(&self, rows: &[[Ray; 4]; G]) -> [[Vec3; 4]; G] {
+        crate::ray_path!();
+        Scene::trace_rows(self, rows)
+    }
+}

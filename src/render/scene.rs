@@ -157,7 +157,10 @@ impl Scene {
     pub fn first_hit(&self, ray: &Ray) -> Option<(WorldHit, SurfacePoint)> {
         crate::ray_path!();
         let hit = self.world.intersect_mesh(ray, 0.0, f32::INFINITY, None)?;
-        Some((hit, world_point(&self.world, &hit, ray, &self.normals)))
+        Some((
+            hit,
+            world_point(self.world.mesh_and_props(), &hit, ray, &self.normals),
+        ))
     }
 
     /// The same scene with its mesh traced as `geometry` (`--geometry`): as it is; refined

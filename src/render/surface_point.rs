@@ -5,12 +5,12 @@
 use crate::geometry::barycentric::{article_blend, article_uv};
 use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::{corner_normals, Weighting};
-use crate::trace::float::gamma;
 use crate::trace::patches::PatchHit;
-use crate::trace::props::Sphere;
+use crate::trace::props::{Props, Sphere};
+use crate::trace::ray::gamma;
 use crate::trace::ray::Ray;
 use crate::trace::triangle::TriangleHit;
-use crate::trace::world::{World, WorldHit};
+use crate::trace::world::WorldHit;
 use glam::{DVec3, Vec3};
 use std::sync::Arc;
 
@@ -182,6 +182,17 @@ pub enum Prim {
 }
 
 impl Prim {
+    /// Whether `self` and `other` lie on the same triangle, sphere or ground (wherever on it).
+    pub fn same_primitive(&self, other: &Prim) -> bool {
+        crate::ray_path!();
+        match (self, other) {
+            (Prim::Triangle { index: i, .. }, Prim::Triangle { index: j, .. }) => i == j,
+            (Prim::Sphere(i), Prim::Sphere(j)) => i == j,
+            (Prim::Ground, Prim::Ground) => true,
+            _ => false,
+        }
+    }
+
     /// The triangle's index, for a triangle.
     pub fn triangle(&self) -> Option<u32> {
         crate::ray_path!();
@@ -254,24 +265,22 @@ pub fn surface_point(
     }
 }
 
-/// Builds the surface point for any hit in `world`: a triangle's as `surface_point`; on the
-/// exact surface, both normals are the true one; on a prop, its own.
+/// Builds the surface point for any hit in a world of `mesh` among `props`: a triangle's as
+/// `surface_point`; on the exact surface, both normals are the true one; on a prop, its own.
 pub fn world_point(
-    world: &World,
+    (mesh, props): (&Mesh, &Props),
     hit: &WorldHit,
     ray: &Ray,
     normals: &ShadingNormals,
 ) -> SurfacePoint {
     crate::ray_path!();
     match hit {
-        WorldHit::Triangle(h) => surface_point(world.mesh(), h, ray, normals),
+        WorldHit::Triangle(h) => surface_point(mesh, h, ray, normals),
         WorldHit::Patch(h) => patch_point(h, ray),
         WorldHit::Shape(h) => exact_point(h.point, h.normal, Prim::Shape, ray),
-        WorldHit::Sphere { index, t } => {
-            sphere_point(&world.props().spheres[*index], ray, *t, *index)
-        }
+        WorldHit::Sphere { index, t } => sphere_point(&props.spheres[*index], ray, *t, *index),
         WorldHit::Ground { t } => {
-            let height = world.props().ground.map_or(0.0, |g| g.height);
+            let height = props.ground.map_or(0.0, |g| g.height);
             ground_point(ray, *t, height)
         }
     }
@@ -318,3 +327,19 @@ fn exact_point(p: DVec3, n: DVec3, prim: Prim, ray: &Ray) -> SurfacePoint {
     // Rounding the f64 point to f32 is the only error left: the solve is far tighter.
     SurfacePoint::exact(position, n, prim, front_face, gamma(2) * position.abs())
 }
+
+// ANCHOR: terminator_point
+/// Hanika's shading point for shadow rays ("Hacking the Shadow Terminator", Ray Tracing Gems
+/// II, 2021): the flat hit `p` (barycentrics `bary` of corners `corners`) lifted towards the
+/// smooth surface the corner normals describe. Each corner's tangent plane lifts `p` if `p`
+/// lies below it; the lifts are blended by the barycentrics. Convex regions move outwards, so
+/// shadow rays leave from above the neighbouring facets instead of through them.
+#[inline]
+pub fn terminator_point(p: Vec3, bary: [f32; 3], corners: [Vec3; 3], normals: [Vec3; 3]) -> Vec3 {
+    crate::ray_path!();
+    (0..3).fold(p, |lifted, k| {
+        let below = (p - corners[k]).dot(normals[k]).min(0.0);
+        lifted - bary[k] * below * normals[k]
+    })
+}
+// ANCHOR_END: terminator_point

@@ -1,7 +1,7 @@
 //! Rays meeting geometry, and nothing about colour.
 //!
-//! - [`ray`]: a half-line.
-//! - [`float`]: floating-point utilities for robust tests: γ(n), the next float up, widening.
+//! - [`ray`]: a half-line, where secondary rays start (the offsets), and the floating-point
+//!   bounds robust tests rest on: γ(n), the next float up, the slab test's widening.
 //! - [`triangle`]: the watertight and Möller–Trumbore ray–triangle tests, and the hit record.
 //! - [`bvh`]: the bounding volume hierarchy: node layout, binned SAH build, traversal.
 //! - [`exact_shapes`]: the exact sphere and torus, traced as formulas.
@@ -13,7 +13,6 @@
 
 pub mod bvh;
 pub mod exact_shapes;
-pub mod float;
 pub mod patches;
 pub mod props;
 pub mod ray;

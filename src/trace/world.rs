@@ -204,6 +204,12 @@ impl World {
         World { props, ..self }
     }
 
+    /// The mesh and the props: all a hit's surface point is read from.
+    pub fn mesh_and_props(&self) -> (&Mesh, &Props) {
+        crate::ray_path!();
+        (&self.mesh, &self.props)
+    }
+
     /// The spheres and the ground.
     pub fn props(&self) -> &Props {
         crate::ray_path!();

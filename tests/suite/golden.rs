@@ -252,7 +252,7 @@ fn a_missing_golden_fails_with_the_update_command() {
 /// a 1/2.4 power above, rounded to the nearest byte.
 #[test]
 fn linear_values_are_encoded_by_the_srgb_curve() {
-    use smoothray::render::film::encode_srgb;
+    use smoothray::render::camera::encode_srgb;
     for i in 0..=1000 {
         let x = i as f64 / 1000.0 * 0.02
             + if i > 500 {

@@ -17,6 +17,7 @@ mod lessons;
 mod obj;
 mod pins;
 mod ray_path;
+mod ray_path_marks;
 mod reflective;
 mod smooth;
 mod speed_accuracy;

@@ -8,7 +8,7 @@ use smoothray::chapters::goldens;
 use smoothray::geometry::barycentric::{article_uv, barycentric};
 use smoothray::geometry::normals::{face_normal, Weighting};
 use smoothray::geometry::obj::parse_obj;
-use smoothray::render::film::render;
+use smoothray::render::camera::render;
 use smoothray::render::scene::{Light, Scene};
 use smoothray::trace::ray::Ray;
 use smoothray::trace::triangle::{intersect_moller_trumbore, intersect_watertight, WatertightRay};

@@ -116,6 +116,28 @@ fn violations(files: &[SourceFile]) -> Vec<String> {
         let path = format!("src/{}", f.path.display());
         found.extend(too_long(&path, &f.text, "idea"));
     }
+    // No two files share a name (a folder's `mod.rs` aside, and each chapter's own folder,
+    // whose `picture.rs` is that chapter's): two `props.rs` read as one file.
+    let mut by_name: std::collections::BTreeMap<String, Vec<String>> = Default::default();
+    for f in files
+        .iter()
+        .filter(|f| f.module.first().is_none_or(|l| l != "chapters"))
+    {
+        let name = f.path.file_name().unwrap().to_string_lossy().into_owned();
+        if name != "mod.rs" {
+            by_name
+                .entry(name)
+                .or_default()
+                .push(format!("src/{}", f.path.display()));
+        }
+    }
+    for (name, paths) in by_name.iter().filter(|(_, p)| p.len() > 1) {
+        found.push(format!(
+            "{} files share the name {name}: {}",
+            paths.len(),
+            paths.join(", ")
+        ));
+    }
     // Layers import only the layers above them.
     let lib = files.iter().find(|f| f.module.is_empty()).expect("lib.rs");
     let order = layers(&lib.text);
@@ -247,6 +269,15 @@ fn each_house_rule_catches_its_breach() {
     let v = violations(&across);
     assert!(v.iter().any(|l| l.contains("cycle spans folders")), "{v:?}");
 
+    let mut twice = tree("", "", "");
+    twice.push(file("geometry/camera.rs", ""));
+    let v = violations(&twice);
+    assert!(
+        v.iter()
+            .any(|l| l.contains("2 files share the name camera.rs")),
+        "{v:?}"
+    );
+
     let mut long = tree("", "", "");
     long[2].text = "let x = 1;\n".repeat(MAX_LINES + 1);
     let v = violations(&long);
@@ -267,4 +298,73 @@ fn each_house_rule_catches_its_breach() {
         v,
         ["tests/suite/cli/long.rs has 401 lines (at most 400: split it by what it checks)"]
     );
+}
+
+/// The units a measured figure is given in: a doc comment saying one is a lab diary (the
+/// performance notes keep those; the comment says why in a line and links there).
+const MEASURED_UNITS: [&str; 7] = ["ms", "µs", "ns", "Mrays", "MB", "GB", "KB"];
+
+/// The doc comment lines of `text` (outside quotes) that give a measured figure: a number
+/// followed by one of `MEASURED_UNITS`, or a figure and the one it became ("8.5 → 8.8").
+fn measured_figures(path: &str, text: &str) -> Vec<String> {
+    let mut found = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let code = line.trim_start();
+        let Some(doc) = code
+            .strip_prefix("///")
+            .or_else(|| code.strip_prefix("//!"))
+        else {
+            continue;
+        };
+        // Quoted text is an example of output, not a claim.
+        let doc: String = doc.split('"').step_by(2).collect::<Vec<_>>().join(" ");
+        let words: Vec<&str> = doc.split_whitespace().collect();
+        let number = |w: &str| {
+            let w = w.trim_start_matches(['(', '[']);
+            w.starts_with(|c: char| c.is_ascii_digit())
+                && w.chars()
+                    .all(|c| c.is_ascii_digit() || ".,-–×⁰¹²³⁴⁵⁶⁷⁸⁹".contains(c))
+        };
+        let unit = |w: &str| {
+            let w = w.trim_end_matches([')', ',', ';', '.', ':', '/']);
+            MEASURED_UNITS
+                .iter()
+                .any(|u| w == *u || w.strip_prefix(u) == Some("/s"))
+        };
+        let glued = words.iter().any(|w| {
+            let digits = w
+                .trim_start_matches('(')
+                .find(|c: char| !c.is_ascii_digit() && c != '.');
+            digits.is_some_and(|k| k > 0 && unit(&w.trim_start_matches('(')[k..]))
+        });
+        let spaced = words.windows(2).any(|p| number(p[0]) && unit(p[1]));
+        let became = words
+            .windows(3)
+            .any(|p| number(p[0]) && p[1] == "→" && number(p[2]));
+        if glued || spaced || became {
+            found.push(format!("{path}:{}: {}", i + 1, line.trim()));
+        }
+    }
+    found
+}
+
+/// No doc comment in `src/` keeps a measured figure: code says why, the performance notes say
+/// how much.
+#[test]
+fn doc_comments_keep_no_measured_figures() {
+    let found: Vec<String> = library()
+        .iter()
+        .flat_map(|f| measured_figures(&format!("src/{}", f.path.display()), &f.text))
+        .collect();
+    assert!(
+        found.is_empty(),
+        "move these figures to book/src/performance.md and link there:\n{}",
+        found.join("\n")
+    );
+    // Each form is caught on an invented file, and the ordinary words are not.
+    let text = "/// 64 MB at 10⁶ triangles\n/// (30ms a frame)\n/// 8.5 → 8.8 Mrays/s\n\
+                /// the \"52.2 ms\" headline\n/// a 70% black box, 10⁻⁴ of the size\n\
+                let t = 3; // 5 ms in code comments is not a doc\n";
+    let v = measured_figures("x.rs", text);
+    assert_eq!(v.len(), 3, "{v:?}");
 }

@@ -4,7 +4,7 @@
 use super::{differing_pixels, render_logged, retraced, scene, DEFAULT_REFLECTANCE, TRANSLATIONS};
 use crate::error::Result;
 use crate::geometry::mesh::Mesh;
-use crate::render::integrator::PathLog;
+use crate::render::path_log::PathLog;
 use crate::render::scene::Scene;
 use crate::render::settings::DEFAULT_DEPTH;
 use crate::trace::ray::RayOffset;

@@ -4,7 +4,7 @@
 use super::{terminator_scene, TERMINATOR_TESSELLATIONS};
 use crate::error::Result;
 use crate::geometry::teapot::teapot;
-use crate::render::film::par_pixels;
+use crate::render::camera::par_pixels;
 use crate::render::scene::Scene;
 use crate::render::settings::Terminator;
 use crate::render::surface_point::hit_corners;

@@ -6,7 +6,7 @@ use super::{frame_like, method_scene, Point, ShadingMethod};
 use crate::chapters::common::load_named;
 use crate::error::{Error, Result};
 use crate::geometry::adaptive::teapot_adaptive;
-use crate::render::film::render;
+use crate::render::camera::render;
 use crate::render::scene::Scene;
 use crate::trace::world::TracedAs;
 use std::time::Instant;

@@ -14,7 +14,7 @@ use crate::measure::image_diff::compare;
 use crate::measure::normal_error::{exact_surface_error, normal_error};
 use crate::measure::silhouette::{silhouette_error, world_mask};
 use crate::progress::Progress;
-use crate::render::film::render;
+use crate::render::camera::render;
 use crate::render::scene::Scene;
 use crate::render::surface_point::ShadingNormals;
 use crate::trace::world::TracedAs;

@@ -136,7 +136,7 @@ pub fn trace_primary(bvh: &Bvh, eye: &Eye, width: u32, height: u32) -> Checksum 
 }
 
 /// `trace_primary` with the coherent path: each tile walked in 4 × 4 blocks, sixteen rays per
-/// walk of the tree (`Bvh::intersect16`). The checksum is the single-ray one.
+/// walk of the tree (`Bvh::intersect_rows`). The checksum is the single-ray one.
 pub fn trace_primary_packets(bvh: &Bvh, eye: &Eye, width: u32, height: u32) -> Checksum {
     by_tiles(width, height, |xs, ys, sum| {
         let inside = |px: u32, py: u32| xs.contains(&px) && ys.contains(&py);
@@ -153,7 +153,7 @@ pub fn trace_primary_packets(bvh: &Bvh, eye: &Eye, width: u32, height: u32) -> C
                         *ray = eye.ray(px, py, width, height);
                     }
                 }
-                let hits = bvh.intersect16(&rays, f32::INFINITY);
+                let hits = bvh.intersect_rows(&rays, f32::INFINITY);
                 for (dy, row) in (0u32..).zip(&hits) {
                     for (dx, hit) in (0u32..).zip(row) {
                         if inside(x + dx, y + dy) {

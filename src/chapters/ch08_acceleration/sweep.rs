@@ -30,9 +30,9 @@ pub struct SweepPoint {
     pub disagreements: u64,
 }
 
-/// Brute force is timed on at most this many triangle tests per point: about 0.1 s on 2 threads,
-/// plenty for a figure three orders of magnitude below the BVH's (it was 2 × 10⁸, and took
-/// two thirds of the chapter's time).
+/// Brute force is timed on at most this many triangle tests per point: plenty for a figure three
+/// orders of magnitude below the BVH's, and a small part of the chapter's time (see
+/// the performance notes (book/src/performance.md, "What the code's comments measured")).
 const BRUTE_FORCE_BUDGET: usize = 50_000_000;
 
 /// Measures one mesh both ways at `width × height`.

@@ -11,7 +11,7 @@ const DOT_RADIUS: f32 = 1.2;
 /// red (a soft dot where the point is visible), the watertight test on the left and
 /// Möller–Trumbore on the right.
 pub fn leak_picture(scene: &Scene, width: u32, height: u32) -> image::RgbImage {
-    let base = crate::render::film::render(scene, width, height, 2).to_rgb8();
+    let base = crate::render::camera::render(scene, width, height, 2).to_rgb8();
     let size = scene.mesh().bounds().extent().length();
     let marked = |method: TriangleTest| {
         let row = leak_row(scene.mesh(), &TRANSFORMS[0], method);

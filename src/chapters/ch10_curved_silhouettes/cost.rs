@@ -65,7 +65,7 @@ pub struct ExactFigures {
     pub mesh_n8_ns_per_ray: f64,
     /// The median over the rounds of exact / mesh time per ray (the target is at most 5).
     pub ratio_to_mesh_n8: f64,
-    /// Bytes of the 32 patches and their quadtrees (the target is under 1 MB).
+    /// Bytes of the 32 patches and their quadtrees (the target: a megabyte at most).
     pub memory_bytes: usize,
     /// Rays aimed at every patch, at the origin and moved 1e3 away.
     pub stability: Vec<StabilityCounts>,

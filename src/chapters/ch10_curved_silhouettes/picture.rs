@@ -6,7 +6,7 @@ use crate::error::Result;
 use crate::io::chart::{write_chart, Chart, Series, SeriesLabelPosition};
 use crate::io::picture::side_by_side;
 use crate::measure::silhouette::world_mask;
-use crate::render::film::render;
+use crate::render::camera::render;
 use crate::render::scene::Scene;
 use crate::trace::world::World;
 use image::{Rgb, RgbImage};

@@ -2,7 +2,7 @@
 //! reader sees where the triangles went.
 
 use crate::io::picture::side_by_side;
-use crate::render::film::{par_pixels, render};
+use crate::render::camera::{par_pixels, render};
 use crate::render::scene::Scene;
 use crate::trace::world::WorldHit;
 use image::{Rgb, RgbImage};

@@ -8,7 +8,7 @@
 //! - [`checks_barycentric`]: exercise 4 (barycentric weights, and the tutorial's u/v).
 //! - [`checks_light`]: exercises 2 and 6 (Phong's light, the mirror).
 //! - [`checks_trace`]: exercises 8 and 9 (the slab test, the ray–triangle test).
-//! - [`picture`]: the golden picture made with the learner's function.
+//! - [`graded_picture`]: the golden picture made with the learner's function.
 //! - [`grader`]: what `exercise` runs: a learner's file built and graded, with a time limit.
 
 pub mod cases;
@@ -16,8 +16,8 @@ pub mod checks_barycentric;
 pub mod checks_light;
 pub mod checks_shape;
 pub mod checks_trace;
+pub mod graded_picture;
 pub mod grader;
-pub mod picture;
 
 use crate::render::material::Phong;
 use glam::Vec3;
@@ -206,7 +206,7 @@ pub struct Report {
     /// The property checks, in order.
     pub checks: Vec<Check>,
     /// The picture against its golden, when one was made.
-    pub picture: Option<picture::PictureReport>,
+    pub picture: Option<graded_picture::PictureReport>,
     /// What stopped the grading, if anything (a compile error, the time limit).
     pub message: Option<String>,
     /// The file graded (set by the grader's command; the library's `grade` leaves it out).
@@ -352,7 +352,7 @@ pub fn grade(answer: Answer, out: &Path) -> Report {
             )
         };
     }
-    let (picture, message) = match attempt(|| picture::picture_report(answer, out)) {
+    let (picture, message) = match attempt(|| graded_picture::picture_report(answer, out)) {
         Ok(Ok(p)) => (Some(p), None),
         Ok(Err(e)) => (None, Some(format!("no picture: {e}"))),
         Err(panic) => (

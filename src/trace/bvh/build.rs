@@ -12,7 +12,8 @@ use rayon::prelude::*;
 
 /// The build's tree above `PARALLEL_THRESHOLD`; below it each subtree is built on one thread
 /// straight into its final layout (`Flat`), so the build makes a few hundred boxes, not one
-/// per node (a boxed node per node cost 64 MB at 10⁶ triangles, and the allocator kept it).
+/// per node (a boxed node per node cost memory the allocator kept: see
+/// the performance notes (book/src/performance.md, "What the code's comments measured")).
 enum BuildNode {
     /// Primitives `start .. start + count` of the reordered array.
     Leaf(u32, u32, Aabb),

@@ -4,10 +4,11 @@
 //! - [`build`]: the binned SAH build of a binary tree, parallel and deterministic;
 //! - `collapse.rs` and `plan.rs`: the binary tree collapsed four-wide, and eight-wide by an
 //!   SAH-optimal plan; `wide.rs`: the two node layouts;
-//! - `walk.rs`: what every walk shares (the stack, the children's order, the slab tests);
+//! - `walk.rs`: what every walk shares (the stack, the children's order, the slab tests, the
+//!   leaf step);
 //! - [`walk4`]: single rays on the four-wide tree, and every query;
 //! - `walk8.rs`: single rays on the eight-wide tree in AVX2;
-//! - [`walk_packet`] and `packet_lanes.rs`: coherent rays walking together in SIMD lanes.
+//! - [`walk_packet`]: coherent rays walking together in SIMD lanes, and their lanes.
 //!
 //! The tutorial tests every triangle for every ray; chapter 8 shows why that cannot scale.
 //! A traversal step tests a node's four child boxes in one SIMD step, and a leaf's triangles,
@@ -18,7 +19,6 @@
 
 pub mod build;
 mod collapse;
-mod packet_lanes;
 mod plan;
 mod sah;
 mod walk;

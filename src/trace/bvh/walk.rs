@@ -1,11 +1,12 @@
-//! The kit every walk of the four-wide tree shares, single rays and packets alike: the
-//! stack's sizes and its pop, children taken in the binary tree's order, the slab tests (by
-//! octant, in four lanes, and for rays parallel to an axis), and what a hit tells a walk.
+//! The kit every walk of the tree shares, single rays and packets alike: the stack's sizes
+//! and its pop, children taken in the binary tree's order, the slab tests (by octant, in four
+//! lanes, and for rays parallel to an axis), the leaf step (a ray's watertight set-up and a
+//! block's four triangles), and what a hit tells a walk.
 
-use super::wide::{Wide, WIDTH};
-use crate::trace::float::FAR_WIDENING;
-use crate::trace::ray::Ray;
-use crate::trace::triangle::TriangleHit;
+use super::wide::{Wide, BLOCK, WIDTH};
+use super::{Block, Bvh};
+use crate::trace::ray::{Ray, FAR_WIDENING};
+use crate::trace::triangle::{intersect_watertight4, TriangleHit, TriangleTest, WatertightRay};
 use glam::{Vec3, Vec4};
 
 /// A wide node pushes at most three children, so a walk's stack holds at most three entries
@@ -45,8 +46,8 @@ pub(super) fn pop_in_front<T: Copy, const N: usize>(
 /// packets take children through this one loop.
 ///
 /// Branches on the entered bits choose the lanes, which come from the node's order: the next
-/// node's address does not wait for the slab test (computing it from the bits, by a table or a
-/// bit scan, measured up to a third slower).
+/// node's address does not wait for the slab test (computing it from the bits was slower: see
+/// the performance notes (book/src/performance.md, "What the code's comments measured")).
 #[inline(always)]
 pub(super) fn in_order<T, const N: usize>(
     wide: &Wide,
@@ -297,5 +298,90 @@ impl Query for AnyHit {
     fn answer(self) -> bool {
         crate::ray_path!();
         self.found
+    }
+}
+
+/// A ray set up for the watertight triangle test, once per walk: the leaf step's first half
+/// (`Bvh::test_block` the second), kept here so that every walk reaches the triangles the same
+/// way.
+#[inline(always)]
+pub(super) fn watertight(ray: &Ray) -> WatertightRay {
+    crate::ray_path!();
+    WatertightRay::new(ray)
+}
+
+impl Bvh {
+    /// `test_block` for each of the blocks in `blocks`, in order; true when `on_hit` says stop.
+    #[inline(always)]
+    pub(super) fn test_blocks(
+        &self,
+        ray: &Ray,
+        prepared: &WatertightRay,
+        blocks: std::ops::Range<usize>,
+        test: TriangleTest,
+        t_max: &mut f32,
+        on_hit: &mut impl FnMut(TriangleHit) -> Visit,
+    ) -> bool {
+        crate::ray_path!();
+        for block in &self.blocks[blocks] {
+            if self.test_block(ray, prepared, block, test, t_max, on_hit) {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// Tests a block's triangles in slot order, calling `on_hit` for each hit nearer than
+    /// `t_max` (which it may shrink); true when `on_hit` says stop.
+    #[inline(always)]
+    pub(super) fn test_block(
+        &self,
+        ray: &Ray,
+        prepared: &WatertightRay,
+        block: &Block,
+        test: TriangleTest,
+        t_max: &mut f32,
+        on_hit: &mut impl FnMut(TriangleHit) -> Visit,
+    ) -> bool {
+        crate::ray_path!();
+        let mut answer = |hit: TriangleHit, t_max: &mut f32| match on_hit(hit) {
+            Visit::Stop => true,
+            Visit::Shrink => {
+                *t_max = hit.t;
+                false
+            }
+            Visit::Continue => false,
+        };
+        if test == TriangleTest::Watertight {
+            let hits = intersect_watertight4(prepared, &block.corners, *t_max);
+            let mut mask = hits.mask;
+            while mask != 0 {
+                let lane = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                // An earlier lane's hit may be nearer: the scalar test's `t < t_max`.
+                let t = hits.t[lane];
+                if t < *t_max {
+                    let b = &hits.barycentric;
+                    let hit = TriangleHit {
+                        triangle: block.ids[lane],
+                        t,
+                        barycentric: [b[0][lane], b[1][lane], b[2][lane]],
+                    };
+                    if answer(hit, t_max) {
+                        return true;
+                    }
+                }
+            }
+            return false;
+        }
+        for lane in (0..BLOCK).filter(|&lane| block.ids[lane] != u32::MAX) {
+            let (id, corners) = (block.ids[lane], block.corners(lane));
+            if let Some(hit) = test.intersect(ray, prepared, id, corners, *t_max) {
+                if answer(hit, t_max) {
+                    return true;
+                }
+            }
+        }
+        false
     }
 }

@@ -2,12 +2,13 @@
 //! (nearest hit, any hit, hits counted) is one walk with a different answer to each hit.
 
 use super::walk::{
-    in_order, pop_in_front, AnyHit, Entry, NearestHit, Query, Slabs, Visit, DEEPEST, SHALLOW,
+    in_order, pop_in_front, watertight, AnyHit, Entry, NearestHit, Query, Slabs, Visit, DEEPEST,
+    SHALLOW,
 };
-use super::wide::{Wide, BLOCK, WIDTH};
-use super::{Block, Bvh};
+use super::wide::{Wide, WIDTH};
+use super::Bvh;
 use crate::trace::ray::Ray;
-use crate::trace::triangle::{intersect_watertight4, TriangleHit, TriangleTest, WatertightRay};
+use crate::trace::triangle::{TriangleHit, TriangleTest};
 use glam::Vec3;
 
 /// No triangle has this id: `skip` for traversals that skip none.
@@ -214,7 +215,7 @@ impl Bvh {
             return;
         };
         let ray = slabs.ray;
-        let prepared = WatertightRay::new(ray);
+        let prepared = watertight(ray);
         loop {
             *visited += 1;
             if current.blocks == 0 {
@@ -237,80 +238,6 @@ impl Bvh {
                 None => return,
             }
         }
-    }
-
-    /// `test_block` for each of the blocks in `blocks`, in order; true when `on_hit` says stop.
-    #[inline(always)]
-    pub(super) fn test_blocks(
-        &self,
-        ray: &Ray,
-        prepared: &WatertightRay,
-        blocks: std::ops::Range<usize>,
-        test: TriangleTest,
-        t_max: &mut f32,
-        on_hit: &mut impl FnMut(TriangleHit) -> Visit,
-    ) -> bool {
-        crate::ray_path!();
-        for block in &self.blocks[blocks] {
-            if self.test_block(ray, prepared, block, test, t_max, on_hit) {
-                return true;
-            }
-        }
-        false
-    }
-
-    /// Tests a block's triangles in slot order, calling `on_hit` for each hit nearer than
-    /// `t_max` (which it may shrink); true when `on_hit` says stop.
-    #[inline(always)]
-    pub(super) fn test_block(
-        &self,
-        ray: &Ray,
-        prepared: &WatertightRay,
-        block: &Block,
-        test: TriangleTest,
-        t_max: &mut f32,
-        on_hit: &mut impl FnMut(TriangleHit) -> Visit,
-    ) -> bool {
-        crate::ray_path!();
-        let mut answer = |hit: TriangleHit, t_max: &mut f32| match on_hit(hit) {
-            Visit::Stop => true,
-            Visit::Shrink => {
-                *t_max = hit.t;
-                false
-            }
-            Visit::Continue => false,
-        };
-        if test == TriangleTest::Watertight {
-            let hits = intersect_watertight4(prepared, &block.corners, *t_max);
-            let mut mask = hits.mask;
-            while mask != 0 {
-                let lane = mask.trailing_zeros() as usize;
-                mask &= mask - 1;
-                // An earlier lane's hit may be nearer: the scalar test's `t < t_max`.
-                let t = hits.t[lane];
-                if t < *t_max {
-                    let b = &hits.barycentric;
-                    let hit = TriangleHit {
-                        triangle: block.ids[lane],
-                        t,
-                        barycentric: [b[0][lane], b[1][lane], b[2][lane]],
-                    };
-                    if answer(hit, t_max) {
-                        return true;
-                    }
-                }
-            }
-            return false;
-        }
-        for lane in (0..BLOCK).filter(|&lane| block.ids[lane] != u32::MAX) {
-            let (id, corners) = (block.ids[lane], block.corners(lane));
-            if let Some(hit) = test.intersect(ray, prepared, id, corners, *t_max) {
-                if answer(hit, t_max) {
-                    return true;
-                }
-            }
-        }
-        false
     }
 }
 

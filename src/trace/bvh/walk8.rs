@@ -9,12 +9,13 @@
 //! (children ordered by permutes, short stack entries, one copy of the walk per octant) was
 //! measured step by step: see the performance notes (book/src/performance.md, "What the code's comments measured").
 
-use super::walk::{octant, octant_planes, pop_in_front, AnyHit, NearestHit, Query, Visit};
+use super::walk::{
+    octant, octant_planes, pop_in_front, watertight, AnyHit, NearestHit, Query, Visit,
+};
 use super::wide::{Wide8, DEEPEST8, INDEX_BITS, WIDTH8};
 use super::Bvh;
-use crate::trace::float::FAR_WIDENING;
-use crate::trace::ray::Ray;
-use crate::trace::triangle::{TriangleHit, TriangleTest, WatertightRay};
+use crate::trace::ray::{Ray, FAR_WIDENING};
+use crate::trace::triangle::{TriangleHit, TriangleTest};
 use core::arch::x86_64::{__m256, __m256i, _CMP_LE_OQ};
 use glam::Vec3;
 use pulp::x86::V3;
@@ -121,10 +122,10 @@ impl<'a> Walk8<'a> {
         let lo = |w: u64| f32::from_bits(w as u32);
         let hi = |w: u64| f32::from_bits((w >> 32) as u32);
         let w = self.words;
-        let ray = Ray::new(
-            Vec3::new(lo(w[0]), hi(w[0]), lo(w[1])),
-            Vec3::new(hi(w[1]), lo(w[2]), hi(w[2])),
-        );
+        let ray = Ray {
+            origin: Vec3::new(lo(w[0]), hi(w[0]), lo(w[1])),
+            direction: Vec3::new(hi(w[1]), lo(w[2]), hi(w[2])),
+        };
         (ray, lo(w[3]), hi(w[3]).to_bits())
     }
 
@@ -238,7 +239,7 @@ impl Bvh {
         else {
             return;
         };
-        let prepared = WatertightRay::new(ray);
+        let prepared = watertight(ray);
         loop {
             *visited += 1;
             let blocks = (current.code >> INDEX_BITS) as usize;

@@ -1,29 +1,24 @@
 //! Coherent rays walk the tree together, in groups of four side by side in SIMD lanes: a
-//! 2 × 2 block of samples (`intersect4`), a 4 × 4 tile of pixels (`intersect16`, and
-//! `intersect_rows` for any number of groups), or the shadow rays from a tile's hits toward
-//! one light (`occluded_rows`, where a blocked ray leaves the walk).
+//! 2 × 2 block of samples or a 4 × 4 tile of pixels (`intersect_rows`, for any number of
+//! groups), or a tile's shadow rays toward one light (`occluded_rows`).
 //!
 //! A node's four children are tested once for the whole packet, on interval bounds of its
-//! rays: the lowest and highest origin and inverse direction per axis. Rounding is monotone,
-//! so each bound's slab distances are the extremes of the rays' own: a child that no ray of
-//! the bounds enters is entered by none of the rays, and is culled for all of them at once.
-//! Only at a leaf does each ray test the leaf's box itself, in its group's lanes.
-//!
-//! The answers are the single-ray walk's, bit for bit. A ray tests a leaf exactly when the
-//! single-ray walk would: the leaf's box lies inside every box above it, so a ray that misses
-//! a box above (or meets it behind its nearest hit) misses the leaf's box too. Children are
-//! taken in the same order (the binary tree's for the rays' octant, which the packet must
-//! share, else its rays are traced one by one), and the leaf test is the single ray's.
+//! rays (the lowest and highest origin and inverse direction per axis). Rounding is monotone,
+//! so a child no ray of the bounds enters is entered by none of the rays. Only at a leaf does
+//! each ray test the leaf's box itself, in its group's lanes: it tests a leaf exactly when the
+//! single-ray walk would, as the leaf's box lies inside every box above it. Children are taken
+//! in the single ray's order (the binary tree's for the rays' octant, which the packet must
+//! share, else its rays go one by one), and the leaf test is the single ray's: the answers are
+//! the single-ray walk's, bit for bit.
 
-pub use super::packet_lanes::PACKET;
-use super::packet_lanes::{Interval, Lanes};
-use super::walk::{in_order, Entry, Visit, DEEPEST, SHALLOW};
+use super::walk::{
+    in_order, octant, planes, slab_lanes, watertight, Entry, Visit, DEEPEST, SHALLOW,
+};
 use super::wide::Wide;
 use super::Bvh;
-use crate::trace::float::FAR_WIDENING;
-use crate::trace::ray::Ray;
-use crate::trace::triangle::{TriangleHit, TriangleTest, WatertightRay};
-use glam::Vec4;
+use crate::trace::ray::{Ray, FAR_WIDENING};
+use crate::trace::triangle::{TriangleHit, TriangleTest};
+use glam::{Vec3, Vec4};
 
 /// A child still to visit, and for a leaf the node above it and the leaf's lane there (whose
 /// box each ray tests before the leaf's triangles).
@@ -43,26 +38,8 @@ impl Pending {
 }
 
 impl Bvh {
-    /// The nearest hit of each of four rays with `t < t_max` (watertight test), the same as
-    /// four calls of `intersect`. Rays that do not agree on the sign of every direction
-    /// component, or run parallel to an axis, are traced one by one.
-    pub fn intersect4(&self, rays: &[Ray; PACKET], t_max: f32) -> [Option<TriangleHit>; PACKET] {
-        crate::ray_path!();
-        let [hits] = self.intersect_rows(std::array::from_ref(rays), t_max);
-        hits
-    }
-
-    /// `intersect4` for a 4 × 4 tile of rays, row by row: one walk for sixteen rays.
-    pub fn intersect16(
-        &self,
-        rows: &[[Ray; PACKET]; PACKET],
-        t_max: f32,
-    ) -> [[Option<TriangleHit>; PACKET]; PACKET] {
-        crate::ray_path!();
-        self.intersect_rows(rows, t_max)
-    }
-
-    /// `intersect4` for `G` rows of four rays: one walk for them all.
+    /// The nearest hit of each of `G` rows of four rays with `t < t_max`, as calls of `intersect`,
+    /// in one walk (rays that differ in a direction's sign, or run along an axis, go one by one).
     pub fn intersect_rows<const G: usize>(
         &self,
         rows: &[[Ray; PACKET]; G],
@@ -83,10 +60,8 @@ impl Bvh {
         best
     }
 
-    /// For `G` rows of four rays, whether anything blocks ray `r` of row `g` before
-    /// `t_max[g][r]` (bit `r` of answer `g`), the same as calls of `occluded`: shadow rays
-    /// from a tile's hits toward one light. Only the rays in `active` (a bit per ray) are
-    /// traced; the others answer false.
+    /// Whether anything blocks ray `r` of row `g` before `t_max[g][r]` (bit `r` of answer `g`),
+    /// as calls of `occluded`: a tile's shadow rays toward one light. Rays not `active`: false.
     pub fn occluded_rows<const G: usize>(
         &self,
         rows: &[[Ray; PACKET]; G],
@@ -129,11 +104,10 @@ impl Bvh {
         blocked
     }
 
-    /// One walk of the tree for `G` rows of rays, calling `on_hit(g, r, hit)` for each
-    /// triangle ray `r` of row `g` hits nearer than its `t[g][r]`. A `Shrink` answer lowers
-    /// that `t`; a `Stop` answer ends the ray's walk and sets it to -∞ (as a ray that starts
-    /// with -∞ never walks). False, having done nothing, when the rays cannot share a walk
-    /// (see `Interval::new`).
+    /// One walk of the tree for `G` rows of rays, calling `on_hit(g, r, hit)` for each triangle
+    /// ray `r` of row `g` hits nearer than its `t[g][r]`. `Shrink` lowers that `t`; `Stop` ends
+    /// the ray's walk, setting it to -∞ (a ray starting with -∞ never walks). False, having
+    /// done nothing, when the rays cannot share a walk (see `Interval::new`).
     #[inline(always)]
     fn walk_packet<const G: usize>(
         &self,
@@ -177,8 +151,7 @@ impl Bvh {
             interval,
             octant,
         } = packet;
-        // The root first: a packet that misses all its children leaves before the walk's
-        // set-up (as a single ray does, see `Bvh::walk4_on`).
+        // The root first: a packet missing all its children leaves before the walk's set-up.
         let mut t_far = farthest(t);
         let (entered, near) = interval.enter4(&self.nodes[0], t_far);
         if entered == 0 {
@@ -197,10 +170,10 @@ impl Bvh {
         ) else {
             return;
         };
-        let mut prepared = [[WatertightRay::new(&rows[0][0]); PACKET]; G];
+        let mut prepared = [[watertight(&rows[0][0]); PACKET]; G];
         for (prepared, rays) in prepared.iter_mut().zip(rows.iter()) {
             for (prepared, ray) in prepared.iter_mut().zip(rays) {
-                *prepared = WatertightRay::new(ray);
+                *prepared = watertight(ray);
             }
         }
         loop {
@@ -283,8 +256,8 @@ fn next_pending<const N: usize>(
     })
 }
 
-/// The farthest of the rays' nearest hits: a packet culls nothing nearer. A ray whose walk is
-/// over has t = -∞, so it enters no box and counts for nothing here.
+/// The farthest of the rays' nearest hits, which the packet culls beyond (a finished ray's -∞
+/// counts for nothing).
 #[inline(always)]
 fn farthest<const G: usize>(t: &[[f32; PACKET]; G]) -> f32 {
     t.iter()
@@ -292,11 +265,136 @@ fn farthest<const G: usize>(t: &[[f32; PACKET]; G]) -> f32 {
         .max_element()
 }
 
-/// A coherent packet: its rays in rows, each row's lanes, the bounds of them all, and
-/// their octant.
+/// A coherent packet: its rays in rows, each row's lanes, the bounds of them all, their octant.
 struct Packet<'p, const G: usize> {
     rows: &'p [[Ray; PACKET]; G],
     lanes: &'p [Lanes; G],
     interval: &'p Interval,
     octant: usize,
+}
+
+/// Rays per group: one per SIMD lane.
+pub const PACKET: usize = 4;
+
+/// A group's four rays' origins and inverse directions, lane k for ray k.
+#[derive(Clone, Copy)]
+struct Lanes {
+    origin: [Vec4; 3],
+    inv_dir: [Vec4; 3],
+}
+
+impl Lanes {
+    #[inline]
+    fn new([a, b, c, d]: &[Ray; PACKET]) -> Lanes {
+        let lanes = |f: fn(&Ray) -> Vec3, k: usize| Vec4::new(f(a)[k], f(b)[k], f(c)[k], f(d)[k]);
+        let (origin, direction) = (|r: &Ray| r.origin, |r: &Ray| r.direction);
+        Lanes {
+            origin: [0, 1, 2].map(|k| lanes(origin, k)),
+            // Division is rounded exactly, so a lane's inverse is the single ray's.
+            inv_dir: [0, 1, 2].map(|k| Vec4::ONE / lanes(direction, k)),
+        }
+    }
+
+    /// Which rays enter child `k` of `wide` before their `t_max` (a bit per ray): the
+    /// single-ray slab test, lane by lane.
+    #[inline(always)]
+    fn enter(&self, wide: &Wide, k: usize, planes: &[[usize; 3]; 2], t_max: Vec4) -> u32 {
+        let (entered, _) = slab_lanes(
+            |p, axis| {
+                (Vec4::splat(wide.bounds[p].to_array()[k]) - self.origin[axis]) * self.inv_dir[axis]
+            },
+            planes,
+            t_max,
+        );
+        entered
+    }
+}
+
+/// A packet's rays bounded per axis: origins and inverse directions, lowest and highest, each
+/// splat across the lanes of a node's four children.
+struct Interval {
+    origin: [[Vec4; 3]; 2],
+    inv_dir: [[Vec4; 3]; 2],
+    planes: [[usize; 3]; 2],
+}
+
+impl Interval {
+    /// The bounds of the groups' rays, if they share every direction component's sign and
+    /// have no zero, vanishing or infinite one (the signs choose the planes and the children's
+    /// order), and their octant.
+    #[inline]
+    fn new(groups: &[Lanes]) -> Option<(Interval, usize)> {
+        let (o, i) = (&groups[0].origin, &groups[0].inv_dir);
+        let (mut o_lo, mut o_hi, mut i_lo, mut i_hi) = (*o, *o, *i, *i);
+        // Lanes whose origin and inverse direction are finite (x · 0 = 0), the latter non-zero.
+        let mut usable = Vec4::ZERO.cmpeq(Vec4::ZERO);
+        for g in groups {
+            for k in 0..3 {
+                (o_lo[k], o_hi[k]) = (o_lo[k].min(g.origin[k]), o_hi[k].max(g.origin[k]));
+                (i_lo[k], i_hi[k]) = (i_lo[k].min(g.inv_dir[k]), i_hi[k].max(g.inv_dir[k]));
+                let (o, i) = (g.origin[k], g.inv_dir[k]);
+                usable &=
+                    (o * 0.0).cmpeq(Vec4::ZERO) & (i * 0.0).cmpeq(Vec4::ZERO) & i.cmpne(Vec4::ZERO);
+            }
+        }
+        let usable = usable.all();
+        let negative = [0, 1, 2].map(|k| i_hi[k].cmplt(Vec4::ZERO).all());
+        let positive = [0, 1, 2].map(|k| i_lo[k].cmpgt(Vec4::ZERO).all());
+        if !usable || (0..3).any(|k| negative[k] == positive[k]) {
+            return None;
+        }
+        let splat = |v: [Vec4; 3], f: fn(Vec4) -> f32| v.map(|v| Vec4::splat(f(v)));
+        let interval = Interval {
+            origin: [
+                splat(o_lo, Vec4::min_element),
+                splat(o_hi, Vec4::max_element),
+            ],
+            inv_dir: [
+                splat(i_lo, Vec4::min_element),
+                splat(i_hi, Vec4::max_element),
+            ],
+            planes: planes(negative),
+        };
+        Some((interval, octant(negative)))
+    }
+
+    /// Which of `wide`'s children some ray may enter before `t_max` (the farthest of the
+    /// rays' nearest hits), and the least distance where one enters each: the slab test on the
+    /// bounds. A plane's distance `(plane - o) / d` is monotone in `o` and `1 / d`, rounding
+    /// too, so the extremes of the four corner products bound every ray's own.
+    #[inline(always)]
+    fn enter4(&self, wide: &Wide, t_max: f32) -> (u32, Vec4) {
+        let b = &wide.bounds;
+        let [o_lo, o_hi] = &self.origin;
+        let [i_lo, i_hi] = &self.inv_dir;
+        let corners = |p: usize, k: usize| {
+            let (far_side, near_side) = (b[p] - o_hi[k], b[p] - o_lo[k]);
+            [
+                far_side * i_lo[k],
+                far_side * i_hi[k],
+                near_side * i_lo[k],
+                near_side * i_hi[k],
+            ]
+        };
+        let lowest = |p, k| {
+            let [a, b, c, d] = corners(p, k);
+            a.min(b).min(c.min(d))
+        };
+        let highest = |p, k| {
+            let [a, b, c, d] = corners(p, k);
+            a.max(b).max(c.max(d))
+        };
+        // `slab_lanes`'s combination, with the near planes' lowest and the far planes'
+        // highest distances (one shared helper changed the single-ray walk's code: kept apart).
+        let [near_plane, far_plane] = &self.planes;
+        let near = lowest(near_plane[0], 0)
+            .max(lowest(near_plane[1], 1))
+            .max(lowest(near_plane[2], 2))
+            .max(Vec4::ZERO);
+        let far = highest(far_plane[0], 0)
+            .min(highest(far_plane[1], 1))
+            .min(highest(far_plane[2], 2))
+            .min(Vec4::splat(t_max));
+        (near.cmple(far * FAR_WIDENING).bitmask(), near)
+    }
 }

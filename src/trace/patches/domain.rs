@@ -2,8 +2,9 @@
 //! a sub-patch's parameter range.
 
 use super::DOMAIN_MARGIN;
-use crate::trace::float::{next_up, FAR_WIDENING};
+use crate::geometry::bezier::BicubicPatch;
 use crate::trace::ray::Ray;
+use crate::trace::ray::{next_up, FAR_WIDENING};
 use glam::{DVec3, Vec3A, Vec4};
 
 /// An axis-aligned box in f64.
@@ -243,5 +244,17 @@ impl Domain {
         crate::ray_path!();
         (self.u[0] - DOMAIN_MARGIN..=self.u[1] + DOMAIN_MARGIN).contains(&u)
             && (self.v[0] - DOMAIN_MARGIN..=self.v[1] + DOMAIN_MARGIN).contains(&v)
+    }
+}
+
+/// The hull box of a piece's control points, widened by a rounding margin: the subdivision
+/// rounds at about 1e-16 of the size; the margin is far above that.
+pub(super) fn padded_hull(piece: &BicubicPatch, scale: f64) -> Bounds {
+    crate::ray_path!();
+    let (min, max) = piece.hull_bounds();
+    let pad = DVec3::splat(1e-12 * scale);
+    Bounds {
+        min: min - pad,
+        max: max + pad,
     }
 }

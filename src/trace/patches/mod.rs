@@ -7,19 +7,21 @@
 //! Newton cannot be trusted (it did not converge, or the ray grazes the surface and could cross
 //! the small piece twice), the leaf is split again on the fly, one more level, and its
 //! children's hulls are tested the same way: the nearest root is found, not just a root.
+//!
+//! Here, the quadtrees built; `intersect.rs`, a ray's walk of them and the solve at a leaf (with the
+//! poles' rule); `newton.rs`, Newton's method and the cone that says when to trust it;
+//! `domain.rs`, the boxes, the ray in f64 and a sub-patch's parameter range.
 
 use crate::geometry::bezier::BicubicPatch;
-use crate::trace::ray::Ray;
 use glam::DVec3;
 use std::sync::Arc;
 
 mod domain;
+mod intersect;
 mod newton;
-mod poles;
-mod solve;
-use domain::{Bounds, Box32, Box4, Domain, Ray64};
+use domain::{padded_hull, Bounds, Box32, Box4, Domain, Ray64};
+use intersect::{collapsed_edges, node};
 use newton::{cone, newton, Cone, Tangent};
-use poles::collapsed_edges;
 
 /// Quadtree levels kept per patch below its root: 4⁴ = 256 leaves.
 const LEVELS: u32 = 4;
@@ -101,41 +103,10 @@ pub struct ExactPatches {
     roots: Vec<Box4>,
 }
 
-/// Sorts up to four `(entry, child)` pairs by entry: insertion sort, cheaper than the
-/// library's at this size.
-fn nearest_first(hits: &mut [(f64, usize)]) {
-    crate::ray_path!();
-    for a in 1..hits.len() {
-        let mut b = a;
-        while b > 0 && hits[b].0 < hits[b - 1].0 {
-            hits.swap(b, b - 1);
-            b -= 1;
-        }
-    }
-}
-
-/// Index of sub-patch `(i, j)` of quadtree level `level` among a patch's boxes.
-fn node(level: u32, i: usize, j: usize) -> usize {
-    crate::ray_path!();
-    (4usize.pow(level) - 1) / 3 + (i << level) + j
-}
-
 /// The hull box of `patch` restricted to `domain`, widened by a rounding margin.
 fn hull(patch: &BicubicPatch, domain: &Domain, scale: f64) -> Bounds {
     crate::ray_path!();
     padded_hull(&patch.sub_patch(domain.u, domain.v), scale)
-}
-
-/// The hull box of a piece's control points, widened by a rounding margin: the subdivision
-/// rounds at about 1e-16 of the size; the margin is far above that.
-fn padded_hull(piece: &BicubicPatch, scale: f64) -> Bounds {
-    crate::ray_path!();
-    let (min, max) = piece.hull_bounds();
-    let pad = DVec3::splat(1e-12 * scale);
-    Bounds {
-        min: min - pad,
-        max: max + pad,
-    }
 }
 
 impl ExactPatches {
@@ -254,145 +225,5 @@ impl ExactPatches {
             }
         }
         least
-    }
-
-    /// The nearest hit with `t_min < t < t_max`.
-    pub fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<PatchHit> {
-        crate::ray_path!();
-        self.intersect_excluding(ray, t_min, t_max, None)
-    }
-
-    /// The nearest hit with `t_min < t < t_max`, where patch `own.0` (the one a ray leaves)
-    /// counts only beyond `own.1`: its own neighbourhood is skipped, the rest of it and every
-    /// other patch are not (chapter 6's oracle on the exact surface).
-    pub fn intersect_excluding(
-        &self,
-        ray: &Ray,
-        t_min: f64,
-        t_max: f64,
-        own: Option<(u32, f64)>,
-    ) -> Option<PatchHit> {
-        crate::ray_path!();
-        let Root { patch, u, v, t } = self.nearest_root(ray, t_min, t_max, own)?;
-        let surface = &self.patches[patch as usize];
-        Some(PatchHit {
-            patch,
-            u,
-            v,
-            t,
-            point: surface.evaluate(u, v).0,
-            normal: surface.normal(u, v),
-        })
-    }
-
-    /// The nearest root of `intersect_excluding`, the patch not yet evaluated there.
-    fn nearest_root(
-        &self,
-        ray: &Ray,
-        t_min: f64,
-        t_max: f64,
-        own: Option<(u32, f64)>,
-    ) -> Option<Root> {
-        crate::ray_path!();
-        let ray = Ray64::new(ray);
-        self.patches.first()?;
-        if !ray.meets32(&self.all, t_min, t_max) {
-            return None;
-        }
-        // Patches nearest first, by where the ray enters their hulls.
-        // On the stack for up to 32 patches (the teapot's): no allocation per ray.
-        let mut on_stack = [(f64::INFINITY, 0u32); 32];
-        let mut on_heap = Vec::new();
-        let mut count = 0;
-        for (g, group) in self.roots.iter().enumerate() {
-            for (k, entry) in ray.enters4(group, t_min, t_max).into_iter().enumerate() {
-                if entry == f64::INFINITY {
-                    continue;
-                }
-                let p = (g * GROUP + k) as u32;
-                if count < on_stack.len() {
-                    on_stack[count] = (entry, p);
-                } else {
-                    on_heap.push((entry, p));
-                }
-                count += 1;
-            }
-        }
-        let order: &mut [(f64, u32)] = if on_heap.is_empty() {
-            &mut on_stack[..count]
-        } else {
-            on_heap.extend_from_slice(&on_stack);
-            &mut on_heap
-        };
-        order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
-        let mut best: Option<Root> = None;
-        for &(entry, p) in order.iter() {
-            if best.is_some_and(|b| b.t < entry) {
-                break;
-            }
-            let domain = Domain {
-                u: [0.0, 1.0],
-                v: [0.0, 1.0],
-            };
-            let t_min = match own {
-                Some((q, near)) if q == p => t_min.max(near),
-                _ => t_min,
-            };
-            self.visit_node(&ray, p as usize, 0, (0, 0), domain, t_min, &mut best, t_max);
-        }
-        best
-    }
-
-    /// Whether any patch blocks the ray between `t_min` and `t_max`.
-    pub fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
-        crate::ray_path!();
-        self.nearest_root(ray, t_min, t_max, None).is_some()
-    }
-
-    /// Visits quadtree node `(level, ij)` of patch `p`, children nearest first.
-    #[allow(clippy::too_many_arguments)]
-    fn visit_node(
-        &self,
-        ray: &Ray64,
-        p: usize,
-        level: u32,
-        (i, j): (usize, usize),
-        domain: Domain,
-        t_min: f64,
-        best: &mut Option<Root>,
-        t_max: f64,
-    ) {
-        crate::ray_path!();
-        if level == LEVELS {
-            let leaf = (p << (2 * LEVELS)) + (i << LEVELS) + j;
-            let cone = &self.cones[leaf];
-            // Newton's first step from the stored tangent plane, kept inside the leaf.
-            let guess = self.tangents[leaf].step(ray).map(|(du, dv, t)| {
-                let centre = |r: [f64; 2], x: f64| (0.5 * (r[0] + r[1]) + x).clamp(r[0], r[1]);
-                (centre(domain.u, du), centre(domain.v, dv), t)
-            });
-            self.solve(ray, p, domain, None, (cone, guess), 0, t_min, best, t_max);
-            return;
-        }
-        let children = domain.quarters();
-        let limit = best.map_or(t_max, |b| b.t);
-        let mut hit = [(f64::INFINITY, 0usize); 4];
-        let mut count = 0;
-        let entries = ray.enters4(&self.children[p * INNER + node(level, i, j)], t_min, limit);
-        for (c, entry) in entries.into_iter().enumerate() {
-            if entry != f64::INFINITY {
-                hit[count] = (entry, c);
-                count += 1;
-            }
-        }
-        let hit = &mut hit[..count];
-        nearest_first(hit);
-        for &(entry, c) in hit.iter() {
-            if best.is_some_and(|b| b.t < entry) {
-                break;
-            }
-            let child = (2 * i + c / 2, 2 * j + c % 2);
-            self.visit_node(ray, p, level + 1, child, children[c], t_min, best, t_max);
-        }
     }
 }

@@ -114,7 +114,10 @@ fn leaves_split_to_fit_find_the_same_hits() {
                 rays.each_ref().map(|r| split.intersect(r, f32::INFINITY)),
                 single
             );
-            assert_eq!(split.intersect4(&rays, f32::INFINITY), single);
+            assert_eq!(
+                split.intersect_rows(std::array::from_ref(&rays), f32::INFINITY)[0],
+                single
+            );
             for r in &rays {
                 assert_eq!(split.count_hits(r), whole.count_hits(r));
             }

@@ -44,7 +44,7 @@ fn four_ray_packets_find_the_single_rays_hits() {
                 let rays = [0, 1, 2, 3].map(|k| eye.ray(x + k % 2, y + k / 2, w, h));
                 let single = rays.each_ref().map(|r| bvh.intersect(r, f32::INFINITY));
                 assert_eq!(
-                    bvh.intersect4(&rays, f32::INFINITY),
+                    bvh.intersect_rows(std::array::from_ref(&rays), f32::INFINITY)[0],
                     single,
                     "{name} ({x}, {y})"
                 );
@@ -68,7 +68,10 @@ fn four_ray_packets_find_the_single_rays_hits() {
         toward(glam::Vec3::new(0.2, -0.4, -1.0)),
     ];
     let single = mixed.each_ref().map(|r| bvh.intersect(r, 10.0));
-    assert_eq!(bvh.intersect4(&mixed, 10.0), single);
+    assert_eq!(
+        bvh.intersect_rows(std::array::from_ref(&mixed), 10.0)[0],
+        single
+    );
 }
 
 /// Single rays walk the eight-wide tree where the CPU has AVX2, the four-wide one elsewhere.
@@ -165,7 +168,7 @@ fn sixteen_ray_packets_with_spread_origins_find_the_single_rays_hits_and_shadows
             let t_max = if uniform() > 0.0 { f32::INFINITY } else { 4.0 };
             let single = rays.map(|row| row.map(|r| bvh.intersect(&r, t_max)));
             assert_eq!(
-                bvh.intersect16(&rays, t_max),
+                bvh.intersect_rows(&rays, t_max),
                 single,
                 "spread {spread}, centre {centre}, aim {aim}"
             );
@@ -248,7 +251,7 @@ fn a_deep_tree_finds_what_brute_force_finds() {
                 Ray::new(origin + Vec3::Z, lean)
             })
         });
-        let packet = bvh.intersect16(&rays, f32::INFINITY);
+        let packet = bvh.intersect_rows(&rays, f32::INFINITY);
         for (row, found) in rays.iter().zip(&packet) {
             for (ray, from_packet) in row.iter().zip(found) {
                 let single = bvh.intersect(ray, f32::INFINITY).map(|h| (h.triangle, h.t));

@@ -5,7 +5,7 @@ use super::{sheet, teapot, SIZE};
 use glam::Vec3;
 use smoothray::chapters::ch06_reflective::{render_logged, scene};
 use smoothray::measure::image_diff::compare;
-use smoothray::render::film::render;
+use smoothray::render::camera::render;
 use smoothray::render::material::Phong;
 use smoothray::render::scene::Scene;
 use smoothray::render::settings::DEFAULT_DEPTH;

@@ -7,10 +7,10 @@ use smoothray::chapters::ch06_reflective::{
     differing_pixels, oracle_render, render_logged, retraced, scene, DEFAULT_REFLECTANCE,
     TRANSLATIONS,
 };
-use smoothray::render::film::render;
-use smoothray::render::integrator::PathLog;
+use smoothray::render::camera::render;
 use smoothray::render::material::Phong;
 use smoothray::render::material::BENT_MIN_COS;
+use smoothray::render::path_log::PathLog;
 use smoothray::render::scene::Scene;
 use smoothray::render::settings::DEFAULT_DEPTH;
 use smoothray::trace::ray::Ray;

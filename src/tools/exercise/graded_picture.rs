@@ -14,7 +14,7 @@ use crate::geometry::bounds::Bounds;
 use crate::io::files::{read_png, write_image};
 use crate::io::picture::difference_heatmap;
 use crate::measure::image_diff::compare;
-use crate::render::film::render_rays;
+use crate::render::camera::render_rays;
 use crate::render::integrator::Seen;
 use crate::render::scene::Scene;
 use crate::render::surface_point::{Interpolation, Prim, ShadingNormals};

@@ -11,7 +11,7 @@ use crate::render::material::{bend_above, clears_the_bend, Phong};
 use crate::render::path_log::{own_exclusion, PathLog};
 use crate::render::scene::{Light, Scene, Shader};
 use crate::render::settings::Terminator;
-use crate::render::surface_point::{terminator_point, world_point, Prim, SurfacePoint};
+use crate::render::surface_point::{terminator_point, world_point, SurfacePoint};
 use crate::trace::bvh::Bvh;
 use crate::trace::ray::{gamma, Ray};
 use crate::trace::world::{Exclude, WorldHit};
@@ -30,10 +30,8 @@ impl Scene {
         self.radiance(ray, 0, None, log)
     }
 
-    /// `trace` for `G` rows of four camera rays (a 4 × 4 tile: `G` = 4), bit for bit: one
-    /// packet walk for all their hits, and one per light for their shadow rays where they
-    /// leave one primitive (`shadow_packets`). A world that is not a triangle mesh is traced
-    /// ray by ray.
+    /// `trace` for `G` rows of four camera rays, bit for bit: one packet walk for their hits, one
+    /// per light for shadow rays leaving one primitive (`shadow_packets`); ray by ray off a mesh.
     pub fn trace_rows<const G: usize>(&self, rows: &[[Ray; 4]; G]) -> [[Vec3; 4]; G] {
         crate::ray_path!();
         self.trace_rows_logged(rows)
@@ -93,7 +91,7 @@ impl Scene {
                         self.world.props_block(&s.ray, s.distance, None)
                             || blocked[light][g] & (1 << r) != 0
                     }
-                    None => self.occluded(&s.ray, s.distance, sp.prim),
+                    None => self.occluded(&s.ray, s.distance, sp.hit),
                 };
                 *colour = self.lit(ray, 0, &seen[g][r], log, shadow, occluded);
             }
@@ -116,7 +114,13 @@ impl Scene {
     }
 
     /// The radiance along `ray`, leaving `leaving` (`None`: the camera) after `depth` bounces.
-    fn radiance(&self, ray: &Ray, depth: u32, leaving: Option<Prim>, log: &mut PathLog) -> Vec3 {
+    fn radiance(
+        &self,
+        ray: &Ray,
+        depth: u32,
+        leaving: Option<WorldHit>,
+        log: &mut PathLog,
+    ) -> Vec3 {
         let hit = self.nearest(ray, leaving, log);
         let seen = self.surface(ray, hit);
         self.radiance_seen(ray, depth, seen, log)
@@ -124,7 +128,7 @@ impl Scene {
 
     /// The first thing `ray` meets. With `exclude_own`, never `leaving` itself (the acne oracle).
     #[inline]
-    fn nearest(&self, ray: &Ray, leaving: Option<Prim>, log: &mut PathLog) -> Option<WorldHit> {
+    fn nearest(&self, ray: &Ray, leaving: Option<WorldHit>, log: &mut PathLog) -> Option<WorldHit> {
         let (t_min, exclude) = match self.integrator.exclude_own {
             true => own_exclusion(self, ray.origin, leaving),
             false => (0.0, Exclude::default()),
@@ -171,7 +175,7 @@ impl Scene {
             &seen,
             log,
             |sp, light| self.shadow_ray(sp, origin, &self.lights[light]),
-            |sp, _, shadow| self.occluded(&shadow.ray, shadow.distance, sp.prim),
+            |sp, _, shadow| self.occluded(&shadow.ray, shadow.distance, sp.hit),
         )
     }
 
@@ -201,7 +205,7 @@ impl Scene {
                 continue;
             };
             if self.integrator.count_own {
-                log.note_shadow_ray(self, &s.ray, s.distance, sp.prim);
+                log.note_shadow_ray(self, &s.ray, s.distance, sp.hit);
             }
             if occluded(sp, i, &s) {
                 continue;
@@ -218,12 +222,12 @@ impl Scene {
     pub fn shadow_origin(&self, sp: &SurfacePoint) -> Vec3 {
         crate::ray_path!();
         crate::ray_path!(shadow_rays);
-        let p = match (self.integrator.terminator, self.normals.corners(), sp.prim) {
-            (Terminator::Hanika, Some(corners), Prim::Triangle { index, barycentric }) => {
+        let p = match (self.integrator.terminator, self.normals.corners(), sp.hit) {
+            (Terminator::Hanika, Some(corners), WorldHit::Triangle(h)) => {
                 let side = if sp.front_face { 1.0 } else { -1.0 };
-                let normals = corners[index as usize].map(|n| n * side);
-                let triangle = self.mesh().corners(index as usize);
-                terminator_point(sp.position, barycentric, triangle, normals)
+                let normals = corners[h.triangle as usize].map(|n| n * side);
+                let triangle = self.mesh().corners(h.triangle as usize);
+                terminator_point(sp.position, h.barycentric, triangle, normals)
             }
             _ => sp.position,
         };
@@ -264,7 +268,7 @@ impl Scene {
     /// Whether the mesh, a sphere or the ground blocks `ray` (leaving `leaving`) before
     /// `distance`. With `exclude_own`, `leaving` itself never does.
     #[inline]
-    pub fn occluded(&self, ray: &Ray, distance: f32, leaving: Prim) -> bool {
+    pub fn occluded(&self, ray: &Ray, distance: f32, leaving: WorldHit) -> bool {
         crate::ray_path!();
         let (t_min, exclude) = match self.integrator.exclude_own {
             true => own_exclusion(self, ray.origin, Some(leaving)),
@@ -306,7 +310,7 @@ impl Scene {
                 .integrator
                 .offset
                 .apply(sp.position, side, sp.position_error);
-            reflected = self.radiance(&Ray::new(origin, r), depth + 1, Some(sp.prim), log);
+            reflected = self.radiance(&Ray::new(origin, r), depth + 1, Some(sp.hit), log);
         }
         local.lerp(reflected, material.reflectance)
     }
@@ -328,7 +332,7 @@ impl Scene {
         // of surface that, on a fine mesh, overlaps many small leaves, all of which the packet
         // would enter (see the performance notes).
         let mut lit = seen.as_flattened().iter().filter_map(|s| match s {
-            Seen::Surface(sp, _) => Some(sp.prim),
+            Seen::Surface(sp, _) => Some(sp.hit),
             Seen::Colour(_) => None,
         });
         let first = lit.next()?;

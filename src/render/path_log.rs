@@ -4,7 +4,7 @@
 //! for the oracle (`PathSettings::exclude_own`).
 
 use crate::render::scene::Scene;
-use crate::render::surface_point::{world_point, Prim};
+use crate::render::surface_point::world_point;
 use crate::trace::ray::Ray;
 use crate::trace::triangle::{intersect_watertight, WatertightRay};
 use crate::trace::world::{Exclude, WorldHit};
@@ -40,7 +40,7 @@ impl PathLog {
         &mut self,
         scene: &Scene,
         ray: &Ray,
-        leaving: Option<Prim>,
+        leaving: Option<WorldHit>,
         hit: Option<WorldHit>,
     ) {
         crate::ray_path!();
@@ -50,13 +50,15 @@ impl PathLog {
                 .map(|hit| primary_offset(scene, ray, &hit));
         }
         match (hit, leaving) {
-            (Some(WorldHit::Triangle(h)), Some(Prim::Triangle { index, .. }))
-                if h.triangle == index =>
+            (Some(WorldHit::Triangle(h)), Some(WorldHit::Triangle(own)))
+                if h.triangle == own.triangle =>
             {
                 self.self_hits += 1;
                 self.own_met += 1;
             }
-            (Some(WorldHit::Sphere { index, .. }), Some(Prim::Sphere(i))) if index == i => {
+            (Some(WorldHit::Sphere { index, .. }), Some(WorldHit::Sphere { index: own, .. }))
+                if index == own =>
+            {
                 self.own_met += 1;
             }
             _ => {}
@@ -66,14 +68,15 @@ impl PathLog {
     /// Notes a shadow ray `ray` that `leaving` itself, a triangle of this mesh or a sphere,
     /// blocks before `distance`: the test the hierarchy or the sphere does, on that one
     /// primitive. For scenes with `count_own`.
-    pub fn note_shadow_ray(&mut self, scene: &Scene, ray: &Ray, distance: f32, leaving: Prim) {
+    pub fn note_shadow_ray(&mut self, scene: &Scene, ray: &Ray, distance: f32, leaving: WorldHit) {
         crate::ray_path!();
         let blocked = match leaving {
-            Prim::Triangle { index, .. } if scene.world.bvh().is_some() => {
-                let [a, b, c] = scene.mesh().corners(index as usize);
-                intersect_watertight(&WatertightRay::new(ray), index, a, b, c, distance).is_some()
+            WorldHit::Triangle(h) if scene.world.bvh().is_some() => {
+                let [a, b, c] = scene.mesh().corners(h.triangle as usize);
+                let ray = WatertightRay::new(ray);
+                intersect_watertight(&ray, h.triangle, a, b, c, distance).is_some()
             }
-            Prim::Sphere(i) => scene.world.props().spheres[i]
+            WorldHit::Sphere { index, .. } => scene.world.props().spheres[index]
                 .intersect(ray, distance)
                 .is_some(),
             _ => false,
@@ -99,29 +102,29 @@ fn primary_offset(scene: &Scene, ray: &Ray, hit: &WorldHit) -> f32 {
 /// concave patch, the spout where it meets the body), so only the start's own neighbourhood on
 /// its own patch is: `OWN_NEIGHBOURHOOD` of the object's size, plus a few ulps of the start
 /// (other patches are never excluded). For scenes with `exclude_own`.
-pub fn own_exclusion(scene: &Scene, origin: Vec3, leaving: Option<Prim>) -> (f32, Exclude) {
+pub fn own_exclusion(scene: &Scene, origin: Vec3, leaving: Option<WorldHit>) -> (f32, Exclude) {
     crate::ray_path!();
     let none = Exclude::default();
     match leaving {
-        Some(Prim::Triangle { index, .. }) => (
+        Some(WorldHit::Triangle(h)) => (
             0.0,
             Exclude {
-                mesh: Some(index),
+                mesh: Some(h.triangle),
                 ..none
             },
         ),
-        Some(Prim::Sphere(index)) => (
+        Some(WorldHit::Sphere { index, .. }) => (
             0.0,
             Exclude {
                 sphere: Some(index),
                 ..none
             },
         ),
-        Some(prim @ (Prim::Patch { .. } | Prim::Shape)) => {
+        Some(hit @ (WorldHit::Patch(_) | WorldHit::Shape(_))) => {
             let size = scene.world.size();
             let ulps = 2.0 * f32::EPSILON * origin.abs().max_element();
-            let patch = match prim {
-                Prim::Patch { index, .. } => Some(index),
+            let patch = match hit {
+                WorldHit::Patch(h) => Some(h.patch),
                 _ => None,
             };
             (

@@ -156,53 +156,6 @@ pub fn barycentric_blend([na, nb, nc]: [Vec3; 3], weights: [f32; 3]) -> Vec3 {
     na * weights[0] + nb * weights[1] + nc * weights[2]
 }
 
-/// What a surface point lies on.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Prim {
-    /// A mesh triangle, and where on it.
-    Triangle {
-        /// The triangle's index in the mesh.
-        index: u32,
-        /// Weights of its corners 0, 1, 2.
-        barycentric: [f32; 3],
-    },
-    /// An exact Bézier patch, and where on it.
-    Patch {
-        /// The patch's index.
-        index: u32,
-        /// Its parameters at the point.
-        uv: [f64; 2],
-    },
-    /// The exact sphere or torus behind the mesh.
-    Shape,
-    /// One of the scene's spheres, by index.
-    Sphere(usize),
-    /// The ground plane.
-    Ground,
-}
-
-impl Prim {
-    /// Whether `self` and `other` lie on the same triangle, sphere or ground (wherever on it).
-    pub fn same_primitive(&self, other: &Prim) -> bool {
-        crate::ray_path!();
-        match (self, other) {
-            (Prim::Triangle { index: i, .. }, Prim::Triangle { index: j, .. }) => i == j,
-            (Prim::Sphere(i), Prim::Sphere(j)) => i == j,
-            (Prim::Ground, Prim::Ground) => true,
-            _ => false,
-        }
-    }
-
-    /// The triangle's index, for a triangle.
-    pub fn triangle(&self) -> Option<u32> {
-        crate::ray_path!();
-        match self {
-            Prim::Triangle { index, .. } => Some(*index),
-            _ => None,
-        }
-    }
-}
-
 /// A shaded point of a surface.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SurfacePoint {
@@ -212,8 +165,8 @@ pub struct SurfacePoint {
     pub geometric_normal: Vec3,
     /// Unit normal used for lighting, on the same side as `geometric_normal`.
     pub shading_normal: Vec3,
-    /// What the point lies on.
-    pub prim: Prim,
+    /// The hit the point was made from: what it lies on, and where on it.
+    pub hit: WorldHit,
     /// Whether the ray hit the side the face normal points to.
     pub front_face: bool,
     /// A bound on the rounding error of each coordinate of `position` (pbrt-v4's, §6.8).
@@ -222,13 +175,13 @@ pub struct SurfacePoint {
 
 impl SurfacePoint {
     /// A point of an exact shape (sphere, ground), where both normals are `n`.
-    pub fn exact(position: Vec3, n: Vec3, prim: Prim, front_face: bool, error: Vec3) -> Self {
+    pub fn exact(position: Vec3, n: Vec3, hit: WorldHit, front_face: bool, error: Vec3) -> Self {
         crate::ray_path!();
         SurfacePoint {
             position,
             geometric_normal: n,
             shading_normal: n,
-            prim,
+            hit,
             front_face,
             position_error: error,
         }
@@ -254,10 +207,7 @@ pub fn surface_point(
         position,
         geometric_normal: geometric * side,
         shading_normal: shading * side,
-        prim: Prim::Triangle {
-            index: hit.triangle,
-            barycentric: b,
-        },
+        hit: WorldHit::Triangle(*hit),
         front_face,
         // b0·a + b1·b + b2·c in f32: seven roundings per coordinate.
         position_error: gamma(7)
@@ -277,7 +227,7 @@ pub fn world_point(
     match hit {
         WorldHit::Triangle(h) => surface_point(mesh, h, ray, normals),
         WorldHit::Patch(h) => patch_point(h, ray),
-        WorldHit::Shape(h) => exact_point(h.point, h.normal, Prim::Shape, ray),
+        WorldHit::Shape(h) => exact_point(h.point, h.normal, *hit, ray),
         WorldHit::Sphere { index, t } => sphere_point(&props.spheres[*index], ray, *t, *index),
         WorldHit::Ground { t } => {
             let height = props.ground.map_or(0.0, |g| g.height);
@@ -295,7 +245,7 @@ pub fn sphere_point(sphere: &Sphere, ray: &Ray, t: f32, index: usize) -> Surface
     // Back onto the sphere: ray.at(t) is off it by the rounding of t.
     let p = sphere.center + n * sphere.radius;
     let error = gamma(5) * (sphere.center.abs() + sphere.radius);
-    SurfacePoint::exact(p, n, Prim::Sphere(index), front_face, error)
+    SurfacePoint::exact(p, n, WorldHit::Sphere { index, t }, front_face, error)
 }
 
 /// The surface point where `ray` meets the ground, the plane `y = height`, at `t`.
@@ -305,27 +255,24 @@ pub fn ground_point(ray: &Ray, t: f32, height: f32) -> SurfacePoint {
     let front_face = ray.direction.y < 0.0;
     // On the plane exactly (y = height); x and z only say where on it.
     let on_plane = Vec3::new(p.x, height, p.z);
-    SurfacePoint::exact(on_plane, Vec3::Y, Prim::Ground, front_face, Vec3::ZERO)
+    let hit = WorldHit::Ground { t };
+    SurfacePoint::exact(on_plane, Vec3::Y, hit, front_face, Vec3::ZERO)
 }
 
 /// The surface point of a patch hit: the point and exact normal the hit carries.
 pub fn patch_point(hit: &PatchHit, ray: &Ray) -> SurfacePoint {
     crate::ray_path!();
-    let prim = Prim::Patch {
-        index: hit.patch,
-        uv: [hit.u, hit.v],
-    };
-    exact_point(hit.point, hit.normal, prim, ray)
+    exact_point(hit.point, hit.normal, WorldHit::Patch(*hit), ray)
 }
 
 /// The surface point at `p` (in f64, on the surface to its precision) with outward unit normal
 /// `n`, turned to the side `ray` came from.
-fn exact_point(p: DVec3, n: DVec3, prim: Prim, ray: &Ray) -> SurfacePoint {
+fn exact_point(p: DVec3, n: DVec3, hit: WorldHit, ray: &Ray) -> SurfacePoint {
     let (position, n) = (p.as_vec3(), n.as_vec3());
     let front_face = n.dot(ray.direction) < 0.0;
     let n = if front_face { n } else { -n };
     // Rounding the f64 point to f32 is the only error left: the solve is far tighter.
-    SurfacePoint::exact(position, n, prim, front_face, gamma(2) * position.abs())
+    SurfacePoint::exact(position, n, hit, front_face, gamma(2) * position.abs())
 }
 
 // ANCHOR: terminator_point

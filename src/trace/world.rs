@@ -91,6 +91,18 @@ impl WorldHit {
         }
     }
 
+    /// Whether `self` and `other` lie on the same triangle, sphere or ground, wherever on it
+    /// (hits on the exact surface never share a packet: only triangles are walked so).
+    pub fn same_primitive(&self, other: &WorldHit) -> bool {
+        crate::ray_path!();
+        match (self, other) {
+            (WorldHit::Triangle(a), WorldHit::Triangle(b)) => a.triangle == b.triangle,
+            (WorldHit::Sphere { index: i, .. }, WorldHit::Sphere { index: j, .. }) => i == j,
+            (WorldHit::Ground { .. }, WorldHit::Ground { .. }) => true,
+            _ => false,
+        }
+    }
+
     /// Whether the hit is on the mesh's surface (a triangle, patch or exact shape), not a prop.
     pub fn on_mesh(&self) -> bool {
         crate::ray_path!();

@@ -17,7 +17,7 @@ use crate::measure::image_diff::compare;
 use crate::render::camera::render_rays;
 use crate::render::integrator::Seen;
 use crate::render::scene::Scene;
-use crate::render::surface_point::{Interpolation, Prim, ShadingNormals};
+use crate::render::surface_point::{Interpolation, ShadingNormals};
 use crate::tools::golden::golden_path;
 use crate::trace::ray::Ray;
 use crate::trace::triangle::{intersect_watertight, TriangleHit, WatertightRay};
@@ -145,9 +145,9 @@ pub fn render_answer(answer: Answer, golden: &Golden) -> Result<RgbImage> {
         Answer::ShadingNormal(f) => rays(&scene, &|ray| {
             let mut seen = scene.surface(ray, first_hit(&scene, ray));
             if let (Seen::Surface(sp, _), Some(corners)) = (&mut seen, scene.normals.corners()) {
-                if let Prim::Triangle { index, barycentric } = sp.prim {
+                if let WorldHit::Triangle(h) = sp.hit {
                     let side = if sp.front_face { 1.0 } else { -1.0 };
-                    sp.shading_normal = f(corners[index as usize], barycentric) * side;
+                    sp.shading_normal = f(corners[h.triangle as usize], h.barycentric) * side;
                 }
             }
             scene.trace_from_seen(ray, seen)

@@ -127,8 +127,9 @@ fn hanikas_shadow_origin_clears_the_lifted_points_rounding() {
     use smoothray::geometry::normals::Weighting;
     use smoothray::geometry::shapes::uv_sphere;
     use smoothray::render::settings::Terminator;
-    use smoothray::render::surface_point::{Interpolation, Prim};
+    use smoothray::render::surface_point::Interpolation;
     use smoothray::trace::ray::Ray;
+    use smoothray::trace::world::WorldHit;
     // A coarse sphere moved so that the centre of a front triangle, where the lift is largest,
     // sits at the origin: hits there have tiny coordinates.
     let sphere = uv_sphere(2).unwrap();
@@ -148,9 +149,10 @@ fn hanikas_shadow_origin_clears_the_lifted_points_rounding() {
             let Some((_, sp)) = scene.first_hit(&ray) else {
                 continue;
             };
-            let Prim::Triangle { index, barycentric } = sp.prim else {
+            let WorldHit::Triangle(hit) = sp.hit else {
                 continue;
             };
+            let (index, barycentric) = (hit.triangle, hit.barycentric);
             // The lifted point in f64, from the same f32 corners, normals and hit.
             let triangle = scene.mesh().corners(index as usize).map(|c| c.as_dvec3());
             let side = if sp.front_face { 1.0 } else { -1.0 };

@@ -257,7 +257,8 @@ const MAX_PACKED_SAMPLES: u32 = 16;
 /// Renders `scene` with `samples × samples` stratified rays per pixel (1 = pixel centres).
 /// Camera rays are traced in packets, the same image as one by one: each 4 × 4 tile's pixel
 /// centres (one sample), or each 2 × 2 block of a pixel's samples (an even number per axis;
-/// faster than four pixels' samples at two per axis: see the performance notes (book/src/performance.md, "What the code's comments measured")).
+/// faster than a packet of four pixels' samples at two per axis: see the performance notes,
+/// "What the code's comments measured").
 pub fn render(scene: &impl Radiance, width: u32, height: u32, samples: u32) -> Framebuffer {
     crate::ray_path!();
     let camera = scene.camera();

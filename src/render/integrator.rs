@@ -1,9 +1,9 @@
-//! The integrator: the radiance arriving along a camera ray, in the order its path runs. The
-//! ray meets the world (the mesh, a prop or the ground: one `WorldHit`); the hit becomes a
-//! surface point; each light adds what its shadow ray reaches; a mirror's reflection is traced
-//! the same way. A tile of camera rays (`trace_rows`) takes the same steps with its hits and
-//! shadow rays found as packets, to the same colours bit for bit. What chapter 6 counts, and
-//! its acne oracle, are `path_log.rs`'s, entered only when a chapter asks.
+//! The integrator: the radiance arriving along a camera ray, its steps in the order a ray takes
+//! them. The ray meets the world (the mesh, a sphere or the ground: one `WorldHit`); the hit
+//! becomes a surface point; each light adds what its shadow ray reaches; a mirror's reflection
+//! is traced the same way. Rays in rows of four (a pixel's 2 × 2 samples, or a tile of pixels:
+//! `trace_rows`) take the same steps, their hits and shadow rays found as packets, bit for bit.
+//! The acne counts and oracle are `path_log.rs`'s, entered only when a chapter asks.
 
 use crate::render::camera::{Camera, Radiance};
 use crate::render::looks::sky;
@@ -17,6 +17,47 @@ use crate::trace::ray::{gamma, Ray};
 use crate::trace::world::{Exclude, WorldHit};
 use glam::Vec3;
 
+/// What the film asks of a scene (`camera.rs`): its camera, and the radiance above.
+impl Radiance for Scene {
+    fn camera(&self) -> &Camera {
+        crate::ray_path!();
+        &self.camera
+    }
+
+    fn trace(&self, ray: &Ray) -> Vec3 {
+        crate::ray_path!();
+        Scene::trace(self, ray)
+    }
+
+    fn trace_rows<const G: usize>(&self, rows: &[[Ray; 4]; G]) -> [[Vec3; 4]; G] {
+        crate::ray_path!();
+        Scene::trace_rows(self, rows)
+    }
+}
+
+/// What a ray shows where it meets something: a colour already, or a surface point to light.
+#[derive(Debug, Clone, Copy)]
+pub enum Seen {
+    /// A colour that is not lit (the sky, chapter 1's face normals).
+    Colour(Vec3),
+    /// A surface point, to light with its material.
+    Surface(SurfacePoint, Phong),
+}
+
+/// A shadow ray toward one light (`Scene::shadow_ray`).
+#[derive(Clone, Copy)]
+struct ShadowRay {
+    /// From the shadow origin toward the light.
+    ray: Ray,
+    /// From the origin to the light.
+    distance: f32,
+    /// The unit direction from the hit itself (not the shadow origin) to the light.
+    to_light: Vec3,
+}
+
+/// The most lights whose shadow rays a tile traces as packets (scenes here have one or two).
+const MAX_PACKED_LIGHTS: usize = 4;
+
 impl Scene {
     /// The radiance (linear RGB) arriving along camera ray `ray`.
     pub fn trace(&self, ray: &Ray) -> Vec3 {
@@ -28,89 +69,6 @@ impl Scene {
     pub fn trace_logged(&self, ray: &Ray, log: &mut PathLog) -> Vec3 {
         crate::ray_path!();
         self.radiance(ray, 0, None, log)
-    }
-
-    /// `trace` for `G` rows of four camera rays, bit for bit: one packet walk for their hits, one
-    /// per light for shadow rays leaving one primitive (`shadow_packets`); ray by ray off a mesh.
-    pub fn trace_rows<const G: usize>(&self, rows: &[[Ray; 4]; G]) -> [[Vec3; 4]; G] {
-        crate::ray_path!();
-        self.trace_rows_logged(rows)
-            .map(|row| row.map(|(colour, _)| colour))
-    }
-
-    /// `trace_rows`, with what each ray's secondary rays did: as `trace_logged`.
-    pub fn trace_rows_logged<const G: usize>(
-        &self,
-        rows: &[[Ray; 4]; G],
-    ) -> [[(Vec3, PathLog); 4]; G] {
-        crate::ray_path!();
-        let (Some(bvh), Some(hits)) = (self.world.bvh(), self.world.intersect_rows(rows)) else {
-            return rows.each_ref().map(|row| {
-                row.each_ref().map(|r| {
-                    let mut log = PathLog::default();
-                    (self.trace_logged(r, &mut log), log)
-                })
-            });
-        };
-        // Plain loops over the tile: nested array closures were left as calls.
-        let mut out = [[(Vec3::ZERO, PathLog::default()); 4]; G];
-        let mut seen = [[Seen::Colour(Vec3::ZERO); 4]; G];
-        let mut origins = [[Vec3::ZERO; 4]; G];
-        // Each lit hit's shadow rays, made once for the packets and the lighting alike (with
-        // more lights than that, made where they are used).
-        let packed = self.lights.len() <= MAX_PACKED_LIGHTS;
-        let mut shadows = [[[None; MAX_PACKED_LIGHTS]; 4]; G];
-        for g in 0..G {
-            for r in 0..4 {
-                let (ray, log) = (&rows[g][r], &mut out[g][r].1);
-                if self.integrator.count_own {
-                    log.note_hit(self, ray, None, hits[g][r]);
-                }
-                seen[g][r] = self.surface(ray, hits[g][r]);
-                if let Seen::Surface(sp, _) = &seen[g][r] {
-                    origins[g][r] = self.shadow_origin(sp);
-                    if packed {
-                        for (light, shadow) in self.lights.iter().zip(&mut shadows[g][r]) {
-                            *shadow = self.shadow_ray(sp, origins[g][r], light);
-                        }
-                    }
-                }
-            }
-        }
-        let blocked = self.shadow_packets(bvh, &seen, &shadows);
-        for g in 0..G {
-            for r in 0..4 {
-                let (ray, (colour, log)) = (&rows[g][r], &mut out[g][r]);
-                let shadow = |sp: &SurfacePoint, light: usize| match packed {
-                    true => shadows[g][r][light],
-                    false => self.shadow_ray(sp, origins[g][r], &self.lights[light]),
-                };
-                let occluded = |sp: &SurfacePoint, light: usize, s: &ShadowRay| match &blocked {
-                    // The oracle's exclusions never reach here: no sphere is skipped.
-                    Some(blocked) => {
-                        self.world.props_block(&s.ray, s.distance, None)
-                            || blocked[light][g] & (1 << r) != 0
-                    }
-                    None => self.occluded(&s.ray, s.distance, sp.hit),
-                };
-                *colour = self.lit(ray, 0, &seen[g][r], log, shadow, occluded);
-            }
-        }
-        out
-    }
-
-    /// The radiance along camera ray `ray` given what it meets first, `hit`: `trace` with the
-    /// nearest hit found elsewhere (an exercise's own ray test).
-    pub fn trace_from_hit(&self, ray: &Ray, hit: Option<WorldHit>) -> Vec3 {
-        crate::ray_path!();
-        self.trace_from_seen(ray, self.surface(ray, hit))
-    }
-
-    /// The radiance along camera ray `ray` given what it shows, `seen` (from `surface`, then
-    /// changed: an exercise's own barycentrics or shading normal).
-    pub fn trace_from_seen(&self, ray: &Ray, seen: Seen) -> Vec3 {
-        crate::ray_path!();
-        self.radiance_seen(ray, 0, seen, &mut PathLog::default())
     }
 
     /// The radiance along `ray`, leaving `leaving` (`None`: the camera) after `depth` bounces.
@@ -179,42 +137,6 @@ impl Scene {
         )
     }
 
-    /// What `seen` shows along `ray` at `depth`: its colour, or its lit colour (each light's
-    /// shadow ray from `shadow(sp, light)`, blocked where `occluded(sp, light, shadow ray)`)
-    /// blended with what its mirror sees. Ray by ray and in tiles, which give it the shadow
-    /// rays their packets traced.
-    #[inline]
-    fn lit(
-        &self,
-        ray: &Ray,
-        depth: u32,
-        seen: &Seen,
-        log: &mut PathLog,
-        shadow: impl Fn(&SurfacePoint, usize) -> Option<ShadowRay>,
-        occluded: impl Fn(&SurfacePoint, usize, &ShadowRay) -> bool,
-    ) -> Vec3 {
-        let (sp, m) = match seen {
-            Seen::Colour(colour) => return *colour,
-            Seen::Surface(sp, material) => (sp, material),
-        };
-        // Phong: ambient, plus each light the point sees.
-        let d = ray.direction.normalize();
-        let mut local = m.ambient * m.color;
-        for (i, light) in self.lights.iter().enumerate() {
-            let Some(s) = shadow(sp, i) else {
-                continue;
-            };
-            if self.integrator.count_own {
-                log.note_shadow_ray(self, &s.ray, s.distance, sp.hit);
-            }
-            if occluded(sp, i, &s) {
-                continue;
-            }
-            local += self.formulas.direct(sp.shading_normal, s.to_light, -d, m) * light.intensity;
-        }
-        self.mirrored(d, depth, sp, m, local, log)
-    }
-
     /// Where shadow rays from `sp` start: just above the geometric surface (never the shading
     /// one), at the flat hit or, with `Terminator::Hanika`, at the point lifted towards the
     /// smooth surface.
@@ -277,6 +199,41 @@ impl Scene {
         self.world.occluded(ray, t_min, distance, exclude)
     }
 
+    /// What `seen` shows along `ray`: its colour, or Phong's light from each light whose shadow
+    /// ray (`shadow`) nothing blocks (`occluded`: traced here, or read from a tile's packets),
+    /// blended with what its mirror sees.
+    #[inline]
+    fn lit(
+        &self,
+        ray: &Ray,
+        depth: u32,
+        seen: &Seen,
+        log: &mut PathLog,
+        shadow: impl Fn(&SurfacePoint, usize) -> Option<ShadowRay>,
+        occluded: impl Fn(&SurfacePoint, usize, &ShadowRay) -> bool,
+    ) -> Vec3 {
+        let (sp, m) = match seen {
+            Seen::Colour(colour) => return *colour,
+            Seen::Surface(sp, material) => (sp, material),
+        };
+        // Phong: ambient, plus each light the point sees.
+        let d = ray.direction.normalize();
+        let mut local = m.ambient * m.color;
+        for (i, light) in self.lights.iter().enumerate() {
+            let Some(s) = shadow(sp, i) else {
+                continue;
+            };
+            if self.integrator.count_own {
+                log.note_shadow_ray(self, &s.ray, s.distance, sp.hit);
+            }
+            if occluded(sp, i, &s) {
+                continue;
+            }
+            local += self.formulas.direct(sp.shading_normal, s.to_light, -d, m) * light.intensity;
+        }
+        self.mirrored(d, depth, sp, m, local, log)
+    }
+
     /// The lit colour `local` at `sp`, seen along the unit direction `d`, blended with what
     /// the mirror reflection sees.
     #[inline]
@@ -315,10 +272,79 @@ impl Scene {
         local.lerp(reflected, material.reflectance)
     }
 
-    /// For each light (bit `r` of row `g`), whether the mesh blocks the shadow ray from
-    /// `seen[g][r]` to it, the rays toward one light traced as one packet; `None` where shadow
-    /// rays are not traced this way (more lights than `MAX_PACKED_LIGHTS`, the acne oracle's
-    /// exclusions, or lit hits on more than one primitive).
+    // The same steps for rows of four rays, as packets.
+    /// `trace` for `G` rows of four camera rays, bit for bit: one packet walk for their hits, one
+    /// per light for shadow rays leaving one primitive; a world without a BVH, ray by ray.
+    pub fn trace_rows<const G: usize>(&self, rows: &[[Ray; 4]; G]) -> [[Vec3; 4]; G] {
+        crate::ray_path!();
+        self.trace_rows_logged(rows)
+            .map(|row| row.map(|(colour, _)| colour))
+    }
+
+    /// `trace_rows`, with what each ray's secondary rays did: as `trace_logged`.
+    pub fn trace_rows_logged<const G: usize>(
+        &self,
+        rows: &[[Ray; 4]; G],
+    ) -> [[(Vec3, PathLog); 4]; G] {
+        crate::ray_path!();
+        let (Some(bvh), Some(hits)) = (self.world.bvh(), self.world.intersect_rows(rows)) else {
+            return rows.each_ref().map(|row| {
+                row.each_ref().map(|r| {
+                    let mut log = PathLog::default();
+                    (self.trace_logged(r, &mut log), log)
+                })
+            });
+        };
+        // Plain loops over the tile: nested array closures were left as calls.
+        let mut out = [[(Vec3::ZERO, PathLog::default()); 4]; G];
+        let mut seen = [[Seen::Colour(Vec3::ZERO); 4]; G];
+        let mut origins = [[Vec3::ZERO; 4]; G];
+        // Each lit hit's shadow rays, made once for the packets and the lighting alike (with
+        // more lights than that, made where they are used).
+        let packed = self.lights.len() <= MAX_PACKED_LIGHTS;
+        let mut shadows = [[[None; MAX_PACKED_LIGHTS]; 4]; G];
+        for g in 0..G {
+            for r in 0..4 {
+                let (ray, log) = (&rows[g][r], &mut out[g][r].1);
+                if self.integrator.count_own {
+                    log.note_hit(self, ray, None, hits[g][r]);
+                }
+                seen[g][r] = self.surface(ray, hits[g][r]);
+                if let Seen::Surface(sp, _) = &seen[g][r] {
+                    origins[g][r] = self.shadow_origin(sp);
+                    if packed {
+                        for (light, shadow) in self.lights.iter().zip(&mut shadows[g][r]) {
+                            *shadow = self.shadow_ray(sp, origins[g][r], light);
+                        }
+                    }
+                }
+            }
+        }
+        let blocked = self.shadow_packets(bvh, &seen, &shadows);
+        for g in 0..G {
+            for r in 0..4 {
+                let (ray, (colour, log)) = (&rows[g][r], &mut out[g][r]);
+                let shadow = |sp: &SurfacePoint, light: usize| match packed {
+                    true => shadows[g][r][light],
+                    false => self.shadow_ray(sp, origins[g][r], &self.lights[light]),
+                };
+                let occluded = |sp: &SurfacePoint, light: usize, s: &ShadowRay| match &blocked {
+                    // The oracle's exclusions never reach here: no sphere is skipped.
+                    Some(blocked) => {
+                        self.world.props_block(&s.ray, s.distance, None)
+                            || blocked[light][g] & (1 << r) != 0
+                    }
+                    None => self.occluded(&s.ray, s.distance, sp.hit),
+                };
+                *colour = self.lit(ray, 0, &seen[g][r], log, shadow, occluded);
+            }
+        }
+        out
+    }
+
+    /// Per light, whether the mesh blocks the shadow ray from `seen[g][r]` (bit `r` of row `g`),
+    /// one packet a light; `None` past `MAX_PACKED_LIGHTS` lights, under the acne oracle's
+    /// exclusions, or for lit hits on more than one primitive (then each goes on its own).
     fn shadow_packets<const G: usize>(
         &self,
         bvh: &Bvh,
@@ -356,45 +382,19 @@ impl Scene {
         }
         Some(blocked)
     }
-}
 
-/// The most lights whose shadow rays a tile traces as packets (scenes here have one or two).
-const MAX_PACKED_LIGHTS: usize = 4;
-
-/// What a ray shows where it meets something: a colour already, or a surface point to light.
-#[derive(Debug, Clone, Copy)]
-pub enum Seen {
-    /// A colour that is not lit (the sky, chapter 1's face normals).
-    Colour(Vec3),
-    /// A surface point, to light with its material.
-    Surface(SurfacePoint, Phong),
-}
-
-/// A shadow ray toward one light (`Scene::shadow_ray`).
-#[derive(Clone, Copy)]
-struct ShadowRay {
-    /// From the shadow origin toward the light.
-    ray: Ray,
-    /// From the origin to the light.
-    distance: f32,
-    /// The unit direction from the hit itself (not the shadow origin) to the light.
-    to_light: Vec3,
-}
-
-/// What the film asks of a scene (`camera.rs`): its camera, and the radiance above.
-impl Radiance for Scene {
-    fn camera(&self) -> &Camera {
+    // Where an exercise's picture hands in the first hit, or what the ray shows.
+    /// The radiance along camera ray `ray` given what it meets first, `hit`: `trace` with the
+    /// nearest hit found elsewhere (an exercise's own ray test).
+    pub fn trace_from_hit(&self, ray: &Ray, hit: Option<WorldHit>) -> Vec3 {
         crate::ray_path!();
-        &self.camera
+        self.trace_from_seen(ray, self.surface(ray, hit))
     }
 
-    fn trace(&self, ray: &Ray) -> Vec3 {
+    /// The radiance along camera ray `ray` given what it shows, `seen` (from `surface`, then
+    /// changed: an exercise's own barycentrics or shading normal).
+    pub fn trace_from_seen(&self, ray: &Ray, seen: Seen) -> Vec3 {
         crate::ray_path!();
-        Scene::trace(self, ray)
-    }
-
-    fn trace_rows<const G: usize>(&self, rows: &[[Ray; 4]; G]) -> [[Vec3; 4]; G] {
-        crate::ray_path!();
-        Scene::trace_rows(self, rows)
+        self.radiance_seen(ray, 0, seen, &mut PathLog::default())
     }
 }

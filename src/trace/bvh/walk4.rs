@@ -1,5 +1,7 @@
-//! Traversal: a ray walks the four-wide tree in the binary tree's order with a small stack, and every query
-//! (nearest hit, any hit, hits counted) is one walk with a different answer to each hit.
+//! Single rays on the four-wide tree: a ray walks it in the binary tree's order with a small
+//! stack, and every query (nearest hit, any hit, hits counted) is one walk with a different
+//! answer to each hit. Where the CPU has AVX2, the queries hand single rays to the eight-wide
+//! walk (`walk8.rs`) instead.
 
 use super::walk::{
     in_order, pop_in_front, watertight, AnyHit, Entry, NearestHit, Query, Slabs, Visit, DEEPEST,

@@ -7,9 +7,10 @@
 #   benches/embree_compare.sh [ROUNDS] [TRIANGLES ...]     (default: 3 rounds; 4096 100000 1000000)
 #
 # Each round runs both tracers (alternating which goes first) and prints their figures and the
-# ratios issue 14 is judged on: single rays and packets (smoothray / Embree, higher is better),
-# build time, peak memory and hierarchy bytes per triangle (lower is better). A summary at the
-# end gives each figure's range over the rounds, per size.
+# ratios issue 39 is judged on: single rays and packets (smoothray / Embree, higher is better;
+# packets against the better of Embree's 16-ray packets, emulated on AVX2, and its native 8-ray
+# ones), build time, peak memory and hierarchy bytes per triangle (lower is better). A summary
+# at the end gives each figure's range over the rounds, per size.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rounds=${1:-3}
@@ -48,16 +49,21 @@ for tris in "${counts[@]}"; do
     python3 - "$e" "$o" "$round" <<'PY'
 import json, sys
 e, o, round_ = json.loads(sys.argv[1]), json.loads(sys.argv[2]), sys.argv[3]
+# Embree's better packets: its 16-wide ones are emulated on AVX2, its 8-wide ones native.
+e["mrays_per_s_packet_best"] = max(e.get("mrays_per_s_packet", 0), e.get("mrays_per_s_packet8", 0))
+o["mrays_per_s_packet_best"] = o.get("mrays_per_s_packet")
 def get(d, k):
     v = d.get(k)
     return v if isinstance(v, (int, float)) else None
 rows = [
     # figure, key, higher is better, target ratio (smoothray / embree)
-    ("single rays, Mrays/s", "mrays_per_s", True, 1.0),
-    ("single rays, 1 thread", "mrays_per_s_1t", True, None),
-    ("packets (16 rays, both)", "mrays_per_s_packet", True, 0.7),
-    ("build, ms", "build_ms", False, 1.5),
-    ("peak memory, MB", "peak_memory_bytes", False, 1.5),
+    ("single rays, Mrays/s", "mrays_per_s", True, 1.1),
+    ("single rays, 1 thread", "mrays_per_s_1t", True, 1.1),
+    ("packets (16 rays, both)", "mrays_per_s_packet", True, None),
+    ("packets, embree's 8 rays", "mrays_per_s_packet8", True, None),
+    ("packets, embree's better", "mrays_per_s_packet_best", True, 1.2),
+    ("build, ms", "build_ms", False, 1.0),
+    ("peak memory, MB", "peak_memory_bytes", False, 1.0),
     ("hierarchy bytes / triangle", "accel_bytes_per_triangle", False, None),
 ]
 print(f"{o['triangles']:,} triangles, {o['width']}x{o['height']}, {o['threads']} threads, "
@@ -74,24 +80,30 @@ for name, key, higher, target in rows:
         goal = f"<= {a:.1f} (embree's)"
     print(f"  {name:28} {fa} {fb} {ratio}  {goal}")
 eh, oh = e["checksum"]["hits"], o["checksum"]["hits"]
-print(f"  hits: embree {eh}, smoothray {oh}" + ("" if eh == oh else "  (DIFFERENT)"))
+e8 = e.get("packet8_checksum", {}).get("hits")
+print(f"  hits: embree {eh} (8-ray packets {e8}), smoothray {oh}"
+      + ("" if eh == oh == e8 else "  (DIFFERENT)"))
 PY
   done
 done
 
 # Each figure over the rounds, per size: the ratio's range and median, how many rounds met the
-# issue's target, and both tracers' ranges. What the README's table quotes.
+# issue's target, and both tracers' ranges.
 python3 - "$rounds_log" <<'PY'
 import json, sys
 lines = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
 pairs = list(zip(lines[0::2], lines[1::2]))
+for e, o in pairs:
+    e["mrays_per_s_packet_best"] = max(e.get("mrays_per_s_packet", 0), e.get("mrays_per_s_packet8", 0))
+    o["mrays_per_s_packet_best"] = o.get("mrays_per_s_packet")
 # figure, key, target: (ratio, higher is better, sizes it applies to; None = every size)
 figures = [
-    ("single rays, Mrays/s", "mrays_per_s", (1.0, True, None)),
-    ("single rays, 1 thread", "mrays_per_s_1t", None),
-    ("packets (16 rays, both)", "mrays_per_s_packet", (0.7, True, {1_000_000})),
-    ("build, ms", "build_ms", (1.5, False, None)),
-    ("peak memory, MB", "peak_memory_bytes", (1.5, False, None)),
+    ("single rays, Mrays/s", "mrays_per_s", (1.1, True, None)),
+    ("single rays, 1 thread", "mrays_per_s_1t", (1.1, True, None)),
+    ("packets (16 rays, both)", "mrays_per_s_packet", None),
+    ("packets, embree's better", "mrays_per_s_packet_best", (1.2, True, None)),
+    ("build, ms", "build_ms", (1.0, False, {1_000_000})),
+    ("peak memory, MB", "peak_memory_bytes", (1.0, False, {1_000_000})),
 ]
 span = lambda v, f: f"{f(min(v))}-{f(max(v))}" if v else "-"
 median = lambda v: sorted(v)[len(v) // 2] if v else float("nan")

@@ -1,7 +1,7 @@
 /* Chapter 8's yardstick: Embree 3 traces the same torus from the same camera as
  * `ch08_acceleration --mesh bench-torus --primary-only`, and prints one JSON object with the
  * figures chapter 8 prints (build time, single-ray and 16-ray-packet throughput, hierarchy
- * bytes, peak memory, the hit checksum). Built only by benches/embree_compare.sh, against
+ * bytes, peak memory, the hit checksum), and its native 8-ray packets' throughput too. Built only by benches/embree_compare.sh, against
  * Debian's libembree-dev; the crate never links it.
  *
  *   embree_side --triangles N --width W --height H --reps R --threads T
@@ -124,7 +124,8 @@ typedef struct {
 typedef struct {
   RTCScene scene;
   const Camera *camera;
-  int packets;          /* 0: rtcIntersect1 per pixel; 1: rtcIntersect16 per 4 x 4 block */
+  int packets;          /* 0: rtcIntersect1 per pixel; 16: rtcIntersect16 per 4 x 4 block;
+                           8: rtcIntersect8 per 4 x 2 half block */
   atomic_int next_band; /* bands of TILE rows, handed out in order */
   Checksum *per_band;
 } Pass;
@@ -169,6 +170,29 @@ static void trace_block(RTCScene scene, struct RTCIntersectContext *ctx, const C
     if (valid[k]) record(sum, rh.hit.geomID[k], rh.hit.primID[k], rh.ray.tfar[k]);
 }
 
+/* The 4 x 2 half block at (x0, y0), clipped to the tile ending at (x1, y1), as one packet of
+ * eight: Embree's native width on AVX2 (its 16-wide packets are emulated there). */
+static void trace_block8(RTCScene scene, struct RTCIntersectContext *ctx, const Camera *c,
+                         int x0, int y0, int x1, int y1, Checksum *sum) {
+  struct RTCRayHit8 rh __attribute__((aligned(32)));
+  int valid[8] __attribute__((aligned(32)));
+  for (int k = 0; k < 8; k++) {
+    int x = x0 + k % 4, y = y0 + k / 4;
+    valid[k] = x < x1 && y < y1 ? -1 : 0;
+    float d[3] = {0, 0, -1};
+    if (valid[k]) direction(c, x, y, d);
+    rh.ray.org_x[k] = 0, rh.ray.org_y[k] = 0, rh.ray.org_z[k] = 4;
+    rh.ray.dir_x[k] = d[0], rh.ray.dir_y[k] = d[1], rh.ray.dir_z[k] = d[2];
+    rh.ray.tnear[k] = 0, rh.ray.tfar[k] = INFINITY, rh.ray.time[k] = 0;
+    rh.ray.mask[k] = ~0u, rh.ray.id[k] = 0, rh.ray.flags[k] = 0;
+    rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+  }
+  rtcIntersect8(valid, scene, ctx, &rh);
+  for (int k = 0; k < 8; k++)
+    if (valid[k]) record(sum, rh.hit.geomID[k], rh.hit.primID[k], rh.ray.tfar[k]);
+}
+
 static void trace_band(Pass *p, int band) {
   const Camera *c = p->camera;
   Checksum sum = {0, 0, 0.0};
@@ -182,6 +206,9 @@ static void trace_band(Pass *p, int band) {
     if (!p->packets) {
       for (int y = y0; y < y1; y++)
         for (int x = x0; x < x1; x++) trace_single(p->scene, &ctx, c, x, y, &sum);
+    } else if (p->packets == 8) {
+      for (int y = y0; y < y1; y += 2)
+        for (int x = x0; x < x1; x += 4) trace_block8(p->scene, &ctx, c, x, y, x1, y1, &sum);
     } else {
       for (int y = y0; y < y1; y += 4)
         for (int x = x0; x < x1; x += 4) trace_block(p->scene, &ctx, c, x, y, x1, y1, &sum);
@@ -259,24 +286,29 @@ int main(int argc, char **argv) {
   for (int r = 0; r < reps; r++) rtcReleaseScene(build(device, &m, &build_ms[r], &accel));
   double ms_nt = median(build_ms, reps);
   RTCScene scene = build(device, &m, &build_ms[0], &accel);
-  Checksum single, packet;
+  Checksum single, packet, packet8;
   double single_1t = mrays(scene, &camera, 0, 1, reps, &single);
   double single_nt = mrays(scene, &camera, 0, threads, reps, &single);
-  double packet_1t = mrays(scene, &camera, 1, 1, reps, &packet);
-  double packet_nt = mrays(scene, &camera, 1, threads, reps, &packet);
+  double packet_1t = mrays(scene, &camera, 16, 1, reps, &packet);
+  double packet_nt = mrays(scene, &camera, 16, threads, reps, &packet);
+  double packet8_1t = mrays(scene, &camera, 8, 1, reps, &packet8);
+  double packet8_nt = mrays(scene, &camera, 8, threads, reps, &packet8);
   struct rusage usage;
   getrusage(RUSAGE_SELF, &usage);
   printf("{\"engine\": \"embree %d.%d.%d\", \"triangles\": %zu, \"width\": %d, \"height\": %d, "
          "\"threads\": %d, \"build_ms\": %.3f, "
          "\"mrays_per_s_1t\": %.4f, \"mrays_per_s\": %.4f, "
          "\"mrays_per_s_packet_1t\": %.4f, \"mrays_per_s_packet\": %.4f, "
+         "\"mrays_per_s_packet8_1t\": %.4f, \"mrays_per_s_packet8\": %.4f, "
          "\"checksum\": {\"hits\": %lld, \"sum_prim\": %llu, \"sum_t\": %.6f}, "
          "\"packet_checksum\": {\"hits\": %lld, \"sum_prim\": %llu, \"sum_t\": %.6f}, "
+         "\"packet8_checksum\": {\"hits\": %lld, \"sum_prim\": %llu, \"sum_t\": %.6f}, "
          "\"accel_bytes\": %lld, \"accel_bytes_per_triangle\": %.3f, "
          "\"peak_memory_bytes\": %ld}\n",
          RTC_VERSION_MAJOR, RTC_VERSION_MINOR, RTC_VERSION_PATCH, m.triangles, width, height,
-         threads, ms_nt, single_1t, single_nt, packet_1t, packet_nt, single.hits,
-         single.sum_prim, single.sum_t, packet.hits, packet.sum_prim, packet.sum_t, accel,
+         threads, ms_nt, single_1t, single_nt, packet_1t, packet_nt, packet8_1t, packet8_nt,
+         single.hits, single.sum_prim, single.sum_t, packet.hits, packet.sum_prim, packet.sum_t,
+         packet8.hits, packet8.sum_prim, packet8.sum_t, accel,
          (double)accel / (double)m.triangles, usage.ru_maxrss * 1024L);
   rtcReleaseScene(scene);
   rtcReleaseDevice(device);

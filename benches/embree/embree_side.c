@@ -148,50 +148,33 @@ static void trace_single(RTCScene scene, struct RTCIntersectContext *ctx, const 
   record(sum, rh.hit.geomID, rh.hit.primID, rh.ray.tfar);
 }
 
-/* The 4 x 4 block at (x0, y0), clipped to the tile ending at (x1, y1), as one packet. */
-static void trace_block(RTCScene scene, struct RTCIntersectContext *ctx, const Camera *c,
-                        int x0, int y0, int x1, int y1, Checksum *sum) {
-  struct RTCRayHit16 rh __attribute__((aligned(64)));
-  int valid[16] __attribute__((aligned(64)));
-  for (int k = 0; k < 16; k++) {
-    int x = x0 + k % 4, y = y0 + k / 4;
-    valid[k] = x < x1 && y < y1 ? -1 : 0;
-    float d[3] = {0, 0, -1};
-    if (valid[k]) direction(c, x, y, d);
-    rh.ray.org_x[k] = 0, rh.ray.org_y[k] = 0, rh.ray.org_z[k] = 4;
-    rh.ray.dir_x[k] = d[0], rh.ray.dir_y[k] = d[1], rh.ray.dir_z[k] = d[2];
-    rh.ray.tnear[k] = 0, rh.ray.tfar[k] = INFINITY, rh.ray.time[k] = 0;
-    rh.ray.mask[k] = ~0u, rh.ray.id[k] = 0, rh.ray.flags[k] = 0;
-    rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+/* A packet of N rays, four pixels wide, at (x0, y0), clipped to the tile ending at (x1, y1):
+ * trace_block16 takes a 4 x 4 block, trace_block8 a 4 x 2 half block (Embree's native width on
+ * AVX2; its 16-wide packets are emulated there). One definition for both widths, as Embree's
+ * packet types differ only in N. */
+#define TRACE_BLOCK(N)                                                                         \
+  static void trace_block##N(RTCScene scene, struct RTCIntersectContext *ctx, const Camera *c, \
+                             int x0, int y0, int x1, int y1, Checksum *sum) {                  \
+    struct RTCRayHit##N rh __attribute__((aligned(4 * N)));                                   \
+    int valid[N] __attribute__((aligned(4 * N)));                                             \
+    for (int k = 0; k < N; k++) {                                                              \
+      int x = x0 + k % 4, y = y0 + k / 4;                                                      \
+      valid[k] = x < x1 && y < y1 ? -1 : 0;                                                    \
+      float d[3] = {0, 0, -1};                                                                 \
+      if (valid[k]) direction(c, x, y, d);                                                     \
+      rh.ray.org_x[k] = 0, rh.ray.org_y[k] = 0, rh.ray.org_z[k] = 4;                           \
+      rh.ray.dir_x[k] = d[0], rh.ray.dir_y[k] = d[1], rh.ray.dir_z[k] = d[2];                  \
+      rh.ray.tnear[k] = 0, rh.ray.tfar[k] = INFINITY, rh.ray.time[k] = 0;                      \
+      rh.ray.mask[k] = ~0u, rh.ray.id[k] = 0, rh.ray.flags[k] = 0;                             \
+      rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;                                              \
+      rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;                                           \
+    }                                                                                          \
+    rtcIntersect##N(valid, scene, ctx, &rh);                                                   \
+    for (int k = 0; k < N; k++)                                                                \
+      if (valid[k]) record(sum, rh.hit.geomID[k], rh.hit.primID[k], rh.ray.tfar[k]);           \
   }
-  rtcIntersect16(valid, scene, ctx, &rh);
-  for (int k = 0; k < 16; k++)
-    if (valid[k]) record(sum, rh.hit.geomID[k], rh.hit.primID[k], rh.ray.tfar[k]);
-}
-
-/* The 4 x 2 half block at (x0, y0), clipped to the tile ending at (x1, y1), as one packet of
- * eight: Embree's native width on AVX2 (its 16-wide packets are emulated there). */
-static void trace_block8(RTCScene scene, struct RTCIntersectContext *ctx, const Camera *c,
-                         int x0, int y0, int x1, int y1, Checksum *sum) {
-  struct RTCRayHit8 rh __attribute__((aligned(32)));
-  int valid[8] __attribute__((aligned(32)));
-  for (int k = 0; k < 8; k++) {
-    int x = x0 + k % 4, y = y0 + k / 4;
-    valid[k] = x < x1 && y < y1 ? -1 : 0;
-    float d[3] = {0, 0, -1};
-    if (valid[k]) direction(c, x, y, d);
-    rh.ray.org_x[k] = 0, rh.ray.org_y[k] = 0, rh.ray.org_z[k] = 4;
-    rh.ray.dir_x[k] = d[0], rh.ray.dir_y[k] = d[1], rh.ray.dir_z[k] = d[2];
-    rh.ray.tnear[k] = 0, rh.ray.tfar[k] = INFINITY, rh.ray.time[k] = 0;
-    rh.ray.mask[k] = ~0u, rh.ray.id[k] = 0, rh.ray.flags[k] = 0;
-    rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
-  }
-  rtcIntersect8(valid, scene, ctx, &rh);
-  for (int k = 0; k < 8; k++)
-    if (valid[k]) record(sum, rh.hit.geomID[k], rh.hit.primID[k], rh.ray.tfar[k]);
-}
+TRACE_BLOCK(16)
+TRACE_BLOCK(8)
 
 static void trace_band(Pass *p, int band) {
   const Camera *c = p->camera;
@@ -211,7 +194,7 @@ static void trace_band(Pass *p, int band) {
         for (int x = x0; x < x1; x += 4) trace_block8(p->scene, &ctx, c, x, y, x1, y1, &sum);
     } else {
       for (int y = y0; y < y1; y += 4)
-        for (int x = x0; x < x1; x += 4) trace_block(p->scene, &ctx, c, x, y, x1, y1, &sum);
+        for (int x = x0; x < x1; x += 4) trace_block16(p->scene, &ctx, c, x, y, x1, y1, &sum);
     }
   }
   p->per_band[band] = sum;

@@ -197,13 +197,8 @@ fn the_books_ray_path_is_the_recorded_one() {
     }
 }
 
-/// Files still entered from two files before the shadow rays (issue 40 asks for none): the
-/// Bézier patch, which Newton's steps evaluate and the exact walk splits and evaluates.
-const TWO_CALLERS: [(TracedAs, &str); 1] = [(TracedAs::Exact, "geometry/bezier.rs")];
-
 /// The path a reader follows is short and one-way: at most `MOST_FILES` files, each entered
-/// from one file for the camera rays (but `TWO_CALLERS`, from two, while they need it) and
-/// from one more at most for the shadow rays.
+/// from one file for the camera rays and from one more at most for the shadow rays.
 #[test]
 fn the_ray_path_is_short_and_one_way() {
     for geometry in [TracedAs::Mesh, TracedAs::Exact] {
@@ -214,15 +209,8 @@ fn the_ray_path_is_short_and_one_way() {
             files.len()
         );
         for f in &files {
-            let callers = match TWO_CALLERS.contains(&(geometry, f.file.as_str())) {
-                true => {
-                    assert_eq!(f.from.len(), 2, "{}: drop it from TWO_CALLERS", f.file);
-                    2
-                }
-                false => 1,
-            };
             assert!(
-                f.from.len() <= callers && f.shadow_from.len() <= 1,
+                f.from.len() <= 1 && f.shadow_from.len() <= 1,
                 "{geometry:?}: {} is entered from {:?}, and for the shadow rays from {:?}",
                 f.file,
                 f.from,

@@ -1,13 +1,13 @@
 //! A ray's walk of the patches: their hulls nearest first, each patch's quadtree of
 //! sub-patch boxes nearest first, and at a leaf the solve: Newton's method where it can be
 //! trusted, a split into quarters where it cannot, and many starts on the finest pieces, so
-//! that the nearest root is found, not just a root. The collapsed edges (poles) are handled
-//! here too, at the pole itself.
+//! that the nearest root is found, not just a root. The collapsed edges' (poles') rule is
+//! applied here; the patch is evaluated in `newton.rs`, the walk only splits it.
 
 use super::domain::padded_hull;
 use super::{
     newton, Cone, Domain, ExactPatches, PatchHit, Ray64, Root, EXTRA_LEVELS, GROUP, INNER, LEVELS,
-    RAY_ROUNDING, TOLERANCE,
+    TOLERANCE,
 };
 use crate::geometry::bezier::BicubicPatch;
 use crate::trace::ray::Ray;
@@ -32,14 +32,14 @@ impl ExactPatches {
     ) -> Option<PatchHit> {
         crate::ray_path!();
         let Root { patch, u, v, t } = self.nearest_root(ray, t_min, t_max, own)?;
-        let surface = &self.patches[patch as usize];
+        let (point, normal) = newton::surface_at(&self.patches[patch as usize], u, v);
         Some(PatchHit {
             patch,
             u,
             v,
             t,
-            point: surface.evaluate(u, v).0,
-            normal: surface.normal(u, v),
+            point,
+            normal,
         })
     }
 
@@ -180,7 +180,7 @@ impl ExactPatches {
             }
         };
         // A collapsed edge has no normal to judge by; the pole is one point.
-        if let Some(pole) = self.pole_hit(ray, p, &domain) {
+        if let Some(pole) = newton::pole_hit(patch, self.poles[p], ray, &domain) {
             accept(pole, best);
         }
         let tolerance = self.scales[p] * TOLERANCE;
@@ -277,35 +277,6 @@ impl ExactPatches {
                 t_max,
             );
         }
-    }
-
-    /// Where the ray passes within its own rounding of a pole of patch `p` on an edge of
-    /// `domain`: `(u, v, t)` at the pole.
-    pub(super) fn pole_hit(
-        &self,
-        ray: &Ray64,
-        p: usize,
-        domain: &Domain,
-    ) -> Option<(f64, f64, f64)> {
-        crate::ray_path!();
-        let [u0, u1, v0, v1] = self.poles[p];
-        let (um, vm) = (
-            0.5 * (domain.u[0] + domain.u[1]),
-            0.5 * (domain.v[0] + domain.v[1]),
-        );
-        let at = [
-            (u0 && domain.u[0] == 0.0, (0.0, vm)),
-            (u1 && domain.u[1] == 1.0, (1.0, vm)),
-            (v0 && domain.v[0] == 0.0, (um, 0.0)),
-            (v1 && domain.v[1] == 1.0, (um, 1.0)),
-        ];
-        let (_, (u, v)) = at.into_iter().find(|(pole, _)| *pole)?;
-        let point = self.patches[p].evaluate(u, v).0;
-        let (o, d) = (ray.origin, ray.direction);
-        let t = (point - o).dot(d) / d.length_squared();
-        let miss = (o + t * d - point).length();
-        let rounding = RAY_ROUNDING * (o.abs().max_element() + (t * d).abs().max_element());
-        (miss <= rounding).then_some((u, v, t))
     }
 
     /// A root just past a collapsed edge of patch `p`, moved onto that edge (the pole): within

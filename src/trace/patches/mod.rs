@@ -9,8 +9,9 @@
 //! children's hulls are tested the same way: the nearest root is found, not just a root.
 //!
 //! Here, the quadtrees built; `intersect.rs`, a ray's walk of them and the solve at a leaf
-//! (with the poles' rule); `newton.rs`, Newton's method and the cone that says when to trust
-//! it; `domain.rs`, the boxes, the ray in f64 and a sub-patch's parameter range.
+//! (with the poles' rule); `newton.rs`, where the walk meets the surface: Newton's method, the
+//! cone that says when to trust it, the pole as one point and the hit's point and normal;
+//! `domain.rs`, the boxes, the ray in f64 and a sub-patch's parameter range.
 
 use crate::geometry::bezier::BicubicPatch;
 use glam::DVec3;

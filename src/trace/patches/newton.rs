@@ -1,7 +1,8 @@
-//! The numerical core of the exact intersector: Newton's method on one sub-patch, and the bound
-//! on how far a leaf's normals turn that says when its root can be trusted.
+//! The numerical core of the exact intersector, where the walk meets the surface: Newton's
+//! method on one sub-patch, the bound on how far a leaf's normals turn that says when its root
+//! can be trusted, the pole met as one point, and the point and normal at the root found.
 
-use super::{Domain, Ray64, CONE_SAMPLES, CONE_WIDENING, MAX_ITERATIONS};
+use super::{Domain, Ray64, CONE_SAMPLES, CONE_WIDENING, MAX_ITERATIONS, RAY_ROUNDING};
 use crate::geometry::bezier::BicubicPatch;
 use glam::{DVec3, Vec3};
 
@@ -184,6 +185,43 @@ pub(super) fn newton(
         }
     }
     None
+}
+
+/// The point and outward unit normal of `patch` at a root `(u, v)`: the walk finds the
+/// nearest root before the patch is evaluated there, so this runs once per hit.
+pub(super) fn surface_at(patch: &BicubicPatch, u: f64, v: f64) -> (DVec3, DVec3) {
+    crate::ray_path!();
+    (patch.evaluate(u, v).0, patch.normal(u, v))
+}
+
+/// Where the ray passes within its own rounding of a pole of `patch` (its collapsed edges
+/// `poles`, as `ExactPatches::poles`) on an edge of `domain`: `(u, v, t)` at the pole. No
+/// Newton step can be trusted there, so the pole is met as one point.
+pub(super) fn pole_hit(
+    patch: &BicubicPatch,
+    poles: [bool; 4],
+    ray: &Ray64,
+    domain: &Domain,
+) -> Option<(f64, f64, f64)> {
+    crate::ray_path!();
+    let [u0, u1, v0, v1] = poles;
+    let (um, vm) = (
+        0.5 * (domain.u[0] + domain.u[1]),
+        0.5 * (domain.v[0] + domain.v[1]),
+    );
+    let at = [
+        (u0 && domain.u[0] == 0.0, (0.0, vm)),
+        (u1 && domain.u[1] == 1.0, (1.0, vm)),
+        (v0 && domain.v[0] == 0.0, (um, 0.0)),
+        (v1 && domain.v[1] == 1.0, (um, 1.0)),
+    ];
+    let (_, (u, v)) = at.into_iter().find(|(pole, _)| *pole)?;
+    let point = patch.evaluate(u, v).0;
+    let (o, d) = (ray.origin, ray.direction);
+    let t = (point - o).dot(d) / d.length_squared();
+    let miss = (o + t * d - point).length();
+    let rounding = RAY_ROUNDING * (o.abs().max_element() + (t * d).abs().max_element());
+    (miss <= rounding).then_some((u, v, t))
 }
 
 /// Solves the 3 × 3 system `a x = b` by Cramer's rule; `None` when it is singular.

@@ -11,7 +11,7 @@ use crate::render::material::{bend_above, clears_the_bend, Phong};
 use crate::render::path_log::{own_exclusion, PathLog};
 use crate::render::scene::{Light, Scene, Shader};
 use crate::render::settings::Terminator;
-use crate::render::surface_point::{terminator_point, world_point, SurfacePoint};
+use crate::render::surface_point::{world_point, Seen, SurfacePoint};
 use crate::trace::bvh::Bvh;
 use crate::trace::ray::{gamma, Ray};
 use crate::trace::world::{Exclude, WorldHit};
@@ -35,23 +35,12 @@ impl Radiance for Scene {
     }
 }
 
-/// What a ray shows where it meets something: a colour already, or a surface point to light.
-#[derive(Debug, Clone, Copy)]
-pub enum Seen {
-    /// A colour that is not lit (the sky, chapter 1's face normals).
-    Colour(Vec3),
-    /// A surface point, to light with its material.
-    Surface(SurfacePoint, Phong),
-}
-
-/// A shadow ray toward one light (`Scene::shadow_ray`).
+/// A shadow ray toward one light (`Scene::shadow_ray`): the ray from the shadow origin, its
+/// distance to the light, and the unit direction to the light from the hit itself.
 #[derive(Clone, Copy)]
 struct ShadowRay {
-    /// From the shadow origin toward the light.
     ray: Ray,
-    /// From the origin to the light.
     distance: f32,
-    /// The unit direction from the hit itself (not the shadow origin) to the light.
     to_light: Vec3,
 }
 
@@ -155,11 +144,8 @@ impl Scene {
         };
         // The hit's bound (γ₇ of its barycentric sum) is spent on the hit itself; the lift adds
         // its own rounding, γ₃ of its size (a product and two sums a coordinate), so both count.
-        self.integrator.offset.apply(
-            p,
-            sp.geometric_normal,
-            sp.position_error + gamma(3) * (p - sp.position).abs(),
-        )
+        let error = sp.position_error + gamma(3) * (p - sp.position).abs();
+        self.integrator.offset.apply(p, sp.geometric_normal, error)
     }
 
     /// The shadow ray from `origin` (`shadow_origin(sp)`) to `light`; `None` where the surface
@@ -397,4 +383,16 @@ impl Scene {
         crate::ray_path!();
         self.radiance_seen(ray, 0, seen, &mut PathLog::default())
     }
+}
+
+/// Hanika's shading point for shadow rays (Ray Tracing Gems II, 2021): the flat hit `p` lifted
+/// by each corner's tangent plane it lies below, blended by the barycentrics `bary`, so that on
+/// convex parts shadow rays leave from above the neighbouring facets, not through them.
+#[inline]
+pub fn terminator_point(p: Vec3, bary: [f32; 3], corners: [Vec3; 3], normals: [Vec3; 3]) -> Vec3 {
+    crate::ray_path!();
+    (0..3).fold(p, |lifted, k| {
+        let below = (p - corners[k]).dot(normals[k]).min(0.0);
+        lifted - bary[k] * below * normals[k]
+    })
 }

@@ -9,7 +9,8 @@
 //!   point, direct light and its shadow rays (where they start: Hanika's point), the mirror;
 //!   ray by ray or as a tile of packets, bit for bit the same.
 //! - [`path_log`]: what chapter 6 counts of a path's secondary rays, and the acne oracle.
-//! - [`surface_point`]: a hit made a surface point with two normals (geometric and shading).
+//! - [`surface_point`]: a hit made a surface point with two normals (geometric and shading),
+//!   and what a ray shows there (`Seen`).
 //! - [`material`]: Phong's model with a mirror reflectance, the mirror's direction and its
 //!   bend, and the formulas an exercise may hand in.
 //! - [`looks`]: how the props look: the spheres' materials, the checkered ground, the sky.

@@ -1,10 +1,12 @@
 //! From a hit to a surface point with two normals: the geometric normal (the face's cross
 //! product) and the shading normal (flat: the same; smooth: blended from the corners; exact:
 //! the true surface's). Which shading normal a scene uses is one value, `ShadingNormals`.
+//! What a ray shows where it meets something (a colour, or the point and its material) is `Seen`.
 
 use crate::geometry::barycentric::{article_blend, article_uv};
 use crate::geometry::mesh::Mesh;
 use crate::geometry::normals::{corner_normals, Weighting};
+use crate::render::material::Phong;
 use crate::trace::patches::PatchHit;
 use crate::trace::props::{Props, Sphere};
 use crate::trace::ray::gamma;
@@ -173,6 +175,15 @@ pub struct SurfacePoint {
     pub position_error: Vec3,
 }
 
+/// What a ray shows where it meets something: a colour already, or a surface point to light.
+#[derive(Debug, Clone, Copy)]
+pub enum Seen {
+    /// A colour that is not lit (the sky, chapter 1's face normals).
+    Colour(Vec3),
+    /// A surface point, to light with its material.
+    Surface(SurfacePoint, Phong),
+}
+
 impl SurfacePoint {
     /// A point of an exact shape (sphere, ground), where both normals are `n`.
     pub fn exact(position: Vec3, n: Vec3, hit: WorldHit, front_face: bool, error: Vec3) -> Self {
@@ -274,19 +285,3 @@ fn exact_point(p: DVec3, n: DVec3, hit: WorldHit, ray: &Ray) -> SurfacePoint {
     // Rounding the f64 point to f32 is the only error left: the solve is far tighter.
     SurfacePoint::exact(position, n, hit, front_face, gamma(2) * position.abs())
 }
-
-// ANCHOR: terminator_point
-/// Hanika's shading point for shadow rays ("Hacking the Shadow Terminator", Ray Tracing Gems
-/// II, 2021): the flat hit `p` (barycentrics `bary` of corners `corners`) lifted towards the
-/// smooth surface the corner normals describe. Each corner's tangent plane lifts `p` if `p`
-/// lies below it; the lifts are blended by the barycentrics. Convex regions move outwards, so
-/// shadow rays leave from above the neighbouring facets instead of through them.
-#[inline]
-pub fn terminator_point(p: Vec3, bary: [f32; 3], corners: [Vec3; 3], normals: [Vec3; 3]) -> Vec3 {
-    crate::ray_path!();
-    (0..3).fold(p, |lifted, k| {
-        let below = (p - corners[k]).dot(normals[k]).min(0.0);
-        lifted - bary[k] * below * normals[k]
-    })
-}
-// ANCHOR_END: terminator_point

@@ -3,9 +3,9 @@
 
 use glam::{DVec3, Vec3};
 use proptest::prelude::*;
+use smoothray::render::integrator::terminator_point;
 use smoothray::render::material::{bend_above, reflect, BENT_MIN_COS};
 use smoothray::render::scene::Scene;
-use smoothray::render::surface_point::terminator_point;
 use smoothray::trace::props::Sphere;
 use smoothray::trace::ray::gamma;
 use smoothray::trace::ray::offset_past_error;

@@ -188,7 +188,7 @@ pub struct AdaptiveFigures {
     /// Rates per patch, in patch order.
     pub patch_rates: Vec<Rates>,
     /// Choosing the rates (seeing, predicting and measuring), for this budget and the rungs
-    /// above it not yet reached.
+    /// above it not yet reached (as long as that took where it was done: see `RatePlanner`).
     pub plan_ms: f64,
     /// Meshes the planner built and measured for this budget's rung.
     pub tries: u32,
@@ -202,9 +202,9 @@ pub fn budget_table(view: &View, px: Option<f64>, samples: u32) -> Result<Vec<Bu
         view.width,
         view.height,
     );
-    let start = Instant::now();
     let mut planner = RatePlanner::new(*view, ADAPTIVE_WEIGHTING);
-    let mut plan_ms = elapsed_ms(start);
+    // The planner's time up to the rung above, to tell each budget's own share.
+    let mut spent_ms = 0.0;
     let mut rows = Vec::new();
     let mut search = UniformSearch::new();
     for &budget in &BUDGETS {
@@ -219,9 +219,9 @@ pub fn budget_table(view: &View, px: Option<f64>, samples: u32) -> Result<Vec<Bu
             &exact,
             samples,
         )?;
-        let start = Instant::now();
         let (rates, step) = adaptive_rates(&mut planner, budget, px)?;
-        plan_ms += elapsed_ms(start);
+        let plan_ms = step.spent_ms - spent_ms;
+        spent_ms = planner.plan(budget)?.spent_ms;
         let measure_adaptive = |rates: &[Rates]| {
             let build = || teapot_adaptive(rates);
             measure_mesh(build, None, view, ADAPTIVE_WEIGHTING, &exact, samples)
@@ -257,7 +257,6 @@ pub fn budget_table(view: &View, px: Option<f64>, samples: u32) -> Result<Vec<Bu
                 tries: step.tries,
             },
         });
-        plan_ms = 0.0;
     }
     Ok(rows)
 }

@@ -202,3 +202,28 @@ fn planned_meshes_have_no_folds_and_no_turned_normals() {
         assert_eq!(turned, 0, "{budget}°: vertex normals turned over");
     }
 }
+
+/// A planner made again at the same view starts from the rungs the first reached (a plan is
+/// deterministic: the tour's chapters 7 and 11 share the standard view's), and each step keeps
+/// the time its finding took, not the time of the lookup. The size is this test's alone.
+#[test]
+fn a_planner_made_again_reads_the_rungs_already_reached() {
+    let view = standard_view(88, 66).unwrap();
+    let first = RatePlanner::new(view, ADAPTIVE_WEIGHTING)
+        .plan(4.0)
+        .unwrap()
+        .clone();
+    assert!(first.spent_ms > 0.0, "{first:?}");
+    let mut again = RatePlanner::new(view, ADAPTIVE_WEIGHTING);
+    let read = again.plan(4.0).unwrap().clone();
+    assert_eq!(read.spent_ms, first.spent_ms, "found again, not read");
+    assert_eq!((&read.rates, read.tries), (&first.rates, first.tries));
+    // A finer rung, found by the second planner, is kept for the next.
+    let finer = again.plan(2.0).unwrap().clone();
+    assert!(finer.spent_ms > first.spent_ms, "{finer:?}");
+    let third = RatePlanner::new(view, ADAPTIVE_WEIGHTING)
+        .plan(2.0)
+        .unwrap()
+        .spent_ms;
+    assert_eq!(third, finer.spent_ms);
+}

@@ -21,6 +21,7 @@
 //! is held to the rung below it.
 
 mod classes;
+mod made;
 mod measured;
 mod pixels;
 pub mod predict;
@@ -43,19 +44,17 @@ use crate::geometry::normals::Weighting;
 use crate::geometry::surface::Surface;
 use crate::geometry::teapot::teapot;
 use crate::geometry::teapot::teapot_patches;
+use crate::measure::cost::elapsed_ms;
 use crate::measure::stats::AngleStats;
 use crate::render::camera::par_pixels;
 use crate::render::camera::Camera;
 use crate::render::scene::framing_camera;
 use crate::trace::patches::ExactPatches;
 use predict::{predict, PatchPixels, Prediction};
+use std::time::Instant;
 
-/// The vertex normals chapter 11 shades with and plans for: Max's weights, chosen by
-/// measurement. Planned for each weighting (trimmed) and measured through chapter 5 at
-/// 320 × 240, the adaptive teapot needs 1312 / 2258 / 4822 / 8897 triangles at 4° / 2° / 1° /
-/// 0.5° with Max's weights (17289 in all), against 1140 / 2453 / 4263 / 9972 with angle
-/// weights (17828), 1150 / 1940 / 4943 / 9737 uniform (17770) and 1332 / 2525 / 5262 / 12371
-/// with area weights (21490).
+/// The vertex normals chapter 11 shades with and plans for: Max's weights, which need the
+/// fewest triangles over its four budgets (measured in the book's performance notes).
 pub const ADAPTIVE_WEIGHTING: Weighting = Weighting::Max;
 
 /// The smallest budget the rungs reach, in degrees.
@@ -71,7 +70,7 @@ const SHRINK: f64 = 0.8;
 const TRIES: u32 = 24;
 
 /// Where the rates are chosen for: a camera and an image size.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct View {
     /// The camera.
     pub camera: Camera,
@@ -96,21 +95,32 @@ pub struct Step {
     pub allowance: f64,
     /// Meshes built and measured to reach it.
     pub tries: u32,
+    /// The planner's time until this step was found: seeing, predicting and every rung up to
+    /// this one, in milliseconds (in the run that found it: see `made.rs`).
+    pub spent_ms: f64,
 }
 
-/// Chooses rates for budgets at one view; rungs already reached are kept.
+/// Chooses rates for budgets at one view; rungs already reached are kept (for the process:
+/// `made.rs`).
+#[derive(Clone)]
 pub struct RatePlanner {
     view: View,
     weighting: Weighting,
     classes: RateClasses,
     prediction: Prediction,
     chain: Vec<Step>,
+    /// Milliseconds spent so far: seeing, predicting and the rungs in `chain`.
+    spent_ms: f64,
 }
 
 impl RatePlanner {
     /// Sees the exact teapot from `view` and predicts every patch at every candidate rate,
     /// shaded with vertex normals weighted by `weighting`.
     pub fn new(view: View, weighting: Weighting) -> RatePlanner {
+        if let Some(planner) = made::made(&view, weighting) {
+            return planner;
+        }
+        let start = Instant::now();
         let patches = teapot_patches();
         let exact = ExactPatches::new(patches.clone());
         let (w, h) = (view.width, view.height);
@@ -135,6 +145,7 @@ impl RatePlanner {
             classes: RateClasses::new(&patches),
             prediction: predict(&patches, &seen, weighting),
             chain: Vec::new(),
+            spent_ms: elapsed_ms(start),
         }
     }
 
@@ -160,6 +171,7 @@ impl RatePlanner {
     pub fn plan(&mut self, budget_deg: f64) -> Result<&Step> {
         let target = Self::rung_of(budget_deg)?;
         while self.chain.len() <= target {
+            let start = Instant::now();
             // Each rung starts from the rates and the allowance the rung above ended with.
             let (floor, allowance) = match self.chain.last() {
                 Some(step) => (step.classes.clone(), step.allowance),
@@ -171,15 +183,19 @@ impl RatePlanner {
             let j = self.chain.len();
             let step = self.unfold(self.reach(j, &floor, allowance)?, j)?;
             // Every rung is trimmed, so the next starts from the fewest triangles found.
-            self.chain.push(self.trim(step, j, &floor)?);
+            let mut step = self.trim(step, j, &floor)?;
+            self.spent_ms += elapsed_ms(start);
+            step.spent_ms = self.spent_ms;
+            self.chain.push(step);
         }
+        made::keep(self);
         Ok(&self.chain[target])
     }
 
     /// The rates for `budget_deg` with every patch's chords also within `px` pixels at the
     /// view (`rates_for_pixels`). The pixel rates are a floor per rate class, not per patch:
     /// raised patch by patch, welded seams would be stitched between different rates, and
-    /// their skewed triangles broke the normal budget (measured: p95 9.4° for 4° at 128 × 96).
+    /// their skewed triangles broke the normal budget (see the performance notes).
     /// From that floor the rung is reached and measured again, so the budget still holds.
     pub fn plan_bounded(&mut self, budget_deg: f64, px: f64) -> Result<Step> {
         let step = self.plan(budget_deg)?.clone();
@@ -193,9 +209,12 @@ impl RatePlanner {
         if floor == step.classes {
             return Ok(step);
         }
-        let j = Self::rung_of(budget_deg)?;
-        let step = self.unfold(self.reach(j, &floor, step.allowance)?, j)?;
-        self.trim(step, j, &floor)
+        let (j, start) = (Self::rung_of(budget_deg)?, Instant::now());
+        let bounded = self.unfold(self.reach(j, &floor, step.allowance)?, j)?;
+        Ok(Step {
+            spent_ms: step.spent_ms + elapsed_ms(start),
+            ..self.trim(bounded, j, &floor)?
+        })
     }
 
     /// `step` with no folded triangle and no vertex normal turned more than 90° from the
@@ -250,6 +269,7 @@ impl RatePlanner {
                 allowance,
                 measured,
                 tries,
+                spent_ms: 0.0,
             }))
         };
         let l = RATE_LADDER.len();

@@ -2,12 +2,14 @@
 //! with every chapter: its idea, its golden image, the current render, their difference and
 //! FLIP map, the metrics, the chapter's figures and pictures from the tour, and its charts.
 
+use crate::chapters::goldens::Golden;
 use crate::chapters::CHAPTERS;
 use crate::error::Result;
 use crate::io::files::{read_png, write_atomic, write_image};
 use crate::io::picture::{difference_heatmap, flip_image};
 use crate::measure::image_diff::{compare, Metrics};
 use crate::tools::golden::golden_path;
+use rayon::prelude::*;
 use serde_json::Value;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -114,6 +116,17 @@ pub fn write_report(dir: &Path) -> Result<Report> {
          <style>{STYLE}</style></head><body><h1>smoothray: the chapters, their goldens and figures</h1>\
          <p id=\"status\">loading images…</p>"
     );
+    // Every golden rendered and compared first, side by side (each render is deterministic,
+    // and the serial parts of one, planning and building, leave a core to another).
+    let goldens: Vec<&Golden> = CHAPTERS
+        .iter()
+        .flat_map(|c| c.goldens.iter().copied())
+        .collect();
+    let checked: Vec<Result<Option<Metrics>>> = goldens
+        .par_iter()
+        .map(|golden| check_golden(golden, &assets))
+        .collect();
+    let mut checked = checked.into_iter();
     for chapter in CHAPTERS {
         let _ = write!(
             html,
@@ -123,24 +136,11 @@ pub fn write_report(dir: &Path) -> Result<Report> {
         );
         for golden in chapter.goldens {
             let name = golden.name;
-            let current = golden.render()?;
-            let golden_file = golden_path(name);
-            let old = golden_file
-                .exists()
-                .then(|| read_png(&golden_file))
-                .transpose()?;
-            let current_path = assets.join(format!("{name}_current.png"));
-            write_image(&current_path, &current)?;
+            let metrics = checked.next().transpose()?.flatten();
+            let [golden_copy, current_path, diff, flip] = golden_files(&assets, name);
             let _ = write!(html, "<h3>{name}</h3>");
-            let metrics = match &old {
-                Some(old) => {
-                    let golden_copy = assets.join(format!("{name}_golden.png"));
-                    write_image(&golden_copy, old)?;
-                    let m = compare(old, &current)?;
-                    let diff = assets.join(format!("{name}_diff.png"));
-                    write_image(&diff, &difference_heatmap(old, &current))?;
-                    let flip = assets.join(format!("{name}_flip.png"));
-                    write_image(&flip, &flip_image(old, &current))?;
+            let metrics = match metrics {
+                Some(m) => {
                     img(&mut html, link(dir, &golden_copy), "golden", "");
                     img(&mut html, link(dir, &current_path), "current render", "");
                     img(&mut html, link(dir, &diff), "difference (8-bit levels)", "");
@@ -229,6 +229,29 @@ pub fn write_report(dir: &Path) -> Result<Report> {
         images,
         goldens: rows,
     })
+}
+
+/// Where the report keeps golden `name`'s copy, its current render, their difference and FLIP
+/// maps.
+fn golden_files(assets: &Path, name: &str) -> [PathBuf; 4] {
+    ["golden", "current", "diff", "flip"].map(|kind| assets.join(format!("{name}_{kind}.png")))
+}
+
+/// Renders `golden` and writes its files (`golden_files`); its metrics against the stored
+/// golden, `None` when there is none yet.
+fn check_golden(golden: &Golden, assets: &Path) -> Result<Option<Metrics>> {
+    let [golden_copy, current_path, diff, flip] = golden_files(assets, golden.name);
+    let current = golden.render()?;
+    write_image(&current_path, &current)?;
+    let golden_file = golden_path(golden.name);
+    if !golden_file.exists() {
+        return Ok(None);
+    }
+    let old = read_png(&golden_file)?;
+    write_image(&golden_copy, &old)?;
+    write_image(&diff, &difference_heatmap(&old, &current))?;
+    write_image(&flip, &flip_image(&old, &current))?;
+    compare(&old, &current).map(Some)
 }
 
 /// Whether a screenshot shows something: how many distinct colours it has (a blank page

@@ -12,12 +12,14 @@ use crate::io::cli::CommonArgs;
 use crate::io::figures::Figures;
 use crate::io::files::{beside, write_image};
 use crate::io::picture::{difference_heatmap, side_by_side};
+use crate::measure::cost::elapsed_ms;
 use crate::measure::image_diff::compare;
 use crate::measure::normal_error::normal_errors;
 use crate::measure::stats::AngleStats;
 use crate::render::camera::render;
 use crate::render::scene::Scene;
 use crate::render::surface_point::{Interpolation, ShadingNormals};
+use std::time::Instant;
 
 /// The smooth scene: corner normals by `weighting`, blended by `interpolation`.
 pub fn scene(mesh: Mesh, weighting: Weighting, interpolation: Interpolation) -> Scene {
@@ -114,8 +116,12 @@ pub fn run(
         ));
     }
     // The plan assumes this chapter's weighting, so the budget holds in its own figures.
+    let start = Instant::now();
     let mesh = load_shaded(args, DEFAULT_MESH, weighting)?;
+    let load_ms = elapsed_ms(start);
+    let start = Instant::now();
     let smooth = with_flags_geometry_and_view(scene(mesh, weighting, interpolation), args)?;
+    let scene_ms = elapsed_ms(start);
     // The flat scene is the same scene (and hierarchy) without the corner normals: chapter 2's.
     let flat = Scene {
         normals: ShadingNormals::Flat,
@@ -123,7 +129,9 @@ pub fn run(
     };
     let (w, h) = (args.width, args.height);
     let flat_image = render(&flat, w, h, args.samples).to_rgb8();
+    let start = Instant::now();
     let smooth_image = render(&smooth, w, h, args.samples).to_rgb8();
+    let render_ms = elapsed_ms(start);
     let path = args.out_path("ch05_smooth_shading");
     write_image(&path, &smooth_image)?;
     let comparison_path = beside(&path, "vs_flat", "png");
@@ -153,6 +161,12 @@ pub fn run(
     );
     note_color(&mut f, &smooth);
     note_geometry(&mut f, args, &smooth);
+    super::common::note_scene(&mut f, &smooth);
+    // The mesh read (and welded), its normals and hierarchy, its smooth render: what a large
+    // OBJ costs end to end (the Mitsuba comparison reads them).
+    f.set("load_ms", load_ms)
+        .set("scene_ms", scene_ms)
+        .set("render_ms", render_ms);
     super::common::export_obj(&mut f, args, &smooth)?;
     f.set("mesh", &smooth.mesh().name)
         .set(

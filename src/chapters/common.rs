@@ -93,6 +93,28 @@ pub fn note_geometry(figures: &mut Figures, args: &CommonArgs, scene: &Scene) {
         .set("height", args.height);
 }
 
+/// What another renderer needs to draw `scene` as this chapter does (the Mitsuba comparison
+/// in `benches/` reads it): the camera, the point lights and the ground's height.
+pub fn note_scene(figures: &mut Figures, scene: &Scene) {
+    let (camera, ground) = (&scene.camera, scene.world.props().ground);
+    let lights: Vec<_> = scene
+        .lights
+        .iter()
+        .map(|l| serde_json::json!({ "position": l.position.to_array(), "intensity": l.intensity.to_array() }))
+        .collect();
+    figures
+        .set(
+            "camera",
+            serde_json::json!({
+                "eye": camera.eye.to_array(),
+                "target": camera.target().to_array(),
+                "vertical_fov_deg": camera.vertical_fov_deg(),
+            }),
+        )
+        .set("lights", lights)
+        .set("ground_height", ground.map(|g| g.height));
+}
+
 /// The tessellation a chapter's figures report: `--tessellation` or the default, none when
 /// `--adaptive` chose rates per patch instead.
 pub fn tessellation_figure(args: &CommonArgs, default: u32) -> Option<u32> {

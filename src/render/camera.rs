@@ -61,6 +61,18 @@ impl Camera {
         }
     }
 
+    /// The point it looks at.
+    pub fn target(&self) -> Vec3 {
+        crate::ray_path!();
+        self.target
+    }
+
+    /// Its vertical field of view, in degrees.
+    pub fn vertical_fov_deg(&self) -> f32 {
+        crate::ray_path!();
+        2.0 * self.tan_half_fov.atan().to_degrees()
+    }
+
     /// The same camera moved around its target to look from `direction` (from the target
     /// towards the eye), at the same distance: the framing is kept, the viewpoint changes.
     pub fn orbit(&self, direction: Vec3) -> Self {

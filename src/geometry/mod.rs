@@ -8,6 +8,7 @@
 //! - [`bezier`]: one bicubic Bézier patch: position, partial derivatives, normal, area.
 //! - [`shapes`]: spheres, the torus, the cube and the Embree benchmark's meshes.
 //! - [`obj`]: Wavefront OBJ files, every error naming its line.
+//! - [`polygon`]: polygons made triangles by ear clipping (an OBJ's faces).
 //! - [`surface`]: the exact surface behind a mesh, for exact normals at any hit.
 //! - [`curved`]: Phong tessellation and PN triangles: curved sub-triangles from vertex normals.
 //! - [`normals`]: face normals by the cross product, vertex normals by four weightings.
@@ -21,6 +22,7 @@ pub mod curved;
 pub mod mesh;
 pub mod normals;
 pub mod obj;
+pub mod polygon;
 pub mod registry;
 pub mod shapes;
 pub mod surface;

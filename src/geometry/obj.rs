@@ -3,7 +3,9 @@
 
 use crate::error::{Error, Result};
 use crate::geometry::mesh::Mesh;
-use glam::{Vec2, Vec3};
+use crate::geometry::polygon::triangulate;
+use glam::Vec3;
+use rayon::prelude::*;
 use std::path::Path;
 
 /// A loaded OBJ file.
@@ -21,8 +23,13 @@ pub struct ObjFile {
 pub fn load_obj(path: &Path) -> Result<ObjFile> {
     crate::ray_path!();
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| Error::new(format!("{name}: cannot read: {e}")))?;
-    if let Some(at) = bytes.iter().position(|&b| b == 0) {
+    let bytes = read_file(path).map_err(|e| Error::new(format!("{name}: cannot read: {e}")))?;
+    // `contains` finds a byte with memchr: the scan costs nothing next to the parse.
+    if let Some(at) = bytes
+        .contains(&0)
+        .then(|| bytes.iter().position(|&b| b == 0))
+        .flatten()
+    {
         return Err(Error::new(format!(
             "{name}: not a text OBJ file (binary data at byte {at})"
         )));
@@ -55,94 +62,102 @@ pub fn load_obj(path: &Path) -> Result<ObjFile> {
     Ok(ObjFile { mesh, warnings })
 }
 
+/// The bytes of the file at `path`. A regular file is read in pieces side by side: reading a
+/// large OBJ is copying and page faults, which share out across cores like the parse.
+fn read_file(path: &Path) -> std::io::Result<Vec<u8>> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileExt;
+        let file = std::fs::File::open(path)?;
+        let meta = file.metadata()?;
+        if meta.is_file() {
+            let mut bytes = vec![0u8; meta.len() as usize];
+            bytes
+                .par_chunks_mut(PIECE_BYTES)
+                .enumerate()
+                .try_for_each(|(k, piece)| file.read_exact_at(piece, (k * PIECE_BYTES) as u64))?;
+            return Ok(bytes);
+        }
+    }
+    std::fs::read(path)
+}
+
 /// Parses OBJ text: `v` and `f` records (any `v/vt/vn` form, negative indices, polygons),
 /// ignoring the rest. Returns the mesh and the material libraries it names.
 pub fn parse_obj(name: &str, text: &str) -> Result<(Mesh, Vec<String>)> {
     crate::ray_path!();
-    let mut positions: Vec<Vec3> = Vec::new();
-    let mut triangles: Vec<[u32; 3]> = Vec::new();
-    let mut libraries = Vec::new();
-    // Faces are checked against the final vertex count (forward references are legal).
-    let mut face_lines: Vec<(usize, [u32; 3])> = Vec::new();
-    let err = |line: usize, what: String| Error::new(format!("{name}: line {line}: {what}"));
+    parse_obj_in_pieces(name, text, PIECE_BYTES)
+}
+
+/// The text `parse_obj` gives each thread at a time, in bytes (whole lines).
+const PIECE_BYTES: usize = 1 << 20;
+
+/// `parse_obj` with the text cut into pieces of about `piece_bytes` (whole lines), parsed side
+/// by side and joined in order: the mesh, and the first error of the file, do not depend on it.
+pub fn parse_obj_in_pieces(
+    name: &str,
+    text: &str,
+    piece_bytes: usize,
+) -> Result<(Mesh, Vec<String>)> {
+    crate::ray_path!();
     // Windows tools often start a UTF-8 file with a byte-order mark; it is not part of the
     // first record.
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    for (i, raw) in text.lines().enumerate() {
-        let line_no = i + 1;
-        let content = raw.split('#').next().unwrap_or("").trim();
-        let mut tokens = content.split_whitespace();
-        match tokens.next() {
-            Some("v") => {
-                let coords: Vec<&str> = tokens.collect();
-                if coords.len() < 3 {
+    let err = |at: usize, what: String| {
+        let line = 1 + memchr_count(&text.as_bytes()[..at]);
+        Error::new(format!("{name}: line {line}: {what}"))
+    };
+    let pieces: Vec<Piece> = line_pieces(text, piece_bytes.max(1))
+        .par_iter()
+        .map(|&(start, piece)| Piece::parse(start, piece))
+        .collect();
+    let mut positions: Vec<Vec3> =
+        Vec::with_capacity(pieces.iter().map(|p| p.positions.len()).sum());
+    let mut triangles: Vec<[u32; 3]> = Vec::new();
+    let mut libraries = Vec::new();
+    // Faces are checked against the final vertex count (forward references are legal).
+    let mut face_at: Vec<usize> = Vec::new();
+    for piece in &pieces {
+        let base = positions.len() as i64;
+        positions.extend_from_slice(&piece.positions);
+        libraries.extend(piece.libraries.iter().cloned());
+        let mut polygon = Vec::new();
+        for face in &piece.faces {
+            let so_far = base + face.vertices_before as i64;
+            polygon.clear();
+            for &index in &piece.indices[face.indices.clone()] {
+                // Relative: -1 is the most recent vertex.
+                let resolved = if index > 0 { index - 1 } else { so_far + index };
+                if resolved < 0 || resolved >= u32::MAX as i64 {
                     return Err(err(
-                        line_no,
-                        format!("a vertex needs 3 coordinates, found {}", coords.len()),
+                        face.at,
+                        format!("face index {index} is out of range ({so_far} vertices so far)"),
                     ));
                 }
-                let mut p = [0.0f32; 3];
-                for (k, s) in coords[..3].iter().enumerate() {
-                    let x: f32 = s.parse().map_err(|_| {
-                        err(line_no, format!("vertex coordinate '{s}' is not a number"))
-                    })?;
-                    if !x.is_finite() {
-                        return Err(err(
-                            line_no,
-                            format!("vertex coordinate '{s}' is not finite"),
-                        ));
-                    }
-                    p[k] = x;
-                }
-                positions.push(Vec3::from(p));
+                polygon.push(resolved as u32);
             }
-            Some("f") => {
-                let mut polygon = Vec::new();
-                for token in tokens {
-                    let first = token.split('/').next().unwrap_or("");
-                    let index: i64 = first.parse().map_err(|_| {
-                        err(line_no, format!("face index '{token}' is not a number"))
-                    })?;
-                    let resolved = match index {
-                        0 => {
-                            return Err(err(
-                                line_no,
-                                "face index 0 is invalid (OBJ indices start at 1)".into(),
-                            ))
-                        }
-                        i if i > 0 => i - 1,
-                        // Relative: -1 is the most recent vertex.
-                        i => positions.len() as i64 + i,
-                    };
-                    if resolved < 0 || resolved >= u32::MAX as i64 {
-                        return Err(err(
-                            line_no,
-                            format!(
-                                "face index {index} is out of range ({} vertices so far)",
-                                positions.len()
-                            ),
-                        ));
+            match (face.complete, polygon.len()) {
+                (false, _) => {}
+                (true, 3) => {
+                    face_at.push(face.at);
+                    triangles.push([polygon[0], polygon[1], polygon[2]]);
+                }
+                (true, _) => {
+                    for t in triangulate(&polygon, &positions[..so_far as usize]) {
+                        face_at.push(face.at);
+                        triangles.push(t);
                     }
-                    polygon.push(resolved as u32);
-                }
-                if polygon.len() < 3 {
-                    return Err(err(
-                        line_no,
-                        format!("a face needs at least 3 vertices, found {}", polygon.len()),
-                    ));
-                }
-                for t in triangulate(&polygon, &positions) {
-                    face_lines.push((line_no, t));
                 }
             }
-            Some("mtllib") => libraries.extend(tokens.map(str::to_string)),
-            _ => {}
+        }
+        if let Some((at, what)) = &piece.error {
+            return Err(err(*at, what.clone()));
         }
     }
-    for (line_no, t) in face_lines {
+    for (t, &at) in triangles.iter().zip(&face_at) {
         if let Some(&bad) = t.iter().find(|&&v| v as usize >= positions.len()) {
             return Err(err(
-                line_no,
+                at,
                 format!(
                     "face index {} is out of range ({} vertices)",
                     bad + 1,
@@ -150,7 +165,6 @@ pub fn parse_obj(name: &str, text: &str) -> Result<(Mesh, Vec<String>)> {
                 ),
             ));
         }
-        triangles.push(t);
     }
     if positions.is_empty() && triangles.is_empty() {
         return Err(Error::new(format!(
@@ -170,74 +184,149 @@ pub fn parse_obj(name: &str, text: &str) -> Result<(Mesh, Vec<String>)> {
     Ok((mesh, libraries))
 }
 
-/// Splits a polygon into triangles by ear clipping in its own plane, so concave polygons come
-/// out right. Indices that are not yet defined (forward references) fall back to a fan.
-pub fn triangulate(polygon: &[u32], positions: &[Vec3]) -> Vec<[u32; 3]> {
-    crate::ray_path!();
-    let n = polygon.len();
-    let fan = || {
-        (1..n - 1)
-            .map(|k| [polygon[0], polygon[k], polygon[k + 1]])
-            .collect()
-    };
-    if n == 3 || polygon.iter().any(|&v| v as usize >= positions.len()) {
-        return fan();
+/// Newlines in `bytes`.
+fn memchr_count(bytes: &[u8]) -> usize {
+    bytes.iter().filter(|&&b| b == b'\n').count()
+}
+
+/// `text` cut after a newline every `size` bytes or so: `(where each piece starts, the piece)`.
+fn line_pieces(text: &str, size: usize) -> Vec<(usize, &str)> {
+    let mut pieces = Vec::new();
+    let mut start = 0;
+    while start < text.len() {
+        let end = match text.as_bytes()[(start + size).min(text.len())..]
+            .iter()
+            .position(|&b| b == b'\n')
+        {
+            Some(k) => (start + size).min(text.len()) + k + 1,
+            None => text.len(),
+        };
+        pieces.push((start, &text[start..end]));
+        start = end;
     }
-    // Project onto the plane of the Newell normal, dropping its largest axis.
-    let p: Vec<Vec3> = polygon.iter().map(|&v| positions[v as usize]).collect();
-    let mut normal = Vec3::ZERO;
-    for i in 0..n {
-        let (a, b) = (p[i], p[(i + 1) % n]);
-        normal += Vec3::new(
-            (a.y - b.y) * (a.z + b.z),
-            (a.z - b.z) * (a.x + b.x),
-            (a.x - b.x) * (a.y + b.y),
-        );
-    }
-    let drop = normal.abs().max_position();
-    let (ax, ay) = ((drop + 1) % 3, (drop + 2) % 3);
-    let flat: Vec<Vec2> = p.iter().map(|q| Vec2::new(q[ax], q[ay])).collect();
-    // Make the projected polygon counter-clockwise.
-    let sign = if normal[drop] >= 0.0 { 1.0 } else { -1.0 };
-    let cross = |o: Vec2, a: Vec2, b: Vec2| sign * (a - o).perp_dot(b - o);
-    let mut remaining: Vec<usize> = (0..n).collect();
-    let mut out = Vec::with_capacity(n - 2);
-    while remaining.len() > 3 {
-        let m = remaining.len();
-        let ear = (0..m).find(|&k| {
-            let (i0, i1, i2) = (
-                remaining[(k + m - 1) % m],
-                remaining[k],
-                remaining[(k + 1) % m],
-            );
-            let (a, b, c) = (flat[i0], flat[i1], flat[i2]);
-            if cross(a, b, c) <= 0.0 {
-                return false; // A reflex (or flat) corner is no ear.
+    pieces
+}
+
+/// One face as a piece reads it: its indices as written, resolved once the vertices before the
+/// piece are counted.
+struct Face {
+    /// Where its line starts in the text (for the line number of an error).
+    at: usize,
+    /// Its indices in `Piece::indices`.
+    indices: std::ops::Range<usize>,
+    /// Vertices defined before it in its piece.
+    vertices_before: u32,
+    /// `false` for the indices read before an error on its line: checked, not kept.
+    complete: bool,
+}
+
+/// What one piece of the text defines, and the first error in it.
+#[derive(Default)]
+struct Piece {
+    positions: Vec<Vec3>,
+    indices: Vec<i64>,
+    faces: Vec<Face>,
+    libraries: Vec<String>,
+    /// Where the line of the first error starts, and what is wrong.
+    error: Option<(usize, String)>,
+}
+
+impl Piece {
+    /// Reads the `v`, `f` and `mtllib` records of `text`, which starts at byte `start`, up to
+    /// its first error.
+    fn parse(start: usize, text: &str) -> Piece {
+        let mut piece = Piece::default();
+        let mut at = start;
+        for raw in text.split('\n') {
+            let line_at = at;
+            at += raw.len() + 1;
+            if let Err(what) = piece.record(line_at, raw) {
+                piece.error = Some((line_at, what));
+                break;
             }
-            // No other vertex may lie inside the candidate ear.
-            remaining.iter().all(|&j| {
-                j == i0 || j == i1 || j == i2 || {
-                    let q = flat[j];
-                    !(cross(a, b, q) >= 0.0 && cross(b, c, q) >= 0.0 && cross(c, a, q) >= 0.0)
-                }
-            })
-        });
-        // A self-intersecting polygon may have no ear: clip the first corner anyway.
-        let k = ear.unwrap_or(0);
-        let (i0, i1, i2) = (
-            remaining[(k + m - 1) % m],
-            remaining[k],
-            remaining[(k + 1) % m],
-        );
-        out.push([polygon[i0], polygon[i1], polygon[i2]]);
-        remaining.remove(k);
+        }
+        piece
     }
-    out.push([
-        polygon[remaining[0]],
-        polygon[remaining[1]],
-        polygon[remaining[2]],
-    ]);
-    out
+
+    /// Reads one line (starting at byte `at`).
+    fn record(&mut self, at: usize, raw: &str) -> std::result::Result<(), String> {
+        // Most lines of a large file are `vn` and `vt` records, which are not read: without a
+        // '#' in it, the first word is the record's, and such lines need no more reading.
+        let first = raw.split_whitespace().next().unwrap_or("");
+        if !matches!(first, "v" | "f" | "mtllib") && !first.contains('#') {
+            return Ok(());
+        }
+        let content = match raw.find('#') {
+            Some(k) => &raw[..k],
+            None => raw,
+        };
+        let mut tokens = content.split_whitespace();
+        match tokens.next() {
+            Some("v") => {
+                let mut coords = [""; 3];
+                let mut count = 0;
+                for token in tokens.by_ref().take(3) {
+                    coords[count] = token;
+                    count += 1;
+                }
+                if count < 3 {
+                    return Err(format!("a vertex needs 3 coordinates, found {count}"));
+                }
+                let mut p = [0.0f32; 3];
+                for (k, s) in coords.iter().enumerate() {
+                    let x: f32 = s
+                        .parse()
+                        .map_err(|_| format!("vertex coordinate '{s}' is not a number"))?;
+                    if !x.is_finite() {
+                        return Err(format!("vertex coordinate '{s}' is not finite"));
+                    }
+                    p[k] = x;
+                }
+                self.positions.push(Vec3::from(p));
+            }
+            Some("f") => {
+                let first = self.indices.len();
+                let mut face = Face {
+                    at,
+                    indices: first..first,
+                    vertices_before: self.positions.len() as u32,
+                    complete: false,
+                };
+                let read = self.face_indices(tokens);
+                face.indices.end = self.indices.len();
+                face.complete = read.is_ok();
+                self.faces.push(face);
+                read?;
+            }
+            Some("mtllib") => self.libraries.extend(tokens.map(str::to_string)),
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// A face's indices, into `indices`; an index that is no number, or 0, or fewer than three
+    /// of them, is an error.
+    fn face_indices<'a>(
+        &mut self,
+        tokens: impl Iterator<Item = &'a str>,
+    ) -> std::result::Result<(), String> {
+        let first = self.indices.len();
+        for token in tokens {
+            let head = token.split('/').next().unwrap_or("");
+            let index: i64 = head
+                .parse()
+                .map_err(|_| format!("face index '{token}' is not a number"))?;
+            if index == 0 {
+                return Err("face index 0 is invalid (OBJ indices start at 1)".into());
+            }
+            self.indices.push(index);
+        }
+        let n = self.indices.len() - first;
+        if n < 3 {
+            return Err(format!("a face needs at least 3 vertices, found {n}"));
+        }
+        Ok(())
+    }
 }
 
 /// `mesh` as Wavefront OBJ text: its vertices, one normal per triangle corner (`corners`, the

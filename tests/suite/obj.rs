@@ -2,7 +2,8 @@
 //! element; legal variants load.
 
 use glam::Vec3;
-use smoothray::geometry::obj::{load_obj, triangulate};
+use smoothray::geometry::obj::{load_obj, parse_obj_in_pieces};
+use smoothray::geometry::polygon::triangulate;
 use std::path::PathBuf;
 
 fn data(name: &str) -> PathBuf {
@@ -158,4 +159,37 @@ fn a_byte_order_mark_is_not_part_of_the_first_record() {
     assert_eq!(file.mesh.positions.len(), 3);
     assert_eq!(file.mesh.triangles, vec![[0, 1, 2]]);
     assert_eq!(file.mesh.positions[0], Vec3::ZERO);
+}
+
+use proptest::prelude::*;
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+    /// Large files are parsed in pieces side by side: cut anywhere between lines, the same text
+    /// gives the same mesh, or the same first error with its line, as read in one piece.
+    #[test]
+    fn cutting_the_text_into_pieces_changes_nothing(
+        lines in proptest::collection::vec(
+            prop_oneof![
+                (-3i32..3, -3i32..3, -3i32..3).prop_map(|(x, y, z)| format!("v {x} {y} {z}")),
+                proptest::collection::vec(-6i64..8, 0..6).prop_map(|ix| format!(
+                    "f {}", ix.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ")
+                )),
+                Just("f 1/1/1 2//1 3/2".to_string()),
+                Just("f -9 0 1".to_string()),
+                Just("v 1 2 3 # corner\r".to_string()),
+                Just("mtllib a.mtl".to_string()),
+                "[ -~]{0,12}",
+            ],
+            0..30,
+        ),
+        piece in 1usize..40,
+    ) {
+        let text = lines.join("\n");
+        let read = |piece| match parse_obj_in_pieces("pieces.obj", &text, piece) {
+            Ok((m, l)) => format!("{:?} {:?} {:?}", m.positions, m.triangles, l),
+            Err(e) => e.to_string(),
+        };
+        prop_assert_eq!(read(piece), read(usize::MAX));
+    }
 }

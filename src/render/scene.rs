@@ -117,11 +117,12 @@ impl Scene {
         interpolation: Interpolation,
     ) -> Scene {
         crate::ray_path!();
-        let normals = ShadingNormals::smooth(&mesh, weighting, crease_deg, interpolation);
-        Scene {
-            normals,
-            ..Scene::standard(mesh)
-        }
+        // The normals and the hierarchy do not depend on each other: made side by side.
+        let (normals, scene) = rayon::join(
+            || ShadingNormals::smooth(&mesh, weighting, crease_deg, interpolation),
+            || Scene::standard(mesh.clone()),
+        );
+        Scene { normals, ..scene }
     }
 
     /// The mesh.

@@ -31,7 +31,7 @@ impl ExactPatches {
         own: Option<(u32, f64)>,
     ) -> Option<PatchHit> {
         crate::ray_path!();
-        let Root { patch, u, v, t } = self.nearest_root(ray, t_min, t_max, own)?;
+        let Root { patch, u, v, t } = self.nearest_root(ray, t_min, t_max, own, false)?;
         let (point, normal) = newton::surface_at(&self.patches[patch as usize], u, v);
         Some(PatchHit {
             patch,
@@ -43,13 +43,15 @@ impl ExactPatches {
         })
     }
 
-    /// The nearest root of `intersect_excluding`, the patch not yet evaluated there.
+    /// The nearest root of `intersect_excluding`, the patch not yet evaluated there; with
+    /// `any`, the nearest in the first patch that has one (a shadow ray needs no more).
     fn nearest_root(
         &self,
         ray: &Ray,
         t_min: f64,
         t_max: f64,
         own: Option<(u32, f64)>,
+        any: bool,
     ) -> Option<Root> {
         crate::ray_path!();
         let ray = Ray64::new(ray);
@@ -85,7 +87,7 @@ impl ExactPatches {
         order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
         let mut best: Option<Root> = None;
         for &(entry, p) in order.iter() {
-            if best.is_some_and(|b| b.t < entry) {
+            if best.is_some_and(|b| any || b.t < entry) {
                 break;
             }
             let domain = Domain {
@@ -104,7 +106,7 @@ impl ExactPatches {
     /// Whether any patch blocks the ray between `t_min` and `t_max`.
     pub fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
         crate::ray_path!();
-        self.nearest_root(ray, t_min, t_max, None).is_some()
+        self.nearest_root(ray, t_min, t_max, None, true).is_some()
     }
 
     /// Visits quadtree node `(level, ij)` of patch `p`, children nearest first.

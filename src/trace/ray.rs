@@ -70,8 +70,9 @@ pub enum RayOffset {
     /// point's rounding error, projected on the normal. Robust, and the tightest here.
     #[default]
     ErrorBound,
-    /// Wächter & Binder's offset, a fixed 256 ulps of the point: robust, but 20 to 30 times
-    /// further off the surface than it needs to be (2 units at 1e5).
+    /// Wächter & Binder's offset, a fixed 256 ulps of the point: robust, but many times
+    /// further off the surface than it needs to be (chapter 6 measures it; the figures are in
+    /// the performance notes).
     WaechterBinder,
     /// A fixed `NAIVE_EPSILON` along the normal, as most first ray tracers (and the tutorial) do.
     Naive,

@@ -16,7 +16,10 @@ const SIZE: [&str; 4] = ["--width", "96", "--height", "72"];
 fn tour() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
-        let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("lessons_tour");
+        // One folder per process: a runner that starts each test in a process of its own
+        // (cargo nextest) would otherwise have two tours clear and write one folder at once.
+        let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+            .join(format!("lessons_tour_{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         let out = dir.join("tour.png");

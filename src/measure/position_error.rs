@@ -7,6 +7,7 @@ use crate::geometry::mesh::Mesh;
 use crate::geometry::surface::Surface;
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Sample points per triangle edge: (k + 1)(k + 2)/2 points on each triangle.
 const SAMPLES_PER_EDGE: usize = 6;
@@ -14,6 +15,17 @@ const SAMPLES_PER_EDGE: usize = 6;
 /// The largest distance from the mesh to its patches, over points sampled on every triangle;
 /// `None` when the mesh does not know its patches.
 pub fn max_distance_to_patches(mesh: &Mesh) -> Option<f64> {
+    largest_distance(mesh, true)
+}
+
+/// `max_distance_to_patches` with every sample searched (the suite checks the skip against it).
+#[doc(hidden)]
+pub fn max_distance_to_patches_every_sample(mesh: &Mesh) -> Option<f64> {
+    largest_distance(mesh, false)
+}
+
+/// The largest sampled distance; with `skip`, samples that cannot raise it are not searched.
+fn largest_distance(mesh: &Mesh, skip: bool) -> Option<f64> {
     let Surface::Patches {
         patches,
         triangle_patch,
@@ -23,26 +35,40 @@ pub fn max_distance_to_patches(mesh: &Mesh) -> Option<f64> {
         return None;
     };
     let k = SAMPLES_PER_EDGE;
-    // In parallel over triangles: the largest of the same distances in any order.
-    let worst = (0..mesh.triangles.len())
-        .into_par_iter()
-        .map(|t| {
-            let corners = mesh.triangles[t].map(|v| mesh.positions[v as usize].as_dvec3());
-            let uv = corner_uv[t].map(|c| c.as_dvec2());
-            let patch = &patches[triangle_patch[t] as usize];
-            let mut worst = 0.0f64;
-            for i in 0..=k {
-                for j in 0..=k - i {
-                    let b = [(k - i - j) as f64, i as f64, j as f64].map(|x| x / k as f64);
-                    let p = corners[0] * b[0] + corners[1] * b[1] + corners[2] * b[2];
-                    let start = uv[0] * b[0] + uv[1] * b[1] + uv[2] * b[2];
-                    worst = worst.max(closest_distance(patch, p, start));
+    // In parallel over triangles, the largest distance so far shared (as bits: for distances,
+    // which are not negative, the bits order as the values do). A sample whose start is
+    // already no farther than that cannot raise it, so its Newton search is skipped: the
+    // largest distance is the same one, found with far fewer evaluations of the patch.
+    let worst = AtomicU64::new(0.0f64.to_bits());
+    (0..mesh.triangles.len()).into_par_iter().for_each(|t| {
+        let corners = mesh.triangles[t].map(|v| mesh.positions[v as usize].as_dvec3());
+        let uv = corner_uv[t].map(|c| c.as_dvec2());
+        let patch = &patches[triangle_patch[t] as usize];
+        for i in 0..=k {
+            for j in 0..=k - i {
+                let b = [(k - i - j) as f64, i as f64, j as f64].map(|x| x / k as f64);
+                let p = corners[0] * b[0] + corners[1] * b[1] + corners[2] * b[2];
+                let start = uv[0] * b[0] + uv[1] * b[1] + uv[2] * b[2];
+                let so_far = f64::from_bits(worst.load(Ordering::Relaxed));
+                if skip && start_distance(patch, p, start) <= so_far {
+                    continue;
+                }
+                let d = closest_distance(patch, p, start);
+                if d > so_far {
+                    worst.fetch_max(d.to_bits(), Ordering::Relaxed);
                 }
             }
-            worst
-        })
-        .reduce(|| 0.0, f64::max);
+        }
+    });
+    let worst = f64::from_bits(worst.into_inner());
     Some(worst)
+}
+
+/// The distance from `p` to the point of `patch` at `start` (kept in the unit square), where
+/// `closest_distance` begins: no less than what it finds.
+fn start_distance(patch: &crate::geometry::bezier::BicubicPatch, p: DVec3, start: DVec2) -> f64 {
+    let uv = start.clamp(DVec2::ZERO, DVec2::ONE);
+    (patch.evaluate(uv.x, uv.y).0 - p).length()
 }
 
 /// The distance from `p` to the nearest point of `patch` near parameters `start` (kept in the

@@ -189,3 +189,26 @@ fn the_position_error_is_the_nearest_distance() {
         "{newton} against {brute}"
     );
 }
+
+/// The largest distance skips the samples whose start is no farther than the largest so far
+/// (they cannot raise it): the same figure, to the bit, as searching every sample.
+#[test]
+fn skipping_samples_leaves_the_largest_distance_unchanged() {
+    use smoothray::geometry::curved::{refine, Curving};
+    use smoothray::geometry::normals::{corner_normals, Weighting};
+    use smoothray::measure::position_error::max_distance_to_patches_every_sample;
+    let coarse = teapot(2).unwrap();
+    let corners = corner_normals(&coarse, Weighting::Area, None).normals;
+    let pn = refine(&coarse, &corners, Curving::PnTriangles, 2).unwrap();
+    for mesh in [teapot(1).unwrap(), teapot(4).unwrap(), pn.mesh] {
+        let (skipped, every) = (
+            max_distance_to_patches(&mesh).unwrap(),
+            max_distance_to_patches_every_sample(&mesh).unwrap(),
+        );
+        assert_eq!(
+            skipped.to_bits(),
+            every.to_bits(),
+            "{skipped} against {every}"
+        );
+    }
+}

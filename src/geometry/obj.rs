@@ -1,5 +1,6 @@
 //! Wavefront OBJ files: geometry read here (so every error names its line, and concave
-//! polygons are triangulated correctly by ear clipping), materials through tobj.
+//! polygons are triangulated correctly by ear clipping, `polygon.rs`), materials through tobj.
+//! A large file is read and parsed in pieces side by side, then joined in order.
 
 use crate::error::{Error, Result};
 use crate::geometry::mesh::Mesh;
@@ -104,7 +105,7 @@ pub fn parse_obj_in_pieces(
     // first record.
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let err = |at: usize, what: String| {
-        let line = 1 + memchr_count(&text.as_bytes()[..at]);
+        let line = 1 + newlines_in(&text.as_bytes()[..at]);
         Error::new(format!("{name}: line {line}: {what}"))
     };
     let pieces: Vec<Piece> = line_pieces(text, piece_bytes.max(1))
@@ -185,7 +186,7 @@ pub fn parse_obj_in_pieces(
 }
 
 /// Newlines in `bytes`.
-fn memchr_count(bytes: &[u8]) -> usize {
+fn newlines_in(bytes: &[u8]) -> usize {
     bytes.iter().filter(|&&b| b == b'\n').count()
 }
 

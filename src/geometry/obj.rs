@@ -25,12 +25,9 @@ pub fn load_obj(path: &Path) -> Result<ObjFile> {
     crate::ray_path!();
     let name = path.display().to_string();
     let bytes = read_file(path).map_err(|e| Error::new(format!("{name}: cannot read: {e}")))?;
-    // `contains` finds a byte with memchr: the scan costs nothing next to the parse.
-    if let Some(at) = bytes
-        .contains(&0)
-        .then(|| bytes.iter().position(|&b| b == 0))
-        .flatten()
-    {
+    // `contains` looks with memchr, fast on a large file; only a binary one needs the place.
+    if bytes.contains(&0) {
+        let at = bytes.iter().position(|&b| b == 0).unwrap_or_default();
         return Err(Error::new(format!(
             "{name}: not a text OBJ file (binary data at byte {at})"
         )));
@@ -286,17 +283,14 @@ impl Piece {
                 self.positions.push(Vec3::from(p));
             }
             Some("f") => {
-                let first = self.indices.len();
-                let mut face = Face {
-                    at,
-                    indices: first..first,
-                    vertices_before: self.positions.len() as u32,
-                    complete: false,
-                };
+                let (first, vertices_before) = (self.indices.len(), self.positions.len() as u32);
                 let read = self.face_indices(tokens);
-                face.indices.end = self.indices.len();
-                face.complete = read.is_ok();
-                self.faces.push(face);
+                self.faces.push(Face {
+                    at,
+                    indices: first..self.indices.len(),
+                    vertices_before,
+                    complete: read.is_ok(),
+                });
                 read?;
             }
             Some("mtllib") => self.libraries.extend(tokens.map(str::to_string)),

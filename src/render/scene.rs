@@ -12,6 +12,7 @@ use crate::render::looks::{Checker, PropLooks};
 use crate::render::material::{Formulas, Phong};
 use crate::render::settings::PathSettings;
 use crate::render::surface_point::{world_point, Interpolation, ShadingNormals, SurfacePoint};
+use crate::trace::bvh::Bvh;
 use crate::trace::props::{Ground, Props, Sphere};
 use crate::trace::ray::Ray;
 use crate::trace::world::{TracedAs, World, WorldHit};
@@ -69,6 +70,13 @@ impl Scene {
     /// front, slightly right and above, a key light up-left and a dimmer fill light right.
     pub fn standard(mesh: Mesh) -> Scene {
         crate::ray_path!();
+        Scene::standard_around(World::new(mesh))
+    }
+
+    /// `standard` for a world made already (its mesh, and the hierarchy the mesh is traced by).
+    fn standard_around(world: World) -> Scene {
+        crate::ray_path!();
+        let mesh = world.mesh();
         let bounds = mesh.framing_bounds();
         let (center, radius) = (bounds.center(), (bounds.extent().length() * 0.5).max(1e-6));
         let material = Phong {
@@ -99,7 +107,7 @@ impl Scene {
             integrator: PathSettings::default(),
             formulas: Formulas::default(),
             normals: ShadingNormals::Flat,
-            world: World::new(mesh).with_props(Props {
+            world: world.with_props(Props {
                 spheres: Vec::new(),
                 ground: Some(Ground {
                     height: bounds.min.y,
@@ -118,11 +126,14 @@ impl Scene {
     ) -> Scene {
         crate::ray_path!();
         // The normals and the hierarchy do not depend on each other: made side by side.
-        let (normals, scene) = rayon::join(
+        let (normals, bvh) = rayon::join(
             || ShadingNormals::smooth(&mesh, weighting, crease_deg, interpolation),
-            || Scene::standard(mesh.clone()),
+            || Bvh::build(&mesh.positions, &mesh.triangles),
         );
-        Scene { normals, ..scene }
+        Scene {
+            normals,
+            ..Scene::standard_around(World::with_hierarchy(mesh, bvh))
+        }
     }
 
     /// The mesh.

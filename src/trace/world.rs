@@ -135,6 +135,12 @@ impl World {
     pub fn new(mesh: Mesh) -> World {
         crate::ray_path!();
         let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
+        World::with_hierarchy(mesh, bvh)
+    }
+
+    /// `mesh` traced through `bvh`, its hierarchy built already (`Bvh::build` on it).
+    pub fn with_hierarchy(mesh: Mesh, bvh: Bvh) -> World {
+        crate::ray_path!();
         World::with(mesh, Tracer::Triangles(bvh))
     }
 

@@ -3,6 +3,8 @@
 //! in this list (README.md draws the same map; the book's first page follows a camera ray
 //! through it; the suite's `structure` test reads this list and enforces it):
 //!
+//! - [`pages`]: where the heap's blocks live: large ones on pages of their own, given back
+//!   when freed (the allocator, and the library's one `unsafe` file).
 //! - [`error`]: errors as values, one line that names the input; every layer returns them.
 //! - [`progress`]: progress bars on stderr for long work, from the pixel loop up.
 //! - [`ray_path`](mod@ray_path): which files a ray runs through, recorded for the suite (`ray-path` feature).
@@ -18,7 +20,8 @@
 //! - [`io`]: what goes in and out: flags, figures as tables or JSON, images, charts, CSV.
 //! - [`chapters`]: the chapters, each a module with its scenes, figures and goldens.
 //! - [`tools`]: the reader's tools over every chapter: golden checks, compare, the report.
-#![forbid(unsafe_code)]
+// No `unsafe` but in `pages` (the suite's `structure` test checks it).
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod chapters;
@@ -26,6 +29,8 @@ pub mod error;
 pub mod geometry;
 pub mod io;
 pub mod measure;
+#[allow(unsafe_code)]
+pub mod pages;
 pub mod progress;
 pub mod ray_path;
 pub mod render;

@@ -9,10 +9,12 @@
 //! How imports are read is in `imports.rs`; the rules themselves, and their checks, are here.
 
 mod imports;
+mod unsafe_code;
 
 use imports::{cycles, file_graph, layers};
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
+use unsafe_code::unsafe_outside_pages;
 
 /// The most lines a source file may have, the library's or a test's: past about 300 a file is
 /// usually two ideas (STYLE.md); 400 leaves room to finish one.
@@ -179,6 +181,7 @@ fn violations(files: &[SourceFile]) -> Vec<String> {
         };
         found.push(format!("an import cycle {span}: {}", names.join(" ↔ ")));
     }
+    found.extend(unsafe_outside_pages(files));
     found
 }
 
@@ -222,7 +225,7 @@ fn each_house_rule_catches_its_breach() {
             text: text.to_owned(),
         }
     };
-    let lib = "//! - [`geometry`]: shapes.\n//! - [`render`]: pixels.\n\
+    let lib = "//! - [`geometry`]: shapes.\n//! - [`render`]: pixels.\n#![deny(unsafe_code)]\n\
                pub mod geometry;\npub mod render;\n";
     let tree = |mesh: &str, camera: &str, scene: &str| {
         vec![
@@ -264,7 +267,7 @@ fn each_house_rule_catches_its_breach() {
     across.push(file("geometry/shape.rs", ""));
     across[5].text = "use crate::geometry::mesh::Mesh;\n".into();
     let lib_both = "//! - [`render`]: pixels.\n//! - [`geometry`]: shapes.\n\
-                    pub mod geometry;\npub mod render;\n";
+                    #![deny(unsafe_code)]\npub mod geometry;\npub mod render;\n";
     across[0].text = lib_both.into();
     let v = violations(&across);
     assert!(v.iter().any(|l| l.contains("cycle spans folders")), "{v:?}");
@@ -277,6 +280,29 @@ fn each_house_rule_catches_its_breach() {
             .any(|l| l.contains("2 files share the name camera.rs")),
         "{v:?}"
     );
+
+    // `unsafe` outside `pages.rs`, or allowed for another module, or not denied at all.
+    let mut risky = tree(
+        "fn f() { unsafe { g() } } // unsafe { in a comment }\n",
+        "",
+        "",
+    );
+    risky[0].text = lib.replace(
+        "pub mod geometry",
+        "#[allow(unsafe_code)]\npub mod geometry",
+    );
+    let v = violations(&risky);
+    assert!(
+        v.iter().any(|l| l.contains("mesh.rs:1 uses unsafe")),
+        "{v:?}"
+    );
+    assert!(
+        v.iter().any(|l| l.contains("lib.rs:4 allows unsafe")),
+        "{v:?}"
+    );
+    risky[0].text = lib.replace("#![deny(unsafe_code)]", "");
+    let v = violations(&risky);
+    assert!(v.iter().any(|l| l.contains("does not deny")), "{v:?}");
 
     let mut long = tree("", "", "");
     long[2].text = "let x = 1;\n".repeat(MAX_LINES + 1);

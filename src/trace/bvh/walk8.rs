@@ -1,7 +1,7 @@
 //! Single rays where the CPU has AVX2: the walk of the eight-wide tree ([`Wide8`]), a node's
 //! eight boxes in one AVX step. `pulp` checks the CPU once and runs this code compiled for
-//! AVX2 behind a safe call, so the crate keeps `forbid(unsafe_code)`; without AVX2, and for
-//! rays parallel to an axis, the four-wide walk (`walk4.rs`) answers instead. Both take
+//! AVX2 behind a safe call, so the tracer has no `unsafe` (the allocator, `pages.rs`, alone
+//! has); without AVX2, and for rays parallel to an axis, the four-wide walk (`walk4.rs`) answers instead. Both take
 //! children in the binary tree's order and test the same blocks, so they find the same hit,
 //! bit for bit.
 //!

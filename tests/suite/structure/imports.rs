@@ -6,7 +6,7 @@ use std::collections::{BTreeMap, BTreeSet};
 
 /// The code of `text` without `//` comments (doc comments name paths in prose) and without
 /// string literals' contents (raw strings are not handled: the library has none).
-fn code_only(text: &str) -> String {
+pub(super) fn code_only(text: &str) -> String {
     let mut out = String::new();
     for line in text.lines() {
         let mut in_string = false;

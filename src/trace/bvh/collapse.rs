@@ -49,7 +49,7 @@ fn collapse_with<L: Layout>(
         c.place(&[*root], &Shape::single(), 1);
     } else {
         let (children, shape) = c.widen(root);
-        c.place(&children, &shape, 1);
+        c.place(children.as_slice(), &shape, 1);
     }
     let (mut nodes, mut runs) = (c.nodes, c.runs);
     nodes.shrink_to_fit();
@@ -171,18 +171,17 @@ impl<L: Layout> Collapse<'_, L> {
     /// The children of interior node `node`, its interior children opened into theirs, the
     /// largest first, until there are as many as a node holds; and how they came out of
     /// the binary tree.
-    fn widen(&self, node: &Node) -> (Vec<Node>, Shape) {
-        let [l, r] = self.pairs[node.first()].0;
-        let mut children = Vec::with_capacity(L::WIDTH);
-        children.extend([l, r]);
+    fn widen(&self, node: &Node) -> (Children, Shape) {
+        let mut children = Children::of(self.pairs[node.first()].0);
         let mut shape = Shape::pair(node.axis());
         if let Some(plan) = &self.plan {
             // Each child with the number of lanes the plan gives its subtree.
             let split = plan.opened(node.first());
-            let mut lanes = vec![split, L::WIDTH - split];
+            let mut lanes = [0; WIDTH8];
+            (lanes[0], lanes[1]) = (split, L::WIDTH - split);
             let mut k = 0;
-            while k < children.len() {
-                let c = children[k];
+            while k < children.len {
+                let c = children.nodes[k];
                 if lanes[k] < 2 || self.is_leaf(&c) {
                     k += 1;
                     continue;
@@ -193,16 +192,17 @@ impl<L: Layout> Collapse<'_, L> {
                     continue;
                 }
                 let [cl, cr] = self.pairs[c.first()].0;
-                children[k] = cl;
+                children.nodes[k] = cl;
                 children.push(cr);
-                lanes.push(lanes[k] - left);
+                lanes[children.len - 1] = lanes[k] - left;
                 lanes[k] = left;
-                shape.split(k, c.axis(), children.len() - 1);
+                shape.split(k, c.axis(), children.len - 1);
             }
             return (children, shape);
         }
-        while children.len() < L::WIDTH {
+        while children.len < L::WIDTH {
             let widest = children
+                .as_slice()
                 .iter()
                 .enumerate()
                 .filter(|(_, c)| !self.is_leaf(c))
@@ -212,11 +212,11 @@ impl<L: Layout> Collapse<'_, L> {
                 })
                 .map(|(i, _)| i);
             let Some(k) = widest else { break };
-            let opened = children[k];
+            let opened = children.nodes[k];
             let [l, r] = self.pairs[opened.first()].0;
-            children[k] = l;
+            children.nodes[k] = l;
             children.push(r);
-            shape.split(k, opened.axis(), children.len() - 1);
+            shape.split(k, opened.axis(), children.len - 1);
         }
         (children, shape)
     }
@@ -232,7 +232,7 @@ impl<L: Layout> Collapse<'_, L> {
                 self.place_leaf(&c.bounds(), self.first_slot(c), self.size(c), level + 1)
             } else {
                 let (grandchildren, shape) = self.widen(c);
-                (self.place(&grandchildren, &shape, level + 1), 0)
+                (self.place(grandchildren.as_slice(), &shape, level + 1), 0)
             };
             self.nodes[index].set_child(k, child, blocks);
         }
@@ -288,14 +288,42 @@ impl<L: Layout> Collapse<'_, L> {
 /// The node over `children` with their boxes and visiting orders; what each child is comes
 /// when it is placed.
 fn shell<L: Layout>(children: &[Node], shape: &Shape) -> L {
-    let boxes: Vec<Aabb> = children.iter().map(Node::bounds).collect();
+    let mut boxes = [Aabb::EMPTY; WIDTH8];
+    for (b, c) in boxes.iter_mut().zip(children) {
+        *b = c.bounds();
+    }
+    let boxes = &boxes[..children.len()];
     let bits = position_bits(L::WIDTH);
-    L::shell(&boxes, |octant| {
+    L::shell(boxes, |octant| {
         // Lanes without a child follow, so every lane appears once.
         (children.len()..L::WIDTH).fold(shape.order(octant, bits), |packed, k| {
             packed | (k as u32) << (bits * k)
         })
     })
+}
+
+/// A wide node's children while it is made: at most eight, kept in place, so that making a
+/// node allocates nothing.
+#[derive(Clone, Copy)]
+struct Children {
+    nodes: [Node; WIDTH8],
+    len: usize,
+}
+
+impl Children {
+    /// The two children of a binary node.
+    fn of([l, r]: [Node; 2]) -> Children {
+        let mut nodes = [l; WIDTH8];
+        nodes[1] = r;
+        Children { nodes, len: 2 }
+    }
+    fn push(&mut self, node: Node) {
+        self.nodes[self.len] = node;
+        self.len += 1;
+    }
+    fn as_slice(&self) -> &[Node] {
+        &self.nodes[..self.len]
+    }
 }
 
 /// Bits per position in a node's packed visiting order: two for four lanes, three for eight.

@@ -3,7 +3,8 @@
 //! - `sah.rs`: the cost model and the binned search for the cheapest split;
 //! - [`build`]: the binned SAH build of a binary tree, parallel and deterministic;
 //! - `collapse.rs` and `plan.rs`: the binary tree collapsed four-wide, and eight-wide by an
-//!   SAH-optimal plan; `wide.rs`: the two node layouts;
+//!   SAH-optimal plan; `children.rs`: a wide node's children while it is made, and their
+//!   visiting orders; `wide.rs`: the two node layouts;
 //! - `walk.rs`: what every walk shares (the stack, the children's order, the slab tests, the
 //!   leaf step);
 //! - [`walk4`]: single rays on the four-wide tree, and every query;
@@ -18,6 +19,7 @@
 //! eight-wide one being there at all, on the CPU).
 
 pub mod build;
+mod children;
 mod collapse;
 mod plan;
 mod sah;

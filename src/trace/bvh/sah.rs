@@ -26,6 +26,8 @@ impl Primitive {
 
 /// SAH bins per axis; 16 is the usual quality/speed balance for binned builds.
 pub(super) const BINS: usize = 16;
+// `Binning::bins` masks an index with BINS - 1.
+const _: () = assert!(BINS.is_power_of_two());
 /// Cost of visiting a node, relative to one triangle test: larger leaves fill their four-wide
 /// blocks, so the build is faster and the tree smaller at no cost to the walk. Chosen by
 /// measurement against other values: see the performance notes (book/src/performance.md, "What the code's comments measured").
@@ -84,7 +86,8 @@ impl Binning {
         let b = ::wide::f32x4::from(b.to_array())
             .fast_trunc_int()
             .to_array();
-        [b[0], b[1], b[2]].map(|x| x as usize)
+        // Already 0..BINS; the mask says so to the compiler, which then checks no index.
+        [b[0], b[1], b[2]].map(|x| x as usize & (BINS - 1))
     }
 }
 
